@@ -1,0 +1,107 @@
+//! The camera: a pinhole or a thin lens.
+//!
+//! Camera space looks down -z with +y up and +x to the right. Raster coordinates run from (0, 0) at the
+//! top-left corner of the image to (width, height) at the bottom-right.
+//!
+//! Parameters (see `scenes/README.md`): position, look_at and up, or a camera-to-world matrix;
+//! vertical field of view in degrees; resolution; optionally `aperture_radius` and `focus_distance`
+//! for a thin lens (a radius of zero, the default, is a pinhole).
+
+use crate::geometry::Ray;
+use crate::sampling::warp;
+use glam::{Mat3, Vec2, Vec3};
+
+/// A perspective camera.
+#[derive(Clone, Copy, Debug)]
+pub struct Camera {
+    /// Lens centre in world space.
+    pub position: Vec3,
+    /// Camera-to-world rotation (orthonormal columns: right, up, backward).
+    pub rotation: Mat3,
+    /// tan(vertical fov / 2).
+    pub tan_half_fov: f32,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Radius of the thin lens (0 for a pinhole).
+    pub lens_radius: f32,
+    /// Distance of the plane in focus.
+    pub focus_distance: f32,
+}
+
+impl Camera {
+    /// Width over height.
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// Camera-space direction (not normalised, z = -1) through raster position `raster`.
+    pub fn raster_to_camera(&self, raster: Vec2) -> Vec3 {
+        let ndc_x = 2.0 * raster.x / self.width as f32 - 1.0;
+        let ndc_y = 1.0 - 2.0 * raster.y / self.height as f32;
+        Vec3::new(ndc_x * self.tan_half_fov * self.aspect(), ndc_y * self.tan_half_fov, -1.0)
+    }
+
+    /// The primary ray through raster position `raster`, with lens sample `u_lens` (unused for a
+    /// pinhole).
+    pub fn generate_ray(&self, raster: Vec2, u_lens: Vec2) -> Ray {
+        let d = self.raster_to_camera(raster);
+        if self.lens_radius > 0.0 {
+            let lens = self.lens_radius * warp::sample_concentric_disk(u_lens);
+            let focus = d * self.focus_distance;
+            let o = Vec3::new(lens.x, lens.y, 0.0);
+            let dir = (focus - o).normalize();
+            Ray::new(self.position + self.rotation * o, (self.rotation * dir).normalize())
+        } else {
+            Ray::new(self.position, (self.rotation * d).normalize())
+        }
+    }
+
+    /// Raster position at which a world-space direction from the lens centre lands, if it is inside
+    /// the image and in front of the camera.
+    pub fn raster_from_direction(&self, w: Vec3) -> Option<Vec2> {
+        let c = self.rotation.transpose() * w;
+        if c.z >= 0.0 {
+            return None;
+        }
+        let x = c.x / -c.z / (self.tan_half_fov * self.aspect());
+        let y = c.y / -c.z / self.tan_half_fov;
+        let raster = Vec2::new((x + 1.0) * 0.5 * self.width as f32, (1.0 - y) * 0.5 * self.height as f32);
+        let inside = raster.x >= 0.0
+            && raster.y >= 0.0
+            && raster.x < self.width as f32
+            && raster.y < self.height as f32;
+        inside.then_some(raster)
+    }
+
+    /// Builds the rotation that looks from `position` towards `look_at` with `up` as the up hint.
+    pub fn look_at_rotation(position: Vec3, look_at: Vec3, up: Vec3) -> Option<Mat3> {
+        let back = (position - look_at).normalize_or_zero();
+        let right = up.cross(back).normalize_or_zero();
+        if back == Vec3::ZERO || right == Vec3::ZERO {
+            return None;
+        }
+        let true_up = back.cross(right);
+        Some(Mat3::from_cols(right, true_up, back))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raster_round_trip() {
+        let rot = Camera::look_at_rotation(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
+        let cam = Camera { position: Vec3::new(0.0, 1.0, 3.0), rotation: rot, tan_half_fov: 0.4, width: 64, height: 48, lens_radius: 0.0, focus_distance: 1.0 };
+        for raster in [Vec2::new(0.5, 0.5), Vec2::new(32.0, 24.0), Vec2::new(63.2, 10.7)] {
+            let r = cam.generate_ray(raster, Vec2::ZERO);
+            let back = cam.raster_from_direction(r.dir).unwrap();
+            assert!((back - raster).length() < 1e-3, "{raster} -> {back}");
+        }
+        // The centre of the image looks at look_at.
+        let c = cam.generate_ray(Vec2::new(32.0, 24.0), Vec2::ZERO);
+        assert!((c.dir - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5);
+    }
+}

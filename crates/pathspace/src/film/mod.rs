@@ -1,0 +1,142 @@
+//! The film: per-pixel sums of samples and of splats, accumulated in f64.
+//!
+//! Samples belong to the pixel they were generated for (a box filter over the pixel); splats land at any
+//! raster position (light tracing, Metropolis). Non-finite or negative-NaN values are never added: they
+//! are dropped and counted, and the count is reported with the image.
+
+mod output;
+
+pub use output::{read_exr, write_atomic, write_exr, write_png, OutputError};
+
+use crate::color::{is_finite, Rgb};
+use glam::{DVec3, Vec2};
+
+/// Accumulated image.
+#[derive(Clone, Debug)]
+pub struct Film {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    samples: Vec<DVec3>,
+    splats: Vec<DVec3>,
+    dropped: u64,
+}
+
+impl Film {
+    /// A black film.
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Self { width, height, samples: vec![DVec3::ZERO; n], splats: vec![DVec3::ZERO; n], dropped: 0 }
+    }
+
+    /// Adds a sample value to pixel (x, y); non-finite values are dropped and counted.
+    #[inline]
+    pub fn add_sample(&mut self, x: u32, y: u32, value: Rgb) {
+        if !is_finite(value) {
+            self.dropped += 1;
+            return;
+        }
+        let i = y as usize * self.width as usize + x as usize;
+        self.samples[i] += value.as_dvec3();
+    }
+
+    /// Adds a splat at raster position `p`; values off the image or non-finite are not added (the
+    /// latter are counted).
+    #[inline]
+    pub fn add_splat(&mut self, p: Vec2, value: Rgb) {
+        if !is_finite(value) {
+            self.dropped += 1;
+            return;
+        }
+        if !(p.x >= 0.0 && p.y >= 0.0) {
+            return;
+        }
+        let (x, y) = (p.x as u32, p.y as u32);
+        if x >= self.width || y >= self.height {
+            return;
+        }
+        let i = y as usize * self.width as usize + x as usize;
+        self.splats[i] += value.as_dvec3();
+    }
+
+    /// Number of dropped non-finite values.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// Records dropped values counted elsewhere.
+    pub fn add_dropped(&mut self, n: u64) {
+        self.dropped += n;
+    }
+
+    /// Adds another film of the same size into this one.
+    pub fn merge(&mut self, other: &Film) {
+        assert_eq!((self.width, self.height), (other.width, other.height), "films of different sizes");
+        for (a, b) in self.samples.iter_mut().zip(&other.samples) {
+            *a += *b;
+        }
+        for (a, b) in self.splats.iter_mut().zip(&other.splats) {
+            *a += *b;
+        }
+        self.dropped += other.dropped;
+    }
+
+    /// Adds per-pixel sample sums for the rows starting at `y0` (`sums` holds whole rows).
+    pub fn add_row_sums(&mut self, y0: u32, sums: &[DVec3]) {
+        let start = y0 as usize * self.width as usize;
+        for (a, b) in self.samples[start..start + sums.len()].iter_mut().zip(sums) {
+            *a += *b;
+        }
+    }
+
+    /// The image: sample sums times `sample_scale` plus splat sums times `splat_scale`, per pixel.
+    pub fn image(&self, sample_scale: f64, splat_scale: f64) -> Vec<Rgb> {
+        self.samples
+            .iter()
+            .zip(&self.splats)
+            .map(|(s, p)| (*s * sample_scale + *p * splat_scale).as_vec3())
+            .collect()
+    }
+
+    /// Raw f64 sample sums (row-major).
+    pub fn sample_sums(&self) -> &[DVec3] {
+        &self.samples
+    }
+
+    /// Raw f64 splat sums (row-major).
+    pub fn splat_sums(&self) -> &[DVec3] {
+        &self.splats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_values_are_dropped_and_counted() {
+        let mut f = Film::new(2, 2);
+        f.add_sample(0, 0, Rgb::new(1.0, 2.0, 3.0));
+        f.add_sample(0, 0, Rgb::new(f32::NAN, 0.0, 0.0));
+        f.add_splat(Vec2::new(1.5, 1.5), Rgb::new(f32::INFINITY, 0.0, 0.0));
+        f.add_splat(Vec2::new(1.5, 1.5), Rgb::ONE);
+        f.add_splat(Vec2::new(-0.5, 1.5), Rgb::ONE);
+        assert_eq!(f.dropped(), 2);
+        let img = f.image(1.0, 1.0);
+        assert_eq!(img[0], Rgb::new(1.0, 2.0, 3.0));
+        assert_eq!(img[3], Rgb::ONE);
+        assert_eq!(img[2], Rgb::ZERO);
+    }
+
+    #[test]
+    fn f64_accumulation_keeps_many_small_samples_exact() {
+        let mut f = Film::new(1, 1);
+        let n = 10_000_000u64;
+        for _ in 0..n {
+            f.add_sample(0, 0, Rgb::splat(0.1));
+        }
+        let mean = f.sample_sums()[0].x / n as f64;
+        assert!((mean - 0.1f32 as f64).abs() / 0.1 < 1e-9);
+    }
+}

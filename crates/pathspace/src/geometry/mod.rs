@@ -1,0 +1,153 @@
+//! Rays, local frames, primitives (triangles and analytic spheres), robust ray spawning and the
+//! acceleration structure that finds the closest hit among all primitives of a scene.
+
+mod bvh;
+mod frame;
+mod hit;
+mod offset;
+mod ray;
+mod sphere;
+mod triangle;
+
+pub use bvh::{Bvh, BvhStats};
+pub use frame::Frame;
+pub use hit::{spawn_ray_between, SurfaceHit, SHADOW_EPSILON};
+pub use offset::{gamma, next_float_down, next_float_up, offset_ray_origin};
+pub use ray::Ray;
+pub use sphere::Sphere;
+pub use triangle::Triangle;
+
+use glam::Vec3;
+
+/// Axis-aligned bounding box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+}
+
+impl Bounds {
+    /// The empty box (union identity).
+    pub const EMPTY: Bounds = Bounds { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+
+    /// Smallest box holding both.
+    pub fn union(self, o: Bounds) -> Bounds {
+        Bounds { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+
+    /// Smallest box holding the box and the point.
+    pub fn include(self, p: Vec3) -> Bounds {
+        Bounds { min: self.min.min(p), max: self.max.max(p) }
+    }
+
+    /// Length of the diagonal (zero for a point, NaN-free for the empty box).
+    pub fn diagonal(self) -> f32 {
+        if self.min.x > self.max.x {
+            0.0
+        } else {
+            (self.max - self.min).length()
+        }
+    }
+
+    /// Centre of the box.
+    pub fn center(self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+}
+
+/// One primitive of the scene: a triangle or an analytic sphere, with the shape it belongs to.
+#[derive(Clone, Copy, Debug)]
+pub enum Primitive {
+    /// A triangle.
+    Triangle(Triangle),
+    /// An analytic sphere.
+    Sphere(Sphere),
+}
+
+impl Primitive {
+    /// Bounds of the primitive.
+    pub fn bounds(&self) -> Bounds {
+        match self {
+            Primitive::Triangle(t) => t.bounds(),
+            Primitive::Sphere(s) => s.bounds(),
+        }
+    }
+
+    /// Ray parameter of the nearest intersection in (0, ray.t_max), or infinity.
+    #[inline]
+    pub fn intersect_t(&self, ray: &Ray) -> f32 {
+        match self {
+            Primitive::Triangle(t) => t.intersect_t(ray),
+            Primitive::Sphere(s) => s.intersect_t(ray),
+        }
+    }
+
+    /// The full surface record of a hit at ray parameter `t` (found by [`Primitive::intersect_t`]).
+    pub fn surface_hit(&self, ray: &Ray, t: f32, prim: u32) -> SurfaceHit {
+        match self {
+            Primitive::Triangle(tri) => tri.surface_hit(ray, t, prim),
+            Primitive::Sphere(s) => s.surface_hit(ray, t, prim),
+        }
+    }
+
+    /// Surface area.
+    pub fn area(&self) -> f32 {
+        match self {
+            Primitive::Triangle(t) => t.area(),
+            Primitive::Sphere(s) => s.area(),
+        }
+    }
+
+    /// Index of the scene shape this primitive belongs to.
+    pub fn shape(&self) -> u32 {
+        match self {
+            Primitive::Triangle(t) => t.shape,
+            Primitive::Sphere(s) => s.shape,
+        }
+    }
+}
+
+/// All primitives of a scene with their acceleration structure.
+#[derive(Debug)]
+pub struct Geometry {
+    prims: Vec<Primitive>,
+    bvh: Bvh,
+    bounds: Bounds,
+}
+
+impl Geometry {
+    /// Builds the BVH over `prims`.
+    pub fn new(prims: Vec<Primitive>) -> Self {
+        let bounds = prims.iter().fold(Bounds::EMPTY, |b, p| b.union(p.bounds()));
+        let bvh = Bvh::build(&prims);
+        Self { prims, bvh, bounds }
+    }
+
+    /// The primitives, indexed by the `prim` field of a [`SurfaceHit`].
+    pub fn primitives(&self) -> &[Primitive] {
+        &self.prims
+    }
+
+    /// Bounds of the whole scene.
+    pub fn bounds(&self) -> Bounds {
+        self.bounds
+    }
+
+    /// Statistics of the acceleration structure (build time, node count).
+    pub fn bvh_stats(&self) -> BvhStats {
+        self.bvh.stats()
+    }
+
+    /// Closest intersection along the ray within (0, t_max).
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
+        let (prim, t) = self.bvh.closest(ray, &self.prims)?;
+        Some(self.prims[prim as usize].surface_hit(ray, t, prim))
+    }
+
+    /// True when anything blocks the ray within (0, t_max).
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.bvh.any(ray, &self.prims)
+    }
+}

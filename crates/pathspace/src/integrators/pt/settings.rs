@@ -1,0 +1,19 @@
+//! Settings of the path tracer.
+
+use serde::Deserialize;
+
+/// Path tracer settings.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct PtSettings {
+    /// Largest number of scattering events on a path (1 = direct light only). Default 16.
+    pub max_depth: u32,
+    /// Number of bounces before Russian roulette may end a path. Default 3.
+    pub rr_depth: u32,
+}
+
+impl Default for PtSettings {
+    fn default() -> Self {
+        Self { max_depth: 16, rr_depth: 3 }
+    }
+}

@@ -1,0 +1,126 @@
+//! One path-traced sample of one pixel.
+
+use super::PtSettings;
+use crate::color::Rgb;
+use crate::geometry::Ray;
+use crate::integrators::{power_heuristic, PixelEstimator, RayStats, SampleOutput, ShadingPoint};
+use crate::lights::Light;
+use crate::materials::TransportMode;
+use crate::sampling::{Sampler, Stream};
+use crate::scene::Scene;
+use glam::Vec2;
+
+/// The path tracer.
+#[derive(Clone, Copy, Debug)]
+pub struct PathTracer {
+    /// Settings.
+    pub settings: PtSettings,
+}
+
+impl PathTracer {
+    /// Radiance arriving along `ray`. Random numbers come from the camera stream in a fixed pattern per
+    /// bounce (light choice, light point, BSDF lobe and direction, roulette).
+    pub fn radiance(&self, scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, rays: &mut RayStats) -> Rgb {
+        let mut l = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut eta_scale = 1.0f32;
+        let mut specular = true;
+        let mut prev_p = ray.origin;
+        let mut prev_bsdf_pdf = 0.0f32;
+        let mut bounces = 0u32;
+        sampler.start_stream(Stream::Camera);
+        loop {
+            rays.extension += 1;
+            let Some(hit) = scene.intersect(&ray) else { break };
+            let wo = -ray.dir.normalize();
+            if let Some((li, light)) = scene.area_light(&hit) {
+                let le = light.le(hit.ng, wo);
+                if le != Rgb::ZERO {
+                    if specular {
+                        l += beta * le;
+                    } else {
+                        let pdf_light = scene.light_distribution.pmf(li as usize) * light.pdf_li(prev_p, hit.p, hit.ng).0;
+                        l += beta * le * power_heuristic(prev_bsdf_pdf, pdf_light);
+                    }
+                }
+            }
+            if bounces >= self.settings.max_depth {
+                break;
+            }
+            let sp = ShadingPoint::new(hit, wo, scene.material(&hit), TransportMode::Radiance);
+            let u_light = sampler.next_1d();
+            let u_prim = sampler.next_1d();
+            let u_point = sampler.next_2d();
+            let u_lobe = sampler.next_1d();
+            let u_dir = sampler.next_2d();
+            let u_rr = sampler.next_1d();
+
+            if !sp.material.is_delta() {
+                l += beta * self.next_event(scene, &sp, u_light, u_prim, u_point, rays);
+            }
+
+            let Some((wi, bs)) = sp.sample(u_lobe, u_dir) else { break };
+            let cos = bs.wi.z.abs();
+            beta *= bs.f * (cos / bs.pdf.0);
+            if !crate::color::is_finite(beta) || beta == Rgb::ZERO {
+                break;
+            }
+            eta_scale *= bs.eta * bs.eta;
+            specular = bs.delta;
+            prev_bsdf_pdf = bs.pdf.0;
+            prev_p = hit.p;
+            ray = hit.spawn_ray(wi);
+            bounces += 1;
+
+            if bounces > self.settings.rr_depth {
+                // Roulette on the throughput with the radiance scaling of refraction removed, so paths
+                // inside glass are not ended merely for crossing an interface.
+                let rr = (beta / eta_scale).max_element();
+                if rr < 1.0 {
+                    let q = (1.0 - rr).max(0.0);
+                    if u_rr < q {
+                        break;
+                    }
+                    beta /= 1.0 - q;
+                }
+            }
+        }
+        l
+    }
+
+    fn next_event(&self, scene: &Scene, sp: &ShadingPoint, u_light: f32, u_prim: f32, u_point: Vec2, rays: &mut RayStats) -> Rgb {
+        let Some((li, p_light, _)) = scene.light_distribution.sample(u_light) else { return Rgb::ZERO };
+        let light = &scene.lights[li];
+        let Some(ls) = light.sample_li(&scene.geometry, sp.hit.p, u_prim, u_point) else { return Rgb::ZERO };
+        if ls.li == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let (f, pdf_bsdf) = sp.eval(ls.wi);
+        if f == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        rays.shadow += 1;
+        let shadow = sp.hit.spawn_ray_to(ls.p, ls.p_error, ls.n);
+        if scene.occluded(&shadow) {
+            return Rgb::ZERO;
+        }
+        let pdf_light = p_light * ls.pdf.0;
+        let w = if ls.delta || matches!(light, Light::Point(_) | Light::Spot(_)) {
+            1.0
+        } else {
+            power_heuristic(pdf_light, pdf_bsdf.0)
+        };
+        f * ls.li * (w / pdf_light)
+    }
+}
+
+impl PixelEstimator for PathTracer {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
+        sampler.start_stream(Stream::Camera);
+        let jitter = sampler.next_2d();
+        let lens = sampler.next_2d();
+        let raster = Vec2::new(x as f32, y as f32) + jitter;
+        let ray = scene.camera.generate_ray(raster, lens);
+        out.value = self.radiance(scene, ray, sampler, &mut out.rays);
+    }
+}

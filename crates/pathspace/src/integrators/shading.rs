@@ -1,0 +1,75 @@
+//! A surface point ready to scatter: the material in its shading frame, with the guards that keep
+//! shading normals from leaking light.
+//!
+//! A direction counts only when the shading normal and the geometric normal agree on which side of the
+//! surface it lies; otherwise the light would pass through the surface (or appear from behind it), so
+//! its contribution is zero.
+
+use crate::color::Rgb;
+use crate::geometry::{Frame, SurfaceHit};
+use crate::materials::{BsdfSample, Material, TransportMode};
+use crate::measure::PdfSolidAngle;
+use glam::{Vec2, Vec3};
+
+/// A hit with its material and outgoing direction.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadingPoint<'a> {
+    /// The surface hit.
+    pub hit: SurfaceHit,
+    /// Shading frame (z = shading normal).
+    pub frame: Frame,
+    /// Outgoing direction, world space, unit.
+    pub wo: Vec3,
+    /// Outgoing direction in the shading frame.
+    pub wo_local: Vec3,
+    /// The material.
+    pub material: &'a Material,
+    /// Which quantity the path carries.
+    pub mode: TransportMode,
+}
+
+#[inline]
+fn sides_agree(w: Vec3, ng: Vec3, w_local: Vec3) -> bool {
+    let g = w.dot(ng);
+    g * w_local.z > 0.0
+}
+
+impl<'a> ShadingPoint<'a> {
+    /// Prepares to scatter at `hit`, with `wo` pointing away from the surface.
+    pub fn new(hit: SurfaceHit, wo: Vec3, material: &'a Material, mode: TransportMode) -> Self {
+        let frame = Frame::from_normal(hit.ns);
+        Self { hit, frame, wo, wo_local: frame.to_local(wo), material, mode }
+    }
+
+    /// True when `wo` lies on a consistent side of the surface.
+    pub fn valid(&self) -> bool {
+        sides_agree(self.wo, self.hit.ng, self.wo_local)
+    }
+
+    /// f(wo, wi) · |cos(wi, ns)| and the density of sampling `wi`, for a world direction `wi`.
+    pub fn eval(&self, wi: Vec3) -> (Rgb, PdfSolidAngle) {
+        let wi_local = self.frame.to_local(wi);
+        if !self.valid() || !sides_agree(wi, self.hit.ng, wi_local) {
+            return (Rgb::ZERO, PdfSolidAngle(0.0));
+        }
+        let f = self.material.eval(self.wo_local, wi_local, self.mode) * wi_local.z.abs();
+        (f, self.material.pdf(self.wo_local, wi_local, self.mode))
+    }
+
+    /// Samples an incident direction: (world direction, the sample record). The weight f |cos| / pdf is
+    /// the sample's throughput. None when the material absorbs or the direction is inconsistent.
+    pub fn sample(&self, uc: f32, u: Vec2) -> Option<(Vec3, BsdfSample)> {
+        if !self.valid() {
+            return None;
+        }
+        let s = self.material.sample(self.wo_local, uc, u, self.mode)?;
+        if !(s.pdf.0 > 0.0) {
+            return None;
+        }
+        let wi = self.frame.to_world(s.wi);
+        if !sides_agree(wi, self.hit.ng, s.wi) {
+            return None;
+        }
+        Some((wi, s))
+    }
+}

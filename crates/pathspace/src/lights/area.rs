@@ -1,0 +1,111 @@
+//! Area lights: any shape with `emission` set emits that constant radiance from its front side (the
+//! triangle winding's side, a sphere's outside, a rect's +z side), or from both sides with
+//! `two_sided_emission: true`. Points are sampled uniformly by area over the shape's primitives.
+//!
+//! ```ron
+//! Rect(transform: [Translate((0, 1.98, 0)), RotateX(90), Scale((0.5, 0.5, 1))], material: "white",
+//!      emission: (17, 12, 4)),
+//! ```
+
+use super::LightSample;
+use crate::color::{luminance, Rgb};
+use crate::geometry::{Geometry, Primitive};
+use crate::measure::{PdfArea, PdfSolidAngle};
+use crate::sampling::{warp, Distribution1d};
+use glam::{Vec2, Vec3};
+use std::f32::consts::PI;
+
+/// An emissive shape.
+#[derive(Clone, Debug)]
+pub struct AreaLight {
+    /// Shape index.
+    pub shape: u32,
+    /// Emitted radiance.
+    pub emission: Rgb,
+    /// Whether the back side emits too.
+    pub two_sided: bool,
+    /// The shape's primitives (indices into the geometry).
+    pub prims: Vec<u32>,
+    /// Primitive choice in proportion to area.
+    pub prim_dist: Distribution1d,
+    /// Total area.
+    pub area: f32,
+}
+
+impl AreaLight {
+    /// Builds the light over `prims` of `geometry`.
+    pub fn new(shape: u32, emission: Rgb, two_sided: bool, prims: Vec<u32>, geometry: &Geometry) -> Self {
+        let areas: Vec<f32> = prims.iter().map(|&i| geometry.primitives()[i as usize].area()).collect();
+        let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
+        Self { shape, emission, two_sided, prims, prim_dist: Distribution1d::new(&areas), area }
+    }
+
+    /// Radiance leaving the light at a point with geometric normal `n` in direction `w`.
+    #[inline]
+    pub fn le(&self, n: Vec3, w: Vec3) -> Rgb {
+        if self.two_sided || n.dot(w) > 0.0 {
+            self.emission
+        } else {
+            Rgb::ZERO
+        }
+    }
+
+    /// Luminance of the emitted power: pi · area · L, doubled when both sides emit.
+    pub fn power(&self, _geometry: &Geometry) -> f32 {
+        let sides = if self.two_sided { 2.0 } else { 1.0 };
+        sides * PI * self.area * luminance(self.emission)
+    }
+
+    /// Density (per unit area) of the point sampler.
+    pub fn pdf_area(&self) -> PdfArea {
+        PdfArea(if self.area > 0.0 { 1.0 / self.area } else { 0.0 })
+    }
+
+    /// A point uniformly distributed by area: (position, error bound, normal).
+    pub fn sample_point(&self, geometry: &Geometry, uc: f32, u: Vec2) -> Option<(Vec3, Vec3, Vec3)> {
+        let (k, _, _) = self.prim_dist.sample(uc)?;
+        match geometry.primitives()[self.prims[k] as usize] {
+            Primitive::Triangle(t) => {
+                let b = warp::sample_uniform_triangle(u);
+                let b0 = 1.0 - b.x - b.y;
+                let p = b0 * t.p[0] + b.x * t.p[1] + b.y * t.p[2];
+                let err = crate::geometry::gamma(6) * ((b0 * t.p[0]).abs() + (b.x * t.p[1]).abs() + (b.y * t.p[2]).abs());
+                Some((p, err, t.geometric_normal()))
+            }
+            Primitive::Sphere(s) => {
+                let n = warp::sample_uniform_sphere(u);
+                let local = n * s.radius;
+                let p = s.center + local;
+                let err = crate::geometry::gamma(5) * local.abs() + crate::geometry::gamma(2) * (s.center.abs() + p.abs());
+                Some((p, err, n))
+            }
+        }
+    }
+
+    /// Samples a point on the light as seen from `p_ref`.
+    pub fn sample_li(&self, geometry: &Geometry, p_ref: Vec3, uc: f32, u: Vec2) -> Option<LightSample> {
+        let (p, p_error, n) = self.sample_point(geometry, uc, u)?;
+        let d = p - p_ref;
+        let dist2 = d.length_squared();
+        if !(dist2 > 0.0) || !dist2.is_finite() {
+            return None;
+        }
+        let wi = d / dist2.sqrt();
+        let li = self.le(n, -wi);
+        let pdf = self.pdf_area().to_solid_angle(dist2, n.dot(wi));
+        if pdf.0 <= 0.0 || !pdf.0.is_finite() {
+            return None;
+        }
+        Some(LightSample { p, p_error, n, li, wi, pdf, delta: false })
+    }
+
+    /// Density per solid angle, at `p_ref`, of having sampled the light point `p` with normal `n`.
+    pub fn pdf_li(&self, p_ref: Vec3, p: Vec3, n: Vec3) -> PdfSolidAngle {
+        let d = p - p_ref;
+        let dist2 = d.length_squared();
+        if !(dist2 > 0.0) {
+            return PdfSolidAngle(0.0);
+        }
+        self.pdf_area().to_solid_angle(dist2, n.dot(d / dist2.sqrt()))
+    }
+}

@@ -1,0 +1,75 @@
+//! Light sources: emissive shapes (area lights), point lights and spot lights.
+//!
+//! One enum, [`Light`], and the record of a sampled incident direction, [`LightSample`]. A scene picks
+//! a light in proportion to its emitted power (see [`crate::scene::Scene::light_distribution`]).
+
+mod area;
+mod point;
+mod spot;
+
+pub use area::AreaLight;
+pub use point::PointLight;
+pub use spot::SpotLight;
+
+use crate::color::Rgb;
+use crate::geometry::Geometry;
+use crate::measure::PdfSolidAngle;
+use glam::{Vec2, Vec3};
+
+/// Light arriving at a reference point from a sampled point on a light.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSample {
+    /// Point on the light.
+    pub p: Vec3,
+    /// Floating-point error bound of `p` (zero for point and spot lights).
+    pub p_error: Vec3,
+    /// Surface normal at `p` (any unit vector for point and spot lights).
+    pub n: Vec3,
+    /// Incident radiance (or, for delta lights, intensity over squared distance) arriving at the
+    /// reference point along the sampled direction, before visibility.
+    pub li: Rgb,
+    /// Unit direction from the reference point towards `p`.
+    pub wi: Vec3,
+    /// Density of `wi` per solid angle at the reference point; for a delta light this is 1 and `li`
+    /// already carries the full contribution.
+    pub pdf: PdfSolidAngle,
+    /// True for point and spot lights (no MIS with BSDF sampling is possible).
+    pub delta: bool,
+}
+
+/// A light source.
+#[derive(Clone, Debug)]
+pub enum Light {
+    /// An emissive shape.
+    Area(AreaLight),
+    /// An isotropic point light.
+    Point(PointLight),
+    /// A spot light with a smooth angular falloff.
+    Spot(SpotLight),
+}
+
+impl Light {
+    /// Samples a point on the light as seen from `p_ref` with two uniform numbers and a third for the
+    /// primitive choice of an area light.
+    pub fn sample_li(&self, geometry: &Geometry, p_ref: Vec3, uc: f32, u: Vec2) -> Option<LightSample> {
+        match self {
+            Light::Area(l) => l.sample_li(geometry, p_ref, uc, u),
+            Light::Point(l) => l.sample_li(p_ref),
+            Light::Spot(l) => l.sample_li(p_ref),
+        }
+    }
+
+    /// Emitted power (luminance of watts) used to choose among lights.
+    pub fn power(&self, geometry: &Geometry) -> f32 {
+        match self {
+            Light::Area(l) => l.power(geometry),
+            Light::Point(l) => l.power(),
+            Light::Spot(l) => l.power(),
+        }
+    }
+
+    /// True for lights that occupy no area or solid angle.
+    pub fn is_delta(&self) -> bool {
+        !matches!(self, Light::Area(_))
+    }
+}

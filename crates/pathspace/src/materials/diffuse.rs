@@ -1,0 +1,58 @@
+//! Lambertian (ideal diffuse) reflection.
+//!
+//! f = albedo / pi on the side of the incoming light's direction, zero across the surface; sampled by the
+//! cosine-weighted hemisphere. Parameter: `albedo` (RGB in [0, 1], default 0.8 grey).
+//!
+//! ```ron
+//! "white": Diffuse(albedo: (0.73, 0.73, 0.73)),
+//! ```
+
+use super::{same_hemisphere, BsdfSample};
+use crate::color::Rgb;
+use crate::measure::PdfSolidAngle;
+use crate::sampling::warp;
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+/// Lambertian reflector.
+#[derive(Clone, Copy, Debug)]
+pub struct Diffuse {
+    /// Reflectance in [0, 1] per channel.
+    pub albedo: Rgb,
+}
+
+impl Diffuse {
+    /// f(wo, wi).
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        if same_hemisphere(wo, wi) {
+            self.albedo * FRAC_1_PI
+        } else {
+            Rgb::ZERO
+        }
+    }
+
+    /// Cosine-weighted density on wo's side.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> PdfSolidAngle {
+        if same_hemisphere(wo, wi) {
+            PdfSolidAngle(warp::pdf_cosine_hemisphere(Vec3::new(wi.x, wi.y, wi.z.abs())))
+        } else {
+            PdfSolidAngle(0.0)
+        }
+    }
+
+    /// Cosine-weighted sample on wo's side.
+    pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+        if wo.z == 0.0 {
+            return None;
+        }
+        let mut wi = warp::sample_cosine_hemisphere(u);
+        if wo.z < 0.0 {
+            wi.z = -wi.z;
+        }
+        let pdf = self.pdf(wo, wi);
+        if pdf.0 <= 0.0 {
+            return None;
+        }
+        Some(BsdfSample { wi, f: self.eval(wo, wi), pdf, delta: false, eta: 1.0 })
+    }
+}

@@ -1,0 +1,128 @@
+//! Materials: how a surface scatters light.
+//!
+//! One enum, [`Material`], and the record of a sampled direction, [`BsdfSample`]. Every model lives in
+//! its own file. All directions are unit vectors in the local shading frame (z is the shading normal),
+//! both pointing away from the surface: `wo` towards where the light goes (the camera side when tracing
+//! from the camera) and `wi` towards where it comes from. Values exclude the cosine factor.
+//!
+//! Surfaces scatter on both sides. Dielectrics take the side the shading normal points to as outside.
+
+mod conductor;
+mod dielectric;
+mod diffuse;
+mod fresnel;
+mod microfacet;
+mod rough_conductor;
+mod rough_dielectric;
+
+pub use conductor::Mirror;
+pub use dielectric::Glass;
+pub use diffuse::Diffuse;
+pub use fresnel::{fresnel_dielectric, refract};
+pub use microfacet::Ggx;
+pub use rough_conductor::RoughConductor;
+pub use rough_dielectric::RoughGlass;
+
+use crate::color::Rgb;
+use crate::measure::PdfSolidAngle;
+use glam::{Vec2, Vec3};
+
+/// Which quantity a path carries. Refraction scales radiance by 1/eta² but not importance, so BSDFs
+/// that refract need to know which way the path was built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransportMode {
+    /// Path built from the camera: carries radiance.
+    Radiance,
+    /// Path built from a light: carries importance.
+    Importance,
+}
+
+/// A sampled incident direction.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfSample {
+    /// Sampled direction (local frame).
+    pub wi: Vec3,
+    /// BSDF value for (wo, wi), without the cosine.
+    pub f: Rgb,
+    /// Density of `wi`. For a delta lobe this is the discrete probability of choosing that lobe, and `f`
+    /// carries the matching delta weight, so `f * |cos| / pdf` is the path throughput either way.
+    pub pdf: PdfSolidAngle,
+    /// True when `wi` was chosen from a Dirac delta lobe.
+    pub delta: bool,
+    /// Relative index of refraction crossed (1 for reflection), used to keep Russian roulette unbiased
+    /// and independent of the radiance scaling at refractive interfaces.
+    pub eta: f32,
+}
+
+/// A surface material.
+#[derive(Clone, Copy, Debug)]
+pub enum Material {
+    /// Lambertian reflector.
+    Diffuse(Diffuse),
+    /// Perfect specular conductor.
+    Mirror(Mirror),
+    /// Smooth dielectric.
+    Glass(Glass),
+    /// GGX microfacet conductor.
+    RoughConductor(RoughConductor),
+    /// GGX microfacet dielectric.
+    RoughGlass(RoughGlass),
+}
+
+impl Material {
+    /// BSDF value f(wo, wi), without the cosine. Zero for delta materials.
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        match self {
+            Material::Diffuse(m) => m.eval(wo, wi),
+            Material::Mirror(_) | Material::Glass(_) => Rgb::ZERO,
+            Material::RoughConductor(m) => m.eval(wo, wi),
+            Material::RoughGlass(m) => m.eval(wo, wi, mode),
+        }
+    }
+
+    /// Density of sampling `wi` given `wo`. Zero for delta materials.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> PdfSolidAngle {
+        match self {
+            Material::Diffuse(m) => m.pdf(wo, wi),
+            Material::Mirror(_) | Material::Glass(_) => PdfSolidAngle(0.0),
+            Material::RoughConductor(m) => m.pdf(wo, wi),
+            Material::RoughGlass(m) => m.pdf(wo, wi, mode),
+        }
+    }
+
+    /// Samples `wi` given `wo` from one uniform number `uc` (lobe choice) and two more `u` (direction).
+    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+        match self {
+            Material::Diffuse(m) => m.sample(wo, u),
+            Material::Mirror(m) => m.sample(wo),
+            Material::Glass(m) => m.sample(wo, uc, mode),
+            Material::RoughConductor(m) => m.sample(wo, u),
+            Material::RoughGlass(m) => m.sample(wo, uc, u, mode),
+        }
+    }
+
+    /// True when every lobe is a Dirac delta: light sampling and connections are pointless there.
+    pub fn is_delta(&self) -> bool {
+        match self {
+            Material::Diffuse(_) | Material::RoughConductor(_) | Material::RoughGlass(_) => false,
+            Material::Mirror(_) | Material::Glass(_) => true,
+        }
+    }
+
+    /// True when the material can transmit light to the other side.
+    pub fn transmits(&self) -> bool {
+        matches!(self, Material::Glass(_) | Material::RoughGlass(_))
+    }
+}
+
+/// Cosine of the angle with the local normal.
+#[inline]
+pub fn cos_theta(w: Vec3) -> f32 {
+    w.z
+}
+
+/// True when both directions lie on the same side of the local surface.
+#[inline]
+pub fn same_hemisphere(a: Vec3, b: Vec3) -> bool {
+    a.z * b.z > 0.0
+}

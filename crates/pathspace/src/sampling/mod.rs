@@ -1,0 +1,12 @@
+//! Random numbers and the routines that warp them into samples of a density.
+//!
+//! [`Sampler`] is the one seam through which every integrator draws randomness; [`warp`] maps uniform
+//! numbers to directions and points (each routine with its pdf and inverse), and [`Distribution1d`]
+//! samples discrete choices in proportion to given weights.
+
+mod distribution;
+mod sampler;
+pub mod warp;
+
+pub use distribution::Distribution1d;
+pub use sampler::{pixel_seed, IndependentSampler, Sampler, Stream};

@@ -1,0 +1,127 @@
+//! Assembles a [`Scene`] from shapes, materials and lights.
+
+use super::{RenderSettings, Scene, ShapeInfo};
+use crate::camera::Camera;
+use crate::color::{is_black, Rgb};
+use crate::geometry::{Geometry, Primitive, Sphere, Triangle};
+use crate::lights::{AreaLight, Light};
+use crate::materials::Material;
+use crate::sampling::Distribution1d;
+use glam::Vec3;
+
+struct PendingArea {
+    shape: u32,
+    emission: Rgb,
+    two_sided: bool,
+}
+
+/// Collects a scene's parts, then builds the BVH and the light distribution.
+#[derive(Default)]
+pub struct SceneBuilder {
+    prims: Vec<Primitive>,
+    materials: Vec<Material>,
+    shapes: Vec<ShapeInfo>,
+    shape_prims: Vec<Vec<u32>>,
+    areas: Vec<PendingArea>,
+    other_lights: Vec<Light>,
+    dropped_triangles: usize,
+}
+
+impl std::fmt::Debug for SceneBuilder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneBuilder").field("prims", &self.prims.len()).finish()
+    }
+}
+
+impl SceneBuilder {
+    /// An empty scene.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a material; returns its index.
+    pub fn add_material(&mut self, m: Material) -> u32 {
+        self.materials.push(m);
+        (self.materials.len() - 1) as u32
+    }
+
+    fn new_shape(&mut self, material: u32, emission: Rgb, two_sided: bool) -> u32 {
+        let shape = self.shapes.len() as u32;
+        self.shapes.push(ShapeInfo { material, light: None });
+        self.shape_prims.push(Vec::new());
+        if !is_black(emission) {
+            self.areas.push(PendingArea { shape, emission, two_sided });
+        }
+        shape
+    }
+
+    fn push_prim(&mut self, shape: u32, p: Primitive) {
+        self.shape_prims[shape as usize].push(self.prims.len() as u32);
+        self.prims.push(p);
+    }
+
+    /// Adds a triangle mesh shape (positions and optional per-vertex shading normals per triangle).
+    /// Degenerate triangles (zero area, non-finite vertices) are dropped and counted. Returns the shape.
+    pub fn add_triangles(
+        &mut self,
+        triangles: impl IntoIterator<Item = ([Vec3; 3], Option<[Vec3; 3]>)>,
+        material: u32,
+        emission: Rgb,
+        two_sided_emission: bool,
+    ) -> u32 {
+        let shape = self.new_shape(material, emission, two_sided_emission);
+        for (p, n) in triangles {
+            let n = n.filter(|n| n.iter().all(|v| v.is_finite() && v.length_squared() > 0.0));
+            let tri = Triangle { p, n, shape };
+            if tri.is_degenerate() {
+                self.dropped_triangles += 1;
+            } else {
+                self.push_prim(shape, Primitive::Triangle(tri));
+            }
+        }
+        shape
+    }
+
+    /// Adds an analytic sphere shape. Returns the shape.
+    pub fn add_sphere(&mut self, center: Vec3, radius: f32, material: u32, emission: Rgb, two_sided_emission: bool) -> u32 {
+        let shape = self.new_shape(material, emission, two_sided_emission);
+        self.push_prim(shape, Primitive::Sphere(Sphere { center, radius, shape }));
+        shape
+    }
+
+    /// Adds a point or spot light.
+    pub fn add_light(&mut self, light: Light) {
+        self.other_lights.push(light);
+    }
+
+    /// Degenerate triangles dropped so far.
+    pub fn dropped_triangles(&self) -> usize {
+        self.dropped_triangles
+    }
+
+    /// Builds the BVH and lights.
+    pub fn build(mut self, camera: Camera, settings: RenderSettings) -> Scene {
+        let geometry = Geometry::new(std::mem::take(&mut self.prims));
+        let mut lights = Vec::new();
+        for a in &self.areas {
+            let prims = std::mem::take(&mut self.shape_prims[a.shape as usize]);
+            if prims.is_empty() {
+                continue;
+            }
+            self.shapes[a.shape as usize].light = Some(lights.len() as u32);
+            lights.push(Light::Area(AreaLight::new(a.shape, a.emission, a.two_sided, prims, &geometry)));
+        }
+        lights.extend(self.other_lights);
+        let powers: Vec<f32> = lights.iter().map(|l| l.power(&geometry)).collect();
+        Scene {
+            camera,
+            geometry,
+            materials: self.materials,
+            shapes: self.shapes,
+            light_distribution: Distribution1d::new(&powers),
+            lights,
+            settings,
+            dropped_triangles: self.dropped_triangles,
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! The scene: what a RON file describes, checked and loaded into geometry, materials, lights and a
+//! camera ready to render.
+
+mod build;
+
+pub use build::SceneBuilder;
+
+use crate::camera::Camera;
+use crate::color::Rgb;
+use crate::geometry::{Geometry, Ray, SurfaceHit};
+use crate::lights::Light;
+use crate::materials::Material;
+use crate::sampling::Distribution1d;
+
+/// What each shape of the scene is made of.
+#[derive(Clone, Copy, Debug)]
+pub struct ShapeInfo {
+    /// Index into [`Scene::materials`].
+    pub material: u32,
+    /// Index into [`Scene::lights`] when the shape emits.
+    pub light: Option<u32>,
+}
+
+/// Render settings a scene file may carry; the command line overrides them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Longest path, in bounces (1 = direct lighting only). Default 16.
+    pub max_depth: u32,
+    /// Samples per pixel. Default 64.
+    pub spp: u32,
+    /// Seed of every random number. Default 0.
+    pub seed: u64,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self { max_depth: 16, spp: 64, seed: 0 }
+    }
+}
+
+/// A scene ready to render.
+#[derive(Debug)]
+pub struct Scene {
+    /// The camera.
+    pub camera: Camera,
+    /// All primitives and their BVH.
+    pub geometry: Geometry,
+    /// Materials, indexed by [`ShapeInfo::material`].
+    pub materials: Vec<Material>,
+    /// Shapes, indexed by [`SurfaceHit::shape`].
+    pub shapes: Vec<ShapeInfo>,
+    /// Lights (area lights first, one per emissive shape, then point and spot lights).
+    pub lights: Vec<Light>,
+    /// Light choice in proportion to power.
+    pub light_distribution: Distribution1d,
+    /// Settings from the scene file.
+    pub settings: RenderSettings,
+    /// Degenerate triangles dropped while loading.
+    pub dropped_triangles: usize,
+}
+
+impl Scene {
+    /// Closest hit along the ray.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
+        self.geometry.intersect(ray)
+    }
+
+    /// True when something blocks the ray before its t_max.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.geometry.occluded(ray)
+    }
+
+    /// The material of a hit.
+    #[inline]
+    pub fn material(&self, hit: &SurfaceHit) -> &Material {
+        &self.materials[self.shapes[hit.shape as usize].material as usize]
+    }
+
+    /// The area light of a hit's shape, with its index, if the shape emits.
+    #[inline]
+    pub fn area_light(&self, hit: &SurfaceHit) -> Option<(u32, &crate::lights::AreaLight)> {
+        let i = self.shapes[hit.shape as usize].light?;
+        match &self.lights[i as usize] {
+            Light::Area(a) => Some((i, a)),
+            _ => None,
+        }
+    }
+
+    /// Radiance emitted by the hit surface towards `w` (unit, pointing away from the surface).
+    #[inline]
+    pub fn emitted(&self, hit: &SurfaceHit, w: glam::Vec3) -> Rgb {
+        self.area_light(hit).map_or(Rgb::ZERO, |(_, l)| l.le(hit.ng, w))
+    }
+}

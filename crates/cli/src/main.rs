@@ -1,1 +1,39 @@
-fn main() {}
+//! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
+
+mod compare;
+
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Caustic renders scenes with light focused by glass and mirrors, and measures how fast each
+/// integrator gets the image right.
+#[derive(Debug, Parser)]
+#[command(name = "caustic", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Render a scene to EXR (linear) and PNG (tone-mapped preview).
+
+    /// Compare two EXR images: relative MSE, RMSE and mean luminance.
+    Compare(compare::CompareArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+
+        Command::Compare(a) => compare::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -4,6 +4,7 @@
 //! raster position (light tracing, Metropolis). Non-finite or negative-NaN values are never added: they
 //! are dropped and counted, and the count is reported with the image.
 
+pub mod metrics;
 mod output;
 
 pub use output::{read_exr, write_atomic, write_exr, write_png, OutputError};

@@ -1,0 +1,229 @@
+//! Shared helpers of the cross-crate tests: scenes built in code, per-pixel statistics and the
+//! statistical comparisons the tests assert with.
+
+use glam::{DVec3, Mat3, Mat4, Vec3};
+use pathspace::camera::Camera;
+use pathspace::color::Rgb;
+use pathspace::integrators::{PixelEstimator, SampleOutput};
+use pathspace::lights::{Light, PointLight};
+use pathspace::materials::{Diffuse, Material};
+use pathspace::sampling::{pixel_seed, IndependentSampler};
+use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
+use rayon::prelude::*;
+
+/// Two triangles of the unit square [-1, 1]² in z = 0 (facing +z) under `m`.
+pub fn rect(m: Mat4) -> Vec<([Vec3; 3], Option<[Vec3; 3]>)> {
+    let c = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(x, y)| m.transform_point3(Vec3::new(x, y, 0.0)));
+    vec![([c[0], c[1], c[2]], None), ([c[0], c[2], c[3]], None)]
+}
+
+/// A camera at `pos` looking at `target`.
+pub fn camera(pos: Vec3, target: Vec3, fov_deg: f32, w: u32, h: u32) -> Camera {
+    Camera {
+        position: pos,
+        rotation: Camera::look_at_rotation(pos, target, Vec3::Y).unwrap_or(Mat3::IDENTITY),
+        tan_half_fov: (fov_deg.to_radians() * 0.5).tan(),
+        width: w,
+        height: h,
+        lens_radius: 0.0,
+        focus_distance: 1.0,
+    }
+}
+
+/// Extra objects of the code-built Cornell box.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CornellExtras {
+    /// A sphere of this material in the middle of the floor.
+    pub sphere: Option<Material>,
+}
+
+/// The Cornell box, a cube [-1, 1]³ open towards +z, with a small area light under the ceiling, mapped
+/// by `world` (scale and offset) together with its camera.
+pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
+    let mut b = SceneBuilder::new();
+    let white = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(0.73) }));
+    let red = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::new(0.63, 0.065, 0.05) }));
+    let green = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::new(0.14, 0.45, 0.091) }));
+    let black = Rgb::ZERO;
+    let t = |m: Mat4| world * m;
+    use std::f32::consts::FRAC_PI_2;
+    // Floor (faces +y), ceiling (faces -y), back (faces +z), left red (faces +x), right green (faces -x).
+    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0)) * Mat4::from_rotation_x(-FRAC_PI_2))), white, black, false);
+    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2))), white, black, false);
+    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0)))), white, black, false);
+    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0)) * Mat4::from_rotation_y(FRAC_PI_2))), red, black, false);
+    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0)) * Mat4::from_rotation_y(-FRAC_PI_2))), green, black, false);
+    // Light: a 0.5 x 0.5 square just below the ceiling, facing down.
+    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2) * Mat4::from_scale(Vec3::new(0.25, 0.25, 1.0));
+    b.add_triangles(rect(t(light_m)), white, Rgb::new(17.0, 12.0, 4.0), false);
+    if let Some(m) = extras.sphere {
+        let mat = b.add_material(m);
+        let c = world.transform_point3(Vec3::new(0.0, -0.55, 0.0));
+        let r = world.transform_vector3(Vec3::new(0.45, 0.0, 0.0)).length();
+        b.add_sphere(c, r, mat, black, false);
+    }
+    let pos = world.transform_point3(Vec3::new(0.0, 0.0, 3.4));
+    let target = world.transform_point3(Vec3::ZERO);
+    b.build(camera(pos, target, 40.0, w, h), RenderSettings::default())
+}
+
+/// A diffuse plane z = 0 (size 2·half) under a point light, seen from above.
+pub fn plane_under_point_light(albedo: f32, light_pos: Vec3, intensity: f32, w: u32, h: u32) -> Scene {
+    let mut b = SceneBuilder::new();
+    let m = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(albedo) }));
+    b.add_triangles(rect(Mat4::from_scale(Vec3::splat(10.0))), m, Rgb::ZERO, false);
+    b.add_light(Light::Point(PointLight { position: light_pos, intensity: Rgb::splat(intensity) }));
+    let cam = camera(Vec3::new(0.3, -0.2, 4.0), Vec3::ZERO, 60.0, w, h);
+    b.build(cam, RenderSettings::default())
+}
+
+/// Per-pixel sample mean and variance of the mean, from `n` independent samples of each pixel.
+#[derive(Clone, Debug)]
+pub struct PixelStats {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Mean of each pixel.
+    pub mean: Vec<DVec3>,
+    /// Estimated variance of each mean (sample variance / n).
+    pub var: Vec<DVec3>,
+}
+
+/// Runs `n` samples per pixel with seeds derived from `seed`, keeping per-pixel statistics.
+pub fn pixel_stats(scene: &Scene, est: &dyn PixelEstimator, n: u32, seed: u64) -> PixelStats {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let (mean, var): (Vec<DVec3>, Vec<DVec3>) = (0..w * h)
+        .into_par_iter()
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let (mut s1, mut s2) = (DVec3::ZERO, DVec3::ZERO);
+            let mut out = SampleOutput::default();
+            for k in 0..n {
+                let mut sampler = IndependentSampler::new(pixel_seed(seed, i as u64, k as u64));
+                out.value = Rgb::ZERO;
+                est.estimate(scene, x, y, &mut sampler, &mut out);
+                let v = out.value.as_dvec3();
+                assert!(v.is_finite(), "non-finite sample at pixel ({x}, {y})");
+                s1 += v;
+                s2 += v * v;
+            }
+            let nf = n as f64;
+            let m = s1 / nf;
+            let var = ((s2 / nf - m * m) * nf / (nf - 1.0)).max(DVec3::ZERO) / nf;
+            (m, var)
+        })
+        .unzip();
+    PixelStats { width: w, height: h, mean, var }
+}
+
+impl PixelStats {
+    /// Means of k x k blocks of pixels, with their variances. Estimators with heavy tails (a rare path
+    /// that finds a light through glass) have skewed per-pixel means; block means gather more of the
+    /// rare events, so the normal approximation behind the chi-square test holds.
+    pub fn blocks(&self, k: u32) -> PixelStats {
+        let (bw, bh) = (self.width / k, self.height / k);
+        let mut mean = vec![DVec3::ZERO; (bw * bh) as usize];
+        let mut var = vec![DVec3::ZERO; (bw * bh) as usize];
+        let kk = (k * k) as f64;
+        for y in 0..bh * k {
+            for x in 0..bw * k {
+                let i = (y * self.width + x) as usize;
+                let j = ((y / k) * bw + x / k) as usize;
+                mean[j] += self.mean[i] / kk;
+                var[j] += self.var[i] / (kk * kk);
+            }
+        }
+        PixelStats { width: bw, height: bh, mean, var }
+    }
+}
+
+/// One-sided upper critical value of the standard normal at significance `alpha` (Acklam's rational
+/// approximation of the inverse normal cdf, relative error below 1e-9).
+pub fn normal_quantile_upper(alpha: f64) -> f64 {
+    let p = 1.0 - alpha;
+    let a = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02, 1.383577518672690e+02, -3.066479806614716e+01, 2.506628274631000e+00];
+    let b = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01, -1.328068155288572e+01];
+    let c = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00, -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00];
+    let d = [7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00];
+    let plow = 0.02425;
+    if p > 1.0 - plow {
+        let q = (-2.0 * (1.0 - p).ln()).sqrt();
+        -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
+    } else if p >= plow {
+        let q = p - 0.5;
+        let r = q * q;
+        (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q / (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0)
+    } else {
+        let q = (-2.0 * p.ln()).sqrt();
+        (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
+    }
+}
+
+/// Chi-square statistic of per-pixel agreement between two independent estimates in colour channel
+/// `c`, summed over the pixels whose combined variance is positive: (statistic, degrees of freedom).
+/// Pixels are independent; the channels of one pixel are not, so each channel is tested on its own.
+pub fn chi2_between(a: &PixelStats, b: &PixelStats, c: usize) -> (f64, usize) {
+    let mut chi2 = 0.0;
+    let mut dof = 0;
+    for i in 0..a.mean.len() {
+        {
+            let v = a.var[i][c] + b.var[i][c];
+            let d = a.mean[i][c] - b.mean[i][c];
+            if v > 0.0 {
+                chi2 += d * d / v;
+                dof += 1;
+            } else {
+                assert!(d.abs() < 1e-9, "pixel {i} channel {c}: zero variance but means {} vs {}", a.mean[i][c], b.mean[i][c]);
+            }
+        }
+    }
+    (chi2, dof)
+}
+
+/// Chi-square statistic of an estimate against exact per-pixel values in colour channel `c`.
+pub fn chi2_against(a: &PixelStats, c: usize, exact: impl Fn(usize) -> DVec3) -> (f64, usize) {
+    let mut chi2 = 0.0;
+    let mut dof = 0;
+    for i in 0..a.mean.len() {
+        let e = exact(i);
+        {
+            let d = a.mean[i][c] - e[c];
+            if a.var[i][c] > 0.0 {
+                chi2 += d * d / a.var[i][c];
+                dof += 1;
+            } else {
+                assert!(d.abs() <= 1e-6 * e[c].abs().max(1e-6), "pixel {i} channel {c}: {} vs exact {}", a.mean[i][c], e[c]);
+            }
+        }
+    }
+    (chi2, dof)
+}
+
+/// Asserts that two estimates agree in every channel, each channel at significance `alpha`.
+pub fn assert_agree(what: &str, a: &PixelStats, b: &PixelStats, alpha: f64) {
+    for c in 0..3 {
+        assert_chi2(&format!("{what} (channel {c})"), chi2_between(a, b, c), alpha);
+    }
+}
+
+/// Asserts a chi-square statistic is consistent with its degrees of freedom at significance `alpha`
+/// (Wilson–Hilferty normal approximation, accurate for the hundreds of degrees of freedom used here).
+pub fn assert_chi2(what: &str, (chi2, dof): (f64, usize), alpha: f64) {
+    assert!(dof > 0, "{what}: no degrees of freedom");
+    let k = dof as f64;
+    let z = ((chi2 / k).cbrt() - (1.0 - 2.0 / (9.0 * k))) / (2.0 / (9.0 * k)).sqrt();
+    let crit = normal_quantile_upper(alpha);
+    println!("{what}: chi2 = {chi2:.1} over {dof} dof (z = {z:.2}, critical {crit:.2} at alpha = {alpha})");
+    assert!(z < crit, "{what}: chi2 = {chi2:.1} over {dof} dof is too large (z = {z:.2} >= {crit:.2})");
+}
+
+/// Mean luminance of a statistics image with its standard error.
+pub fn mean_luminance(a: &PixelStats) -> (f64, f64) {
+    let wts = DVec3::new(0.2126, 0.7152, 0.0722);
+    let n = a.mean.len() as f64;
+    let m = a.mean.iter().map(|v| v.dot(wts)).sum::<f64>() / n;
+    // Channels of one pixel are correlated; bound the variance by treating them as fully correlated.
+    let var = a.var.iter().map(|v| { let s = v.x.sqrt() * wts.x + v.y.sqrt() * wts.y + v.z.sqrt() * wts.z; s * s }).sum::<f64>() / (n * n);
+    (m, var.sqrt())
+}

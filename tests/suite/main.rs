@@ -1,0 +1,14 @@
+//! The cross-crate statistical suite: integrators against analytic answers and against each other.
+//!
+//! Every tolerance is derived from the measured variance (chi-square over pixels at a stated
+//! significance), so a test fails when the estimator is biased, not when it is merely noisy.
+
+mod common;
+mod determinism;
+mod direct_light;
+mod furnace;
+mod glass_invisible;
+mod scale;
+
+/// Significance level of each statistical assertion.
+pub const ALPHA: f64 = 1e-4;

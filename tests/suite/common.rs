@@ -217,13 +217,3 @@ pub fn assert_chi2(what: &str, (chi2, dof): (f64, usize), alpha: f64) {
     println!("{what}: chi2 = {chi2:.1} over {dof} dof (z = {z:.2}, critical {crit:.2} at alpha = {alpha})");
     assert!(z < crit, "{what}: chi2 = {chi2:.1} over {dof} dof is too large (z = {z:.2} >= {crit:.2})");
 }
-
-/// Mean luminance of a statistics image with its standard error.
-pub fn mean_luminance(a: &PixelStats) -> (f64, f64) {
-    let wts = DVec3::new(0.2126, 0.7152, 0.0722);
-    let n = a.mean.len() as f64;
-    let m = a.mean.iter().map(|v| v.dot(wts)).sum::<f64>() / n;
-    // Channels of one pixel are correlated; bound the variance by treating them as fully correlated.
-    let var = a.var.iter().map(|v| { let s = v.x.sqrt() * wts.x + v.y.sqrt() * wts.y + v.z.sqrt() * wts.z; s * s }).sum::<f64>() / (n * n);
-    (m, var.sqrt())
-}

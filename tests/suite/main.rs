@@ -9,6 +9,7 @@ mod direct_light;
 mod furnace;
 mod glass_invisible;
 mod scale;
+mod shading_normals;
 
 /// Significance level of each statistical assertion.
 pub const ALPHA: f64 = 1e-4;

@@ -104,4 +104,19 @@ mod tests {
         let c = cam.generate_ray(Vec2::new(32.0, 24.0), Vec2::ZERO);
         assert!((c.dir - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5);
     }
+
+    #[test]
+    fn thin_lens_focuses_on_the_focus_plane() {
+        let rot = Camera::look_at_rotation(Vec3::ZERO, -Vec3::Z, Vec3::Y).unwrap();
+        let cam = Camera { position: Vec3::ZERO, rotation: rot, tan_half_fov: 0.5, width: 32, height: 32, lens_radius: 0.2, focus_distance: 4.0 };
+        let raster = Vec2::new(7.3, 20.1);
+        let pinhole = Camera { lens_radius: 0.0, ..cam }.generate_ray(raster, Vec2::ZERO);
+        let target = pinhole.at(4.0 / -pinhole.dir.z);
+        for u in [Vec2::new(0.1, 0.9), Vec2::new(0.5, 0.5), Vec2::new(0.95, 0.2)] {
+            let r = cam.generate_ray(raster, u);
+            let t = (target.z - r.origin.z) / r.dir.z;
+            assert!((r.at(t) - target).length() < 1e-4, "lens sample {u} misses the focus point");
+            assert!(r.origin.length() <= 0.2 + 1e-6);
+        }
+    }
 }

@@ -99,6 +99,44 @@ impl AreaLight {
         Some(LightSample { p, p_error, n, li, wi, pdf, delta: false })
     }
 
+    /// An emitted ray: a point uniform by area and a cosine-weighted direction about the front normal
+    /// (or, for two-sided emitters, about a side chosen with probability one half, reusing `uc`).
+    pub fn sample_le(&self, geometry: &Geometry, uc: f32, u_pos: Vec2, u_dir: Vec2) -> Option<super::EmissionSample> {
+        let (p, p_error, n) = self.sample_point(geometry, uc, u_pos)?;
+        let local = warp::sample_cosine_hemisphere(u_dir);
+        let mut pdf_dir = warp::pdf_cosine_hemisphere(local);
+        let mut side_n = n;
+        if self.two_sided {
+            pdf_dir *= 0.5;
+            // The primitive choice used uc's high part; its remapped value decides the side.
+            let (_, _, rest) = self.prim_dist.sample(uc)?;
+            if rest >= 0.5 {
+                side_n = -n;
+            }
+        }
+        let dir = crate::geometry::Frame::from_normal(side_n).to_world(local);
+        if pdf_dir <= 0.0 {
+            return None;
+        }
+        Some(super::EmissionSample {
+            p,
+            p_error,
+            n,
+            dir,
+            le: self.le(n, dir),
+            pdf_pos: self.pdf_area(),
+            pdf_dir: PdfSolidAngle(pdf_dir),
+        })
+    }
+
+    /// Density per solid angle of [`AreaLight::sample_le`] choosing direction `dir` at a point with
+    /// normal `n`.
+    pub fn pdf_le_dir(&self, n: Vec3, dir: Vec3) -> PdfSolidAngle {
+        let c = n.dot(dir);
+        let p = if self.two_sided { 0.5 * c.abs() / PI } else { c.max(0.0) / PI };
+        PdfSolidAngle(p)
+    }
+
     /// Density per solid angle, at `p_ref`, of having sampled the light point `p` with normal `n`.
     pub fn pdf_li(&self, p_ref: Vec3, p: Vec3, n: Vec3) -> PdfSolidAngle {
         let d = p - p_ref;

@@ -11,6 +11,9 @@ pub use area::AreaLight;
 pub use point::PointLight;
 pub use spot::SpotLight;
 
+#[cfg(test)]
+mod tests;
+
 use crate::color::Rgb;
 use crate::geometry::Geometry;
 use crate::measure::PdfSolidAngle;
@@ -37,6 +40,25 @@ pub struct LightSample {
     pub delta: bool,
 }
 
+/// A ray leaving a light: the start of a light subpath.
+#[derive(Clone, Copy, Debug)]
+pub struct EmissionSample {
+    /// Point on the light.
+    pub p: Vec3,
+    /// Floating-point error bound of `p`.
+    pub p_error: Vec3,
+    /// Surface normal at `p` (the direction itself for point and spot lights).
+    pub n: Vec3,
+    /// Unit direction of emission.
+    pub dir: Vec3,
+    /// Emitted radiance (area lights) or intensity (point and spot lights) along `dir`.
+    pub le: Rgb,
+    /// Density of `p` per unit area; 1 for a point position (a delta).
+    pub pdf_pos: crate::measure::PdfArea,
+    /// Density of `dir` per unit solid angle.
+    pub pdf_dir: PdfSolidAngle,
+}
+
 /// A light source.
 #[derive(Clone, Debug)]
 pub enum Light {
@@ -56,6 +78,15 @@ impl Light {
             Light::Area(l) => l.sample_li(geometry, p_ref, uc, u),
             Light::Point(l) => l.sample_li(p_ref),
             Light::Spot(l) => l.sample_li(p_ref),
+        }
+    }
+
+    /// Samples an emitted ray: `uc` and `u_pos` choose the point, `u_dir` the direction.
+    pub fn sample_le(&self, geometry: &Geometry, uc: f32, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionSample> {
+        match self {
+            Light::Area(l) => l.sample_le(geometry, uc, u_pos, u_dir),
+            Light::Point(l) => l.sample_le(u_dir),
+            Light::Spot(l) => l.sample_le(u_dir),
         }
     }
 

@@ -28,6 +28,20 @@ impl PointLight {
         4.0 * PI * luminance(self.intensity)
     }
 
+    /// An emitted ray in a uniformly chosen direction.
+    pub fn sample_le(&self, u_dir: glam::Vec2) -> Option<super::EmissionSample> {
+        let dir = crate::sampling::warp::sample_uniform_sphere(u_dir);
+        Some(super::EmissionSample {
+            p: self.position,
+            p_error: Vec3::ZERO,
+            n: dir,
+            dir,
+            le: self.intensity,
+            pdf_pos: crate::measure::PdfArea(1.0),
+            pdf_dir: PdfSolidAngle(crate::sampling::warp::pdf_uniform_sphere()),
+        })
+    }
+
     /// The light as seen from `p_ref`: I / r².
     pub fn sample_li(&self, p_ref: Vec3) -> Option<LightSample> {
         delta_sample(self.position, p_ref, |_| self.intensity)

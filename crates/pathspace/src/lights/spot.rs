@@ -54,9 +54,57 @@ impl SpotLight {
         luminance(self.intensity) * 2.0 * PI * (1.0 - 0.5 * (self.cos_start + self.cos_end))
     }
 
+    /// An emitted ray, uniform in the cone where the light is non-zero.
+    pub fn sample_le(&self, u_dir: glam::Vec2) -> Option<super::EmissionSample> {
+        let local = crate::sampling::warp::sample_uniform_cone(u_dir, self.cos_end);
+        let dir = crate::geometry::Frame::from_normal(self.direction).to_world(local);
+        Some(super::EmissionSample {
+            p: self.position,
+            p_error: Vec3::ZERO,
+            n: dir,
+            dir,
+            le: self.intensity_towards(dir),
+            pdf_pos: crate::measure::PdfArea(1.0),
+            pdf_dir: crate::measure::PdfSolidAngle(crate::sampling::warp::pdf_uniform_cone(local, self.cos_end)),
+        })
+    }
+
     /// The light as seen from `p_ref`.
     pub fn sample_li(&self, p_ref: Vec3) -> Option<LightSample> {
         let s = delta_sample(self.position, p_ref, |w| self.intensity_towards(w))?;
         (s.li != Rgb::ZERO).then_some(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::{warp, IndependentSampler, Sampler};
+
+    /// The closed-form power equals the intensity integrated over the sphere of directions
+    /// (Monte Carlo with uniform directions; 5 standard errors).
+    #[test]
+    fn power_is_the_integral_of_intensity() {
+        let spot = SpotLight {
+            position: Vec3::ZERO,
+            direction: Vec3::Z,
+            cos_end: 30f32.to_radians().cos(),
+            cos_start: 20f32.to_radians().cos(),
+            intensity: Rgb::splat(2.0),
+        };
+        let mut s = IndependentSampler::new(4);
+        let n = 400_000;
+        let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let w = warp::sample_uniform_sphere(s.next_2d());
+            let v = (luminance(spot.intensity_towards(w)) / warp::pdf_uniform_sphere()) as f64;
+            sum += v;
+            sum2 += v * v;
+        }
+        let mean = sum / n as f64;
+        let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+        assert!((mean - spot.power() as f64).abs() < 5.0 * se, "{mean} vs {}", spot.power());
+        assert_eq!(spot.intensity_towards(-Vec3::Z), Rgb::ZERO);
+        assert_eq!(spot.intensity_towards(Vec3::Z), Rgb::splat(2.0));
     }
 }

@@ -11,6 +11,21 @@ use crate::geometry::Ray;
 use crate::sampling::warp;
 use glam::{Mat3, Vec2, Vec3};
 
+/// A lens point sampled from a point in the scene.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraSample {
+    /// Point on the lens.
+    pub p_lens: Vec3,
+    /// Unit direction from the reference point to the lens point.
+    pub wi: Vec3,
+    /// Importance emitted from the lens point towards the reference point.
+    pub we: f32,
+    /// Density of the lens point per unit solid angle at the reference point.
+    pub pdf: crate::measure::PdfSolidAngle,
+    /// Raster position the connection lands on.
+    pub raster: Vec2,
+}
+
 /// A perspective camera.
 #[derive(Clone, Copy, Debug)]
 pub struct Camera {
@@ -75,6 +90,70 @@ impl Camera {
         inside.then_some(raster)
     }
 
+    /// Area of the image rectangle on the plane at distance 1 in front of the lens.
+    pub fn image_plane_area(&self) -> f32 {
+        4.0 * self.tan_half_fov * self.tan_half_fov * self.aspect()
+    }
+
+    /// Area of the lens aperture, or 1 for a pinhole (whose position is a delta).
+    pub fn lens_area(&self) -> f32 {
+        if self.lens_radius > 0.0 {
+            std::f32::consts::PI * self.lens_radius * self.lens_radius
+        } else {
+            1.0
+        }
+    }
+
+    /// Importance We emitted from a lens point along world direction `w` (pointing into the scene),
+    /// normalised so that integrating We |cos| over directions and the lens gives 1, with the raster
+    /// position the ray lands on. None outside the image.
+    pub fn importance(&self, p_lens: Vec3, w: Vec3) -> Option<(f32, Vec2)> {
+        let forward = -self.rotation.z_axis;
+        let cos = w.dot(forward);
+        if cos <= 0.0 {
+            return None;
+        }
+        let raster = if self.lens_radius > 0.0 {
+            let focus = p_lens + w * (self.focus_distance / cos);
+            self.raster_from_direction(focus - self.position)?
+        } else {
+            self.raster_from_direction(w)?
+        };
+        let cos2 = cos * cos;
+        Some((1.0 / (self.image_plane_area() * self.lens_area() * cos2 * cos2), raster))
+    }
+
+    /// Densities of generating a camera ray along `w`: (per unit lens area, per unit solid angle).
+    pub fn pdf_we(&self, w: Vec3) -> (crate::measure::PdfArea, crate::measure::PdfSolidAngle) {
+        let cos = w.dot(-self.rotation.z_axis);
+        if cos <= 0.0 {
+            return (crate::measure::PdfArea(0.0), crate::measure::PdfSolidAngle(0.0));
+        }
+        (crate::measure::PdfArea(1.0 / self.lens_area()), crate::measure::PdfSolidAngle(1.0 / (self.image_plane_area() * cos * cos * cos)))
+    }
+
+    /// Samples a lens point seen from `p_ref` (light tracing's connection to the camera): returns the
+    /// lens point, the unit direction from `p_ref` to it, the importance arriving at `p_ref` divided by
+    /// the density of the lens point per solid angle at `p_ref`, and the raster position.
+    pub fn sample_wi(&self, p_ref: Vec3, u_lens: Vec2) -> Option<CameraSample> {
+        let lens = self.lens_radius * warp::sample_concentric_disk(u_lens);
+        let p_lens = self.position + self.rotation * Vec3::new(lens.x, lens.y, 0.0);
+        let d = p_lens - p_ref;
+        let dist2 = d.length_squared();
+        if !(dist2 > 0.0) || !dist2.is_finite() {
+            return None;
+        }
+        let wi = d / dist2.sqrt();
+        let (we, raster) = self.importance(p_lens, -wi)?;
+        let cos_lens = (-wi).dot(-self.rotation.z_axis);
+        // Lens point density per unit area, converted to solid angle at p_ref.
+        let pdf = crate::measure::PdfArea(1.0 / self.lens_area()).to_solid_angle(dist2, cos_lens);
+        if !(pdf.0 > 0.0) {
+            return None;
+        }
+        Some(CameraSample { p_lens, wi, we, pdf, raster })
+    }
+
     /// Builds the rotation that looks from `position` towards `look_at` with `up` as the up hint.
     pub fn look_at_rotation(position: Vec3, look_at: Vec3, up: Vec3) -> Option<Mat3> {
         let back = (position - look_at).normalize_or_zero();
@@ -118,5 +197,35 @@ mod tests {
             assert!((r.at(t) - target).length() < 1e-4, "lens sample {u} misses the focus point");
             assert!(r.origin.length() <= 0.2 + 1e-6);
         }
+    }
+
+    /// Integrated over the directions of the image, We |cos| is 1 (Monte Carlo over the sphere, 5
+    /// standard errors), and the direction density integrates to 1.
+    #[test]
+    fn importance_is_normalised() {
+        use crate::sampling::{IndependentSampler, Sampler};
+        let rot = Camera::look_at_rotation(Vec3::ZERO, Vec3::new(0.3, -0.2, -1.0), Vec3::Y).unwrap();
+        let cam = Camera { position: Vec3::ZERO, rotation: rot, tan_half_fov: 0.6, width: 40, height: 30, lens_radius: 0.0, focus_distance: 1.0 };
+        let mut s = IndependentSampler::new(8);
+        let n = 400_000;
+        let (mut s1, mut s2, mut p1, mut p2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let forward = -rot.z_axis;
+        for _ in 0..n {
+            let w = warp::sample_uniform_sphere(s.next_2d());
+            let v = cam.importance(Vec3::ZERO, w).map_or(0.0, |(we, _)| (we * w.dot(forward)) as f64) / warp::pdf_uniform_sphere() as f64;
+            s1 += v;
+            s2 += v * v;
+            if cam.importance(Vec3::ZERO, w).is_some() {
+                let v = (cam.pdf_we(w).1 .0 / warp::pdf_uniform_sphere()) as f64;
+                p1 += v;
+                p2 += v * v;
+            }
+        }
+        let m = s1 / n as f64;
+        let se = ((s2 / n as f64 - m * m) / n as f64).sqrt();
+        assert!((m - 1.0).abs() < 5.0 * se, "{m} (se {se})");
+        let pm = p1 / n as f64;
+        let pse = ((p2 / n as f64 - pm * pm) / n as f64).sqrt();
+        assert!((pm - 1.0).abs() < 5.0 * pse, "direction pdf integrates to {pm} (se {pse})");
     }
 }

@@ -125,3 +125,27 @@ impl SceneBuilder {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lights::PointLight;
+    use glam::Mat3;
+
+    #[test]
+    fn lights_are_chosen_in_proportion_to_power() {
+        let mut b = SceneBuilder::new();
+        let m = b.add_material(Material::Diffuse(crate::materials::Diffuse { albedo: Rgb::splat(0.5) }));
+        // A 1 x 1 square emitting 2: power pi * 1 * 2 = 2 pi; a point light of intensity 1: 4 pi.
+        let sq = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        b.add_triangles([([sq[0], sq[1], sq[2]], None), ([sq[0], sq[2], sq[3]], None)], m, Rgb::splat(2.0), false);
+        b.add_triangles([([sq[0], sq[1], sq[1]], None)], m, Rgb::ZERO, false);
+        b.add_light(Light::Point(PointLight { position: Vec3::Z, intensity: Rgb::ONE }));
+        let cam = Camera { position: Vec3::Z, rotation: Mat3::IDENTITY, tan_half_fov: 1.0, width: 1, height: 1, lens_radius: 0.0, focus_distance: 1.0 };
+        let scene = b.build(cam, RenderSettings::default());
+        assert_eq!(scene.dropped_triangles, 1);
+        assert_eq!(scene.lights.len(), 2);
+        assert!((scene.light_distribution.pmf(0) - 1.0 / 3.0).abs() < 1e-6);
+        assert!((scene.light_distribution.pmf(1) - 2.0 / 3.0).abs() < 1e-6);
+    }
+}

@@ -2,8 +2,19 @@
 //! camera ready to render.
 
 mod build;
+pub mod desc;
+mod error;
+mod load;
+pub mod mesh;
+pub mod transform;
+pub mod validate;
+#[cfg(test)]
+mod tests;
 
 pub use build::SceneBuilder;
+pub use desc::SceneDesc;
+pub use error::SceneError;
+pub use load::{build_scene, load_scene, load_scene_str, load_scene_str_with, load_scene_with, parse_scene_str, LoadOptions};
 
 use crate::camera::Camera;
 use crate::color::Rgb;

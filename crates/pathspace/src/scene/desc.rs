@@ -1,0 +1,319 @@
+//! The RON scene format as serde types: what a scene file may say, with every default.
+//!
+//! The file format is documented field by field in `scenes/README.md`. Every struct denies unknown
+//! fields, so a typo is an error with its line and column rather than a silently ignored setting.
+//! Numbers are read as f64 and checked (finite, in range) by `validate` before anything is built.
+
+use super::RenderSettings;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// An RGB triple or a point or vector, `(x, y, z)` in the file.
+pub type V3 = [f64; 3];
+
+/// A 4x4 matrix written row by row: `((m00, m01, m02, m03), (m10, ...), ..., (0, 0, 0, 1))`.
+pub type Rows4 = [[f64; 4]; 4];
+
+/// A whole scene file: `Scene(camera: ..., materials: {...}, shapes: [...], lights: [...], render: (...))`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "Scene", deny_unknown_fields)]
+pub struct SceneDesc {
+    /// The camera (required).
+    pub camera: CameraDesc,
+    /// Materials by name; shapes refer to them by name. Default: none.
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialDesc>,
+    /// Shapes. Default: none.
+    #[serde(default)]
+    pub shapes: Vec<ShapeDesc>,
+    /// Point and spot lights (emissive shapes are lights too). Default: none.
+    #[serde(default)]
+    pub lights: Vec<LightDesc>,
+    /// Render settings. Default: `(max_depth: 16, spp: 64, seed: 0)`.
+    #[serde(default)]
+    pub render: RenderDesc,
+}
+
+/// A pinhole or thin-lens camera, placed either by `position`/`look_at`/`up` or by `to_world`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "Camera", deny_unknown_fields)]
+pub struct CameraDesc {
+    /// Lens centre (with `look_at`; not with `to_world`).
+    pub position: Option<V3>,
+    /// Point seen at the image centre (with `position`).
+    pub look_at: Option<V3>,
+    /// Up hint (with `position`). Default (0, 1, 0).
+    pub up: Option<V3>,
+    /// Camera-to-world matrix, row-major; camera space looks down -z with +y up. Instead of
+    /// position/look_at/up. Only its position and orientation are used (scale is ignored).
+    pub to_world: Option<Rows4>,
+    /// Vertical field of view in degrees, in (0, 180). Default 40.
+    #[serde(default = "default_fov")]
+    pub fov: f64,
+    /// Image size (width, height) in pixels. Default (256, 256).
+    #[serde(default = "default_resolution")]
+    pub resolution: (u32, u32),
+    /// Thin-lens radius in scene units; 0 (the default) is a pinhole.
+    #[serde(default)]
+    pub aperture_radius: f64,
+    /// Distance of the plane in focus. Default: distance from position to look_at.
+    pub focus_distance: Option<f64>,
+}
+
+/// Default vertical field of view, degrees.
+pub const DEFAULT_FOV: f64 = 40.0;
+
+fn default_fov() -> f64 {
+    DEFAULT_FOV
+}
+
+fn default_resolution() -> (u32, u32) {
+    (256, 256)
+}
+
+fn one3() -> V3 {
+    [1.0; 3]
+}
+
+fn default_ior() -> f64 {
+    1.5
+}
+
+/// A named material.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MaterialDesc {
+    /// Lambertian: `Diffuse(albedo: (r, g, b))`, each in [0, 1].
+    Diffuse {
+        /// Reflectance per channel.
+        albedo: V3,
+    },
+    /// Perfect mirror: `Mirror()` or `Mirror(reflectance: (r, g, b))`. Default reflectance (1, 1, 1).
+    Mirror {
+        /// Reflectance per channel in [0, 1].
+        #[serde(default = "one3")]
+        reflectance: V3,
+    },
+    /// Smooth dielectric: `Glass(ior: 1.5, tint: (1, 1, 1))`, both optional.
+    Glass {
+        /// Index of refraction, > 0. Default 1.5.
+        #[serde(default = "default_ior")]
+        ior: f64,
+        /// Factor on transmitted light, in [0, 1]. Default (1, 1, 1).
+        #[serde(default = "one3")]
+        tint: V3,
+    },
+    /// GGX conductor: `RoughConductor(roughness: 0.2, reflectance: (0.9, 0.6, 0.2))`.
+    RoughConductor {
+        /// GGX alpha, in [0, 1] (used directly, not squared).
+        roughness: f64,
+        /// Reflectance at normal incidence in [0, 1]. Default (1, 1, 1).
+        #[serde(default = "one3")]
+        reflectance: V3,
+    },
+    /// GGX dielectric: `RoughGlass(roughness: 0.1, ior: 1.5)`.
+    RoughGlass {
+        /// GGX alpha, in [0, 1].
+        roughness: f64,
+        /// Index of refraction, > 0. Default 1.5.
+        #[serde(default = "default_ior")]
+        ior: f64,
+    },
+}
+
+/// One step of a transform. A transform is a list of steps applied to the shape in the order written:
+/// `[Scale(2), RotateY(30), Translate((0, 1, 0))]` scales first, then rotates, then translates.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Step {
+    /// Move by (x, y, z).
+    Translate(V3),
+    /// Rotate by `degrees` about `axis` (right-handed: counter-clockwise looking down the axis).
+    Rotate {
+        /// Rotation axis (need not be unit length, must not be zero).
+        axis: V3,
+        /// Angle in degrees.
+        degrees: f64,
+    },
+    /// Rotate about +x by this many degrees.
+    RotateX(f64),
+    /// Rotate about +y by this many degrees.
+    RotateY(f64),
+    /// Rotate about +z by this many degrees.
+    RotateZ(f64),
+    /// Scale by (x, y, z), or uniformly by one number: `Scale(2)`.
+    Scale(ScaleBy),
+    /// A full 4x4 affine matrix, row-major (last row (0, 0, 0, 1)).
+    Matrix(Rows4),
+}
+
+/// The argument of `Scale`: one number or a triple.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScaleBy(pub V3);
+
+impl<'de> Deserialize<'de> for ScaleBy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = ScaleBy;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or a triple (x, y, z)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ScaleBy, E> {
+                Ok(ScaleBy([v; 3]))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ScaleBy, E> {
+                Ok(ScaleBy([v as f64; 3]))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ScaleBy, E> {
+                Ok(ScaleBy([v as f64; 3]))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<ScaleBy, A::Error> {
+                let mut v = [0.0; 3];
+                for (i, c) in v.iter_mut().enumerate() {
+                    *c = seq.next_element()?.ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(serde::de::Error::invalid_length(4, &self));
+                }
+                Ok(ScaleBy(v))
+            }
+        }
+        d.deserialize_any(Visit)
+    }
+}
+
+/// A shape. Emission defaults to black; only the front side emits unless `two_sided_emission: true`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ShapeDesc {
+    /// A triangle mesh from an OBJ file (path relative to the scene file's folder).
+    Mesh {
+        /// OBJ file.
+        path: String,
+        /// Object-to-world steps. Default: identity.
+        #[serde(default)]
+        transform: Vec<Step>,
+        /// Material name. Default: the OBJ's MTL materials.
+        material: Option<String>,
+        /// Emitted radiance for the whole mesh. Default: the MTL's `Ke`, or black with `material`.
+        emission: Option<V3>,
+        /// Both sides emit. Default false.
+        #[serde(default)]
+        two_sided_emission: bool,
+        /// Recompute area-weighted smooth vertex normals. Default false: the file's normals if any.
+        #[serde(default)]
+        smooth_normals: bool,
+    },
+    /// An analytic sphere.
+    Sphere {
+        /// Centre.
+        center: V3,
+        /// Radius, > 0.
+        radius: f64,
+        /// Material name.
+        material: String,
+        /// Emitted radiance (outside). Default black.
+        #[serde(default)]
+        emission: V3,
+        /// Inside emits too. Default false.
+        #[serde(default)]
+        two_sided_emission: bool,
+    },
+    /// The square [-1, 1]² in the z = 0 plane, front side +z, under `transform`.
+    Rect {
+        /// Object-to-world steps. Default: identity.
+        #[serde(default)]
+        transform: Vec<Step>,
+        /// Material name.
+        material: String,
+        /// Emitted radiance (front side). Default black.
+        #[serde(default)]
+        emission: V3,
+        /// Back side emits too. Default false.
+        #[serde(default)]
+        two_sided_emission: bool,
+    },
+    /// The cube [-1, 1]³, faces pointing outward, under `transform`.
+    Cuboid {
+        /// Object-to-world steps. Default: identity.
+        #[serde(default)]
+        transform: Vec<Step>,
+        /// Material name.
+        material: String,
+        /// Emitted radiance (outside). Default black.
+        #[serde(default)]
+        emission: V3,
+        /// Inside emits too. Default false.
+        #[serde(default)]
+        two_sided_emission: bool,
+    },
+}
+
+/// A point or spot light.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum LightDesc {
+    /// Isotropic point light: `Point(position: (0, 1.9, 0), intensity: (5, 5, 5))`, intensity in W/sr.
+    Point {
+        /// Position.
+        position: V3,
+        /// Radiant intensity (RGB, W/sr), >= 0.
+        intensity: V3,
+    },
+    /// Spot light.
+    Spot {
+        /// Position.
+        position: V3,
+        /// Cone axis. Default (0, -1, 0) unless `look_at` is given; not both.
+        direction: Option<V3>,
+        /// Point on the cone axis, instead of `direction`.
+        look_at: Option<V3>,
+        /// Half-angle in degrees where the light ends, in (0, 180]. Default 30.
+        #[serde(default = "default_cone")]
+        cone_angle: f64,
+        /// Half-angle in degrees where the falloff begins, in [0, cone_angle]. Default 25 (or
+        /// cone_angle when that is smaller).
+        falloff_start: Option<f64>,
+        /// Intensity on the axis (RGB, W/sr), >= 0.
+        intensity: V3,
+    },
+}
+
+fn default_cone() -> f64 {
+    30.0
+}
+
+/// Default spot falloff start, degrees.
+pub const DEFAULT_FALLOFF_START: f64 = 25.0;
+
+/// Render settings; the command line overrides them.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename = "Render", deny_unknown_fields, default)]
+pub struct RenderDesc {
+    /// Longest path in bounces, >= 1. Default 16.
+    pub max_depth: u32,
+    /// Samples per pixel, >= 1. Default 64.
+    pub spp: u32,
+    /// Random seed. Default 0.
+    pub seed: u64,
+}
+
+impl Default for RenderDesc {
+    fn default() -> Self {
+        let s = RenderSettings::default();
+        Self { max_depth: s.max_depth, spp: s.spp, seed: s.seed }
+    }
+}
+
+impl From<RenderDesc> for RenderSettings {
+    fn from(r: RenderDesc) -> Self {
+        RenderSettings { max_depth: r.max_depth, spp: r.spp, seed: r.seed }
+    }
+}
+
+/// Parses a scene description. Errors carry ron's line and column. Optional fields are written
+/// plainly (`up: (0, 0, 1)`; `Some(...)` is accepted too).
+pub fn parse(text: &str) -> Result<SceneDesc, ron::error::SpannedError> {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME).from_str(text)
+}

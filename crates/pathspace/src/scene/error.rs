@@ -1,0 +1,131 @@
+//! Everything that can go wrong while loading a scene. Every message names the scene file; RON errors
+//! add the line and column, mesh errors the OBJ (or MTL) file.
+
+use std::path::PathBuf;
+
+/// A scene that cannot be loaded, found before any rendering starts.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The scene file itself cannot be read.
+    #[error("{file}: cannot read the scene file: {source}")]
+    Read {
+        /// Scene file.
+        file: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// RON syntax error, wrong type or unknown field.
+    #[error("{file}:{line}:{column}: {message}")]
+    Syntax {
+        /// Scene file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// ron's description.
+        message: String,
+    },
+    /// A value out of range, NaN or infinite, or an inconsistent combination of fields.
+    #[error("{file}: {field} {message}")]
+    Invalid {
+        /// Scene file.
+        file: String,
+        /// Which field of which item, e.g. `materials["glass"].ior`.
+        field: String,
+        /// What is wrong, with the value found.
+        message: String,
+    },
+    /// A shape names a material the scene does not define.
+    #[error("{file}: {field} names material \"{name}\", which is not defined (defined: {known})")]
+    UnknownMaterial {
+        /// Scene file.
+        file: String,
+        /// The referring field, e.g. `shapes[2].material`.
+        field: String,
+        /// The unknown name.
+        name: String,
+        /// The defined names, comma-separated.
+        known: String,
+    },
+    /// An OBJ file is missing or cannot be read.
+    #[error("{file}: {field}: cannot read mesh {}: {source}", obj.display())]
+    MeshRead {
+        /// Scene file.
+        file: String,
+        /// The shape, e.g. `shapes[0].path`.
+        field: String,
+        /// The OBJ file.
+        obj: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// An OBJ file that tobj cannot parse, or that holds unusable data.
+    #[error("{file}: {field}: mesh {} is not a usable OBJ file: {reason}", obj.display())]
+    MeshParse {
+        /// Scene file.
+        file: String,
+        /// The shape.
+        field: String,
+        /// The OBJ file.
+        obj: PathBuf,
+        /// What is wrong, in words.
+        reason: String,
+    },
+    /// The OBJ's materials are needed (the shape gives no `material`) but its MTL is missing, broken,
+    /// or maps to invalid values.
+    #[error("{file}: {field}: materials of mesh {}: {reason}", obj.display())]
+    Mtl {
+        /// Scene file.
+        file: String,
+        /// The shape.
+        field: String,
+        /// The OBJ file.
+        obj: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+impl SceneError {
+    /// A RON error, with its position.
+    pub fn syntax(file: &str, e: &ron::error::SpannedError) -> Self {
+        SceneError::Syntax {
+            file: file.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        }
+    }
+
+    /// A range or consistency error.
+    pub fn invalid(file: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
+        SceneError::Invalid { file: file.to_owned(), field: field.into(), message: message.into() }
+    }
+}
+
+/// tobj's failure in words, with a hint at the usual cause.
+pub fn describe_tobj(e: &tobj::LoadError) -> String {
+    use tobj::LoadError as E;
+    let hint = match e {
+        E::OpenFileFailed => "the file could not be opened",
+        E::ReadError => "the file is not UTF-8 text (UTF-16 or binary?)",
+        E::PositionParseError => "a `v` line has a malformed number (NaN, a typo, or too few coordinates)",
+        E::NormalParseError => "a `vn` line has a malformed number",
+        E::TexcoordParseError => "a `vt` line has a malformed number",
+        E::ColorParseError => "a vertex colour or MTL colour has the wrong number of components",
+        E::FaceParseError => "an `f` line cannot be parsed",
+        E::FaceVertexOutOfBounds => "a face refers to a vertex that does not exist (zero, negative past the start, or past the end)",
+        E::FaceTexCoordOutOfBounds => "a face refers to a texture coordinate that does not exist",
+        E::FaceNormalOutOfBounds => "a face refers to a normal that does not exist",
+        E::FaceColorOutOfBounds => "a face refers to vertex colours that only some vertices have",
+        E::ScalingByZeroError => "a vertex has w = 0",
+        E::InvalidPolygon => "a face has fewer than three vertices",
+        E::InvalidObjectName => "an `o` or `g` line has no name",
+        E::MaterialParseError => "an MTL line cannot be parsed",
+        E::UnrecognizedCharacter => "an unexpected character",
+        E::InvalidLoadOptionConfig => "the loader's options are inconsistent (a bug in Caustic)",
+        E::GenericFailure => "the file could not be parsed",
+    };
+    format!("{e} ({hint})")
+}

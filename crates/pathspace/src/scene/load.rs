@@ -1,0 +1,220 @@
+//! Loading a scene file: read, parse (RON), validate, then build with [`SceneBuilder`].
+//!
+//! An optional world transform moves the whole scene, camera included, as a change of units: the
+//! rendered image does not change (point and spot intensities are scaled by the square of the scale
+//! so their irradiance is unchanged; radiance needs no change).
+
+use super::desc::{self, CameraDesc, LightDesc, MaterialDesc, SceneDesc, ShapeDesc};
+use super::mesh::{self, Origin};
+use super::transform::{self, Xf};
+use super::validate::validate;
+use super::{Scene, SceneBuilder, SceneError};
+use crate::camera::Camera;
+use crate::color::Rgb;
+use crate::lights::{Light, PointLight, SpotLight};
+use crate::materials::{Diffuse, Ggx, Glass, Material, Mirror, RoughConductor, RoughGlass};
+use glam::{DMat3, DMat4, DVec3, Mat4};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Options for [`load_scene_with`].
+#[derive(Clone, Copy, Debug)]
+pub struct LoadOptions {
+    /// Applied after every object's own transform, to shapes, lights and camera alike. Must be
+    /// invertible and affine; a similarity (uniform scale) when the scene has spheres.
+    pub world_transform: Mat4,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self { world_transform: Mat4::IDENTITY }
+    }
+}
+
+/// Loads, checks and builds the scene at `path`. Meshes are found relative to its folder.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_with(path, &LoadOptions::default())
+}
+
+/// [`load_scene`] with options.
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read { file: name.clone(), source })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    load_scene_str_with(&text, base, &name, options)
+}
+
+/// Loads a scene from RON text; `base_dir` is where mesh paths start, `name_for_errors` names the
+/// text in messages.
+pub fn load_scene_str(text: &str, base_dir: &Path, name_for_errors: &str) -> Result<Scene, SceneError> {
+    load_scene_str_with(text, base_dir, name_for_errors, &LoadOptions::default())
+}
+
+/// [`load_scene_str`] with options.
+pub fn load_scene_str_with(text: &str, base_dir: &Path, name_for_errors: &str, options: &LoadOptions) -> Result<Scene, SceneError> {
+    let desc = parse_scene_str(text, name_for_errors)?;
+    build_scene(&desc, base_dir, name_for_errors, options)
+}
+
+/// Parses and validates RON text without building anything (no files are read).
+pub fn parse_scene_str(text: &str, name_for_errors: &str) -> Result<SceneDesc, SceneError> {
+    let d = desc::parse(text).map_err(|e| SceneError::syntax(name_for_errors, &e))?;
+    validate(&d, name_for_errors)?;
+    Ok(d)
+}
+
+fn rgb(v: [f64; 3]) -> Rgb {
+    DVec3::from(v).as_vec3()
+}
+
+fn material(m: &MaterialDesc) -> Material {
+    match *m {
+        MaterialDesc::Diffuse { albedo } => Material::Diffuse(Diffuse { albedo: rgb(albedo) }),
+        MaterialDesc::Mirror { reflectance } => Material::Mirror(Mirror { reflectance: rgb(reflectance) }),
+        MaterialDesc::Glass { ior, tint } => Material::Glass(Glass { ior: ior as f32, tint: rgb(tint) }),
+        MaterialDesc::RoughConductor { roughness, reflectance } => Material::RoughConductor(RoughConductor {
+            distribution: Ggx { alpha: roughness as f32 },
+            reflectance: rgb(reflectance),
+        }),
+        MaterialDesc::RoughGlass { roughness, ior } => {
+            Material::RoughGlass(RoughGlass { distribution: Ggx { alpha: roughness as f32 }, ior: ior as f32 })
+        }
+    }
+}
+
+/// Builds a validated description (see [`parse_scene_str`]).
+pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOptions) -> Result<Scene, SceneError> {
+    let world = transform::from_mat4(&options.world_transform);
+    if let Some(p) = transform::problem(&world) {
+        return Err(SceneError::invalid(file, "LoadOptions.world_transform", p));
+    }
+    let has_spheres = d.shapes.iter().any(|s| matches!(s, ShapeDesc::Sphere { .. }));
+    let scale = transform::uniform_scale(&world);
+    if has_spheres && scale.is_none() {
+        return Err(SceneError::invalid(file, "LoadOptions.world_transform", "must be a similarity (uniform scale) for a scene with spheres"));
+    }
+    let scale = scale.unwrap_or_else(|| transform::linear(&world).determinant().abs().cbrt());
+    let wx = Xf::new(world);
+
+    let mut b = SceneBuilder::new();
+    let ids: HashMap<&str, u32> = d.materials.iter().map(|(k, m)| (k.as_str(), b.add_material(material(m)))).collect();
+    let id = |name: &str| ids.get(name).copied().unwrap_or(0); // names were validated
+
+    for (i, s) in d.shapes.iter().enumerate() {
+        let field = format!("shapes[{i}]");
+        match s {
+            ShapeDesc::Mesh { path, transform: steps, material, emission, two_sided_emission, smooth_normals } => {
+                let xf = Xf::new(world * transform::compose(steps));
+                let obj = base_dir.join(path);
+                let at = Origin { file, field: &field };
+                let loaded = mesh::load_obj(&obj, &xf, *smooth_normals, material.is_none(), at)?;
+                let em = emission.map(rgb);
+                match material {
+                    Some(m) => {
+                        let tris = loaded.parts.into_iter().flat_map(|p| p.triangles);
+                        b.add_triangles(tris, id(m), em.unwrap_or(Rgb::ZERO), *two_sided_emission);
+                    }
+                    None => {
+                        let mut mtl_ids: HashMap<usize, u32> = HashMap::new();
+                        for part in loaded.parts {
+                            let Some(k) = part.material else { continue };
+                            let mm = loaded.materials[k];
+                            let mid = *mtl_ids.entry(k).or_insert_with(|| b.add_material(mm.material));
+                            b.add_triangles(part.triangles, mid, em.unwrap_or(mm.emission), *two_sided_emission);
+                        }
+                    }
+                }
+            }
+            ShapeDesc::Sphere { center, radius, material, emission, two_sided_emission } => {
+                let c = wx.point(DVec3::from(*center)).as_vec3();
+                b.add_sphere(c, (radius * scale) as f32, id(material), rgb(*emission), *two_sided_emission);
+            }
+            ShapeDesc::Rect { transform: steps, material, emission, two_sided_emission }
+            | ShapeDesc::Cuboid { transform: steps, material, emission, two_sided_emission } => {
+                let xf = Xf::new(world * transform::compose(steps));
+                let local = if matches!(s, ShapeDesc::Rect { .. }) { mesh::rect() } else { mesh::cuboid() };
+                let tris = mesh::transform_triangles(&local, &xf);
+                b.add_triangles(tris, id(material), rgb(*emission), *two_sided_emission);
+            }
+        }
+    }
+
+    let s2 = (scale * scale) as f32;
+    for l in &d.lights {
+        b.add_light(light(l, &wx, s2));
+    }
+    let camera = camera(&d.camera, &world).map_err(|m| SceneError::invalid(file, "camera", m))?;
+    Ok(b.build(camera, d.render.into()))
+}
+
+fn light(l: &LightDesc, wx: &Xf, s2: f32) -> Light {
+    match *l {
+        LightDesc::Point { position, intensity } => {
+            Light::Point(PointLight { position: wx.point(position.into()).as_vec3(), intensity: rgb(intensity) * s2 })
+        }
+        LightDesc::Spot { position, direction, look_at, cone_angle, falloff_start, intensity } => {
+            let p = DVec3::from(position);
+            let axis = match (direction, look_at) {
+                (_, Some(t)) => wx.point(t.into()) - wx.point(p),
+                (Some(dir), None) => wx.vector(dir.into()),
+                (None, None) => wx.vector(DVec3::NEG_Y),
+            };
+            let start = falloff_start.unwrap_or(desc::DEFAULT_FALLOFF_START.min(cone_angle));
+            Light::Spot(SpotLight {
+                position: wx.point(p).as_vec3(),
+                direction: axis.normalize().as_vec3(),
+                cos_end: cone_angle.to_radians().cos() as f32,
+                cos_start: start.to_radians().cos() as f32,
+                intensity: rgb(intensity) * s2,
+            })
+        }
+    }
+}
+
+/// Right-handed frame (right, up, back) looking along `forward`; None when degenerate.
+fn frame(forward: DVec3, up: DVec3) -> Option<DMat3> {
+    let back = (-forward).normalize_or_zero();
+    let right = up.cross(back).normalize_or_zero();
+    if back == DVec3::ZERO || right == DVec3::ZERO {
+        return None;
+    }
+    Some(DMat3::from_cols(right, back.cross(right), back))
+}
+
+/// The camera under `world`. Focus distance and lens radius are measured after the transform.
+fn camera(c: &CameraDesc, world: &DMat4) -> Result<Camera, String> {
+    // Local frame: position, forward, up, and the focus distance before the world transform.
+    let (pos, fwd, up, focus) = match (c.to_world, c.position, c.look_at) {
+        (Some(rows), _, _) => {
+            let m = transform::from_rows(&rows);
+            let fwd = -m.z_axis.truncate();
+            (m.w_axis.truncate(), fwd.normalize_or_zero(), m.y_axis.truncate(), c.focus_distance.unwrap_or(1.0))
+        }
+        (None, Some(p), Some(l)) => {
+            let v = DVec3::from(l) - DVec3::from(p);
+            (DVec3::from(p), v.normalize(), DVec3::from(c.up.unwrap_or([0.0, 1.0, 0.0])), c.focus_distance.unwrap_or(v.length()))
+        }
+        _ => return Err("needs position and look_at, or to_world".into()),
+    };
+    let local = frame(fwd, up).ok_or("orientation is degenerate (up parallel to the view direction)")?;
+    let wp = world.transform_point3(pos);
+    let wfwd = world.transform_vector3(fwd);
+    let rot = frame(wfwd, world.transform_vector3(local.y_axis)).ok_or("orientation is degenerate after the world transform")?;
+    let focus_distance = (world.transform_point3(pos + fwd * focus) - wp).length();
+    let lens_radius = world.transform_vector3(local.x_axis * c.aperture_radius).length();
+    let tan_half_fov = (c.fov.to_radians() * 0.5).tan();
+    let cam = Camera {
+        position: wp.as_vec3(),
+        rotation: rot.as_mat3(),
+        tan_half_fov: tan_half_fov as f32,
+        width: c.resolution.0,
+        height: c.resolution.1,
+        lens_radius: lens_radius as f32,
+        focus_distance: focus_distance as f32,
+    };
+    let ok = cam.position.is_finite() && cam.rotation.is_finite() && cam.focus_distance.is_finite() && cam.focus_distance > 0.0 && cam.lens_radius.is_finite();
+    if !ok {
+        return Err("is not finite after the world transform".into());
+    }
+    Ok(cam)
+}

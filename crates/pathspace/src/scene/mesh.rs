@@ -1,0 +1,249 @@
+//! Triangle meshes: OBJ files through tobj (triangulated, single index), and the built-in Rect and
+//! Cuboid. Positions are transformed in f64; shading normals by the inverse transpose. A mirroring
+//! transform swaps the winding back so the front side follows the transformed normal. Nothing here
+//! panics on bad data: indices are checked, non-finite and zero-area triangles are left for
+//! [`super::SceneBuilder::add_triangles`] to drop and count.
+
+use super::error::describe_tobj;
+use super::transform::Xf;
+use super::SceneError;
+use crate::color::Rgb;
+use crate::materials::{Diffuse, Glass, Material, Mirror};
+use glam::{DVec3, Vec3};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// One triangle: positions and optional shading normals, as `SceneBuilder::add_triangles` takes them.
+pub type Tri = ([Vec3; 3], Option<[Vec3; 3]>);
+
+/// The triangles of one OBJ model (group) and its MTL material, if any.
+#[derive(Debug)]
+pub struct Part {
+    /// Model name in the OBJ.
+    pub name: String,
+    /// World-space triangles.
+    pub triangles: Vec<Tri>,
+    /// Index into [`Obj::materials`].
+    pub material: Option<usize>,
+}
+
+/// A material from an MTL file, mapped to Caustic's materials.
+#[derive(Clone, Copy, Debug)]
+pub struct MtlMaterial {
+    /// The surface.
+    pub material: Material,
+    /// `Ke`, black when absent.
+    pub emission: Rgb,
+}
+
+/// A loaded OBJ.
+#[derive(Debug)]
+pub struct Obj {
+    /// Its models.
+    pub parts: Vec<Part>,
+    /// Its MTL materials (empty when not asked for).
+    pub materials: Vec<MtlMaterial>,
+}
+
+/// Where a mesh comes from, for error messages.
+#[derive(Clone, Copy, Debug)]
+pub struct Origin<'a> {
+    /// Scene file name.
+    pub file: &'a str,
+    /// Field of the shape, e.g. `shapes[0]`.
+    pub field: &'a str,
+}
+
+impl Origin<'_> {
+    fn parse(&self, obj: &Path, reason: String) -> SceneError {
+        SceneError::MeshParse { file: self.file.into(), field: format!("{}.path", self.field), obj: obj.into(), reason }
+    }
+
+    fn mtl(&self, obj: &Path, reason: String) -> SceneError {
+        SceneError::Mtl { file: self.file.into(), field: format!("{}.path", self.field), obj: obj.into(), reason }
+    }
+}
+
+/// Loads `obj` under `xf`. With `with_mtl`, the MTL must load and every model must name one of its
+/// materials; without, the MTL is not even read.
+pub fn load_obj(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: Origin) -> Result<Obj, SceneError> {
+    let bytes = std::fs::read(obj).map_err(|source| SceneError::MeshRead {
+        file: at.file.into(),
+        field: format!("{}.path", at.field),
+        obj: obj.into(),
+        source,
+    })?;
+    let dir = obj.parent().unwrap_or(Path::new("")).to_path_buf();
+    let mtl_files: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
+    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+    let loaded = tobj::load_obj_buf(&mut &bytes[..], &opts, |p| {
+        if with_mtl {
+            let full = dir.join(p);
+            mtl_files.borrow_mut().push(full.clone());
+            tobj::load_mtl(full)
+        } else {
+            tobj::load_mtl_buf(&mut &b""[..])
+        }
+    });
+    let (models, mtl) = loaded.map_err(|e| at.parse(obj, describe_tobj(&e)))?;
+    let mtl_files = mtl_files.into_inner();
+    let mtl_names = || {
+        if mtl_files.is_empty() {
+            "no mtllib line".to_owned()
+        } else {
+            mtl_files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        }
+    };
+    let materials = if with_mtl {
+        let mats = mtl.map_err(|e| {
+            at.mtl(obj, format!("MTL file {} failed to load: {}; give the shape a `material` to do without it", mtl_names(), describe_tobj(&e)))
+        })?;
+        mats.iter().map(|m| map_mtl(m).map_err(|r| at.mtl(obj, format!("{} (in {})", r, mtl_names())))).collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    };
+    let mut parts = Vec::with_capacity(models.len());
+    for model in &models {
+        let m = &model.mesh;
+        let material = if with_mtl {
+            match m.material_id {
+                Some(id) if id < materials.len() => Some(id),
+                Some(id) => return Err(at.mtl(obj, format!("model \"{}\" uses material #{id}, which the MTL ({}) does not define", model.name, mtl_names()))),
+                None if m.indices.is_empty() => None,
+                None => {
+                    return Err(at.mtl(obj, format!("model \"{}\" has no `usemtl` material; give the shape a `material`", model.name)));
+                }
+            }
+        } else {
+            None
+        };
+        let triangles = model_triangles(m, xf, smooth_normals).map_err(|r| at.parse(obj, format!("model \"{}\": {r}", model.name)))?;
+        parts.push(Part { name: model.name.clone(), triangles, material });
+    }
+    Ok(Obj { parts, materials })
+}
+
+fn model_triangles(m: &tobj::Mesh, xf: &Xf, smooth: bool) -> Result<Vec<Tri>, String> {
+    let nverts = m.positions.len() / 3;
+    let vertex = |buf: &[f32], i: u32| -> Option<DVec3> {
+        let i = i as usize;
+        let s = buf.get(3 * i..3 * i + 3)?;
+        Some(DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64))
+    };
+    let has_normals = !m.normals.is_empty() && m.normals.len() == m.positions.len() && !smooth;
+    let mut tris = Vec::with_capacity(m.indices.len() / 3);
+    for f in m.indices.chunks_exact(3) {
+        let mut idx = [f[0], f[1], f[2]];
+        if xf.flips {
+            idx.swap(1, 2);
+        }
+        let mut p = [Vec3::ZERO; 3];
+        for (k, &i) in idx.iter().enumerate() {
+            let v = vertex(&m.positions, i).ok_or_else(|| format!("face index {i} is out of range ({nverts} vertices)"))?;
+            p[k] = xf.point(v).as_vec3();
+        }
+        let n = if has_normals {
+            let mut n = [Vec3::ZERO; 3];
+            for (k, &i) in idx.iter().enumerate() {
+                n[k] = vertex(&m.normals, i).map_or(Vec3::ZERO, |v| xf.normal(v).as_vec3());
+            }
+            Some(n)
+        } else {
+            None
+        };
+        tris.push((p, n));
+    }
+    if smooth {
+        smooth_normals(&mut tris);
+    }
+    Ok(tris)
+}
+
+/// Replaces the shading normals by area-weighted averages of the face normals around each position
+/// (vertices at bit-identical world positions are shared). Triangles touching a vertex with no usable
+/// average get none.
+pub fn smooth_normals(tris: &mut [Tri]) {
+    let key = |v: Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+    let mut sum: HashMap<[u32; 3], DVec3> = HashMap::new();
+    for (p, _) in tris.iter() {
+        // Cross product length is twice the area: area weighting for free.
+        let c = (p[1] - p[0]).as_dvec3().cross((p[2] - p[0]).as_dvec3());
+        if !c.is_finite() || c.length_squared() == 0.0 {
+            continue;
+        }
+        for v in p {
+            *sum.entry(key(*v)).or_insert(DVec3::ZERO) += c;
+        }
+    }
+    for (p, n) in tris.iter_mut() {
+        let ns = p.map(|v| sum.get(&key(v)).map_or(Vec3::ZERO, |s| s.normalize_or_zero().as_vec3()));
+        *n = ns.iter().all(|v| *v != Vec3::ZERO).then_some(ns);
+    }
+}
+
+/// The object-space unit square [-1, 1]² at z = 0, counter-clockwise seen from +z.
+fn square(center: DVec3, u: DVec3, v: DVec3) -> [[DVec3; 3]; 2] {
+    let c = |a: f64, b: f64| center + a * u + b * v;
+    [[c(-1.0, -1.0), c(1.0, -1.0), c(1.0, 1.0)], [c(-1.0, -1.0), c(1.0, 1.0), c(-1.0, 1.0)]]
+}
+
+/// Two triangles of the Rect shape.
+pub fn rect() -> Vec<[DVec3; 3]> {
+    square(DVec3::ZERO, DVec3::X, DVec3::Y).to_vec()
+}
+
+/// Twelve triangles of the Cuboid shape, fronts facing outward.
+pub fn cuboid() -> Vec<[DVec3; 3]> {
+    let axes = [DVec3::X, DVec3::Y, DVec3::Z];
+    let mut out = Vec::with_capacity(12);
+    for k in 0..3 {
+        let (a, b) = (axes[(k + 1) % 3], axes[(k + 2) % 3]);
+        out.extend(square(axes[k], a, b)); // a × b = +axis
+        out.extend(square(-axes[k], b, a)); // b × a = -axis
+    }
+    out
+}
+
+/// Object-space triangles under `xf`, winding fixed for mirroring transforms, no shading normals.
+pub fn transform_triangles(tris: &[[DVec3; 3]], xf: &Xf) -> Vec<Tri> {
+    tris.iter()
+        .map(|t| {
+            let mut p = t.map(|v| xf.point(v).as_vec3());
+            if xf.flips {
+                p.swap(1, 2);
+            }
+            (p, None)
+        })
+        .collect()
+}
+
+/// Maps an MTL material: illum 3/5 → Mirror (Ks); illum 4/6/7, or Ni with d < 1 or Tr > 0 → Glass
+/// (Ni, default 1.5); otherwise Diffuse (Kd, default black). `Ke` is the emission.
+pub fn map_mtl(m: &tobj::Material) -> Result<MtlMaterial, String> {
+    let rgb = |key: &str, v: Option<[f32; 3]>, default: f32, max: f32| -> Result<Rgb, String> {
+        let c = Vec3::from(v.unwrap_or([default; 3]));
+        if c.is_finite() && c.min_element() >= 0.0 && c.max_element() <= max {
+            Ok(c)
+        } else {
+            let range = if max.is_finite() { "[0, 1]" } else { ">= 0" };
+            Err(format!("material \"{}\": {key} must be {range} and finite, got ({}, {}, {})", m.name, c.x, c.y, c.z))
+        }
+    };
+    let emission = rgb("Ke", m.emissive, 0.0, f32::INFINITY)?;
+    let tr = m.unknown_param.get("Tr").and_then(|s| s.trim().parse::<f32>().ok());
+    let opacity = m.dissolve.or(tr.map(|t| 1.0 - t)).unwrap_or(1.0);
+    let illum = m.illumination_model.unwrap_or(2);
+    let material = match illum {
+        3 | 5 => Material::Mirror(Mirror { reflectance: rgb("Ks", m.specular, 1.0, 1.0)? }),
+        _ if matches!(illum, 4 | 6 | 7) || (m.optical_density.is_some() && opacity < 1.0) => {
+            let ior = m.optical_density.unwrap_or(1.5);
+            if !(ior.is_finite() && ior > 0.0) {
+                return Err(format!("material \"{}\": Ni (index of refraction) must be > 0, got {ior}", m.name));
+            }
+            Material::Glass(Glass { ior, tint: Vec3::ONE })
+        }
+        _ => Material::Diffuse(Diffuse { albedo: rgb("Kd", m.diffuse, 0.0, 1.0)? }),
+    };
+    Ok(MtlMaterial { material, emission })
+}

@@ -81,7 +81,7 @@ fn default_ior() -> f64 {
 
 /// A named material.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename = "Material", deny_unknown_fields)]
 pub enum MaterialDesc {
     /// Lambertian: `Diffuse(albedo: (r, g, b))`, each in [0, 1].
     Diffuse {
@@ -185,7 +185,7 @@ impl<'de> Deserialize<'de> for ScaleBy {
 
 /// A shape. Emission defaults to black; only the front side emits unless `two_sided_emission: true`.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename = "Shape", deny_unknown_fields)]
 pub enum ShapeDesc {
     /// A triangle mesh from an OBJ file (path relative to the scene file's folder).
     Mesh {
@@ -252,7 +252,7 @@ pub enum ShapeDesc {
 
 /// A point or spot light.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename = "Light", deny_unknown_fields)]
 pub enum LightDesc {
     /// Isotropic point light: `Point(position: (0, 1.9, 0), intensity: (5, 5, 5))`, intensity in W/sr.
     Point {

@@ -112,7 +112,8 @@ pub fn load_obj(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: O
                 Some(id) => return Err(at.mtl(obj, format!("model \"{}\" uses material #{id}, which the MTL ({}) does not define", model.name, mtl_names()))),
                 None if m.indices.is_empty() => None,
                 None => {
-                    return Err(at.mtl(obj, format!("model \"{}\" has no `usemtl` material; give the shape a `material`", model.name)));
+                    let why = if materials.is_empty() { format!("no materials were loaded ({})", mtl_names()) } else { "no `usemtl`".into() };
+                    return Err(at.mtl(obj, format!("model \"{}\" has no material ({why}); give the shape a `material`", model.name)));
                 }
             }
         } else {

@@ -195,7 +195,7 @@ fn scene_missing_mtl_is_an_error_only_when_needed() {
     // No mtllib and no usemtl: the shape must name a material.
     std::fs::write(dir.join("bare.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let e = err(&minimal("shapes: [Mesh(path: \"bare.obj\")]"), &dir);
-    assert!(matches!(e, SceneError::Mtl { .. }) && e.to_string().contains("usemtl"), "{e}");
+    assert!(matches!(e, SceneError::Mtl { .. }) && e.to_string().contains("has no material") && e.to_string().contains("bare.obj"), "{e}");
     // MTL values out of range.
     std::fs::write(dir.join("hot.obj"), "mtllib hot.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n").unwrap();
     std::fs::write(dir.join("hot.mtl"), "newmtl a\nKd 2 0 0\n").unwrap();

@@ -48,7 +48,8 @@ pub fn problem(m: &DMat4) -> Option<String> {
     let l = linear(m);
     let norms = l.x_axis.length() * l.y_axis.length() * l.z_axis.length();
     // Scale-free singularity test: |det| relative to the product of the column lengths.
-    if !(norms > 0.0) || !(l.determinant().abs() / norms > 1e-9) {
+    let ratio = l.determinant().abs() / norms;
+    if norms.is_nan() || norms <= 0.0 || ratio.is_nan() || ratio <= 1e-9 {
         return Some("is singular (degenerate: it flattens space)".into());
     }
     if !l.inverse().is_finite() {

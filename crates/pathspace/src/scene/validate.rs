@@ -159,7 +159,7 @@ impl Check<'_> {
             ShapeDesc::Sphere { center, radius, material, emission, .. } => {
                 self.v3(&format!("{field}.center"), *center)?;
                 self.num(&format!("{field}.radius"), *radius)?;
-                if !(*radius > 0.0) {
+                if *radius <= 0.0 {
                     return self.err(&format!("{field}.radius"), format!("must be > 0, got {radius:?}"));
                 }
                 (Some(material.as_str()), Some(*emission), None)
@@ -201,7 +201,7 @@ impl Check<'_> {
         }
         if let Some(f) = c.focus_distance {
             self.num("camera.focus_distance", f)?;
-            if !(f > 0.0) {
+            if f <= 0.0 {
                 return self.err("camera.focus_distance", format!("must be > 0, got {f:?}"));
             }
         }

@@ -81,3 +81,15 @@ fn scene_cornell_caustics_loads() {
         assert!((sp.center.y - sp.radius).abs() < 1e-6 && sp.center.x.abs() + sp.radius < 1.0);
     }
 }
+
+#[test]
+fn scene_readme_example_loads() {
+    let readme = std::fs::read_to_string(repo_root().join("scenes/README.md")).unwrap();
+    let start = readme.find("## A complete example").expect("example section");
+    let body = &readme[start..];
+    let code = body.split("```ron\n").nth(1).and_then(|b| b.split("```").next()).expect("ron block");
+    let s = crate::scene::load_scene_str(code, &repo_root().join("scenes"), "README.md").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((s.camera.width, s.camera.height), (320, 240));
+    assert_eq!(s.settings.spp, 128);
+    assert_eq!(s.settings.max_depth, 16);
+}

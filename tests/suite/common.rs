@@ -140,6 +140,7 @@ impl PixelStats {
 
 /// One-sided upper critical value of the standard normal at significance `alpha` (Acklam's rational
 /// approximation of the inverse normal cdf, relative error below 1e-9).
+#[allow(clippy::excessive_precision)] // the published coefficients, as printed
 pub fn normal_quantile_upper(alpha: f64) -> f64 {
     let p = 1.0 - alpha;
     let a = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02, 1.383577518672690e+02, -3.066479806614716e+01, 2.506628274631000e+00];

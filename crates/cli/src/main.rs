@@ -1,6 +1,7 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
 mod compare;
+mod render;
 
 
 use clap::{Parser, Subcommand};
@@ -18,7 +19,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Render a scene to EXR (linear) and PNG (tone-mapped preview).
-
+    Render(render::RenderArgs),
     /// Compare two EXR images: relative MSE, RMSE and mean luminance.
     Compare(compare::CompareArgs),
 }
@@ -26,7 +27,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-
+        Command::Render(a) => render::run(&a),
         Command::Compare(a) => compare::run(&a),
     };
     match result {

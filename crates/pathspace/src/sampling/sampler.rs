@@ -61,7 +61,7 @@ impl IndependentSampler {
         let s = mix64(seed);
         Self {
             streams: [
-                Pcg32::new(s, 0xa02b_dbf7_bb3c_0a7),
+                Pcg32::new(s, 0x0a02_bdbf_7bb3_c0a7),
                 Pcg32::new(s, 0x5851_f42d_4c95_7f2d),
                 Pcg32::new(s, 0x1405_7b7e_f767_814f),
             ],

@@ -1,0 +1,221 @@
+//! `caustic render`: load a scene, render it on threads to a sample count or a time budget, and write
+//! the EXR and the PNG preview.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use pathspace::film::{write_exr, write_png, Film};
+use pathspace::integrators::pt::{PathTracer, PtSettings};
+use pathspace::integrators::{render_pass, PixelEstimator, Progress, RayStats};
+use pathspace::scene::{load_scene, Scene};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+/// Which integrator renders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorKind {
+    /// Unidirectional path tracing with next-event estimation and MIS: the unbiased baseline.
+    Pt,
+}
+
+/// Arguments of `caustic render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The scene file (RON).
+    pub scene: PathBuf,
+    /// Output EXR; the PNG preview is written beside it with the same name.
+    #[arg(short, long, default_value = "out.exr")]
+    pub output: PathBuf,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorKind::Pt)]
+    pub integrator: IntegratorKind,
+    /// Samples per pixel (overrides the scene's `render.spp`).
+    #[arg(long, conflicts_with = "time")]
+    pub spp: Option<u32>,
+    /// Render for this many seconds instead of a sample count.
+    #[arg(long)]
+    pub time: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Seed of every random number (overrides the scene's `render.seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Largest number of bounces (overrides the scene's `render.max_depth`).
+    #[arg(long)]
+    pub max_depth: Option<u32>,
+    /// Exposure of the PNG preview in stops.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub exposure: f32,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The PNG written beside an EXR.
+pub fn png_path(exr: &Path) -> PathBuf {
+    exr.with_extension("png")
+}
+
+/// Fails early when an output file cannot be created (creating its folder if needed).
+pub fn check_writable(path: &Path) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.exists() {
+        std::fs::create_dir_all(&dir).with_context(|| format!("cannot write {}: cannot create folder {}", path.display(), dir.display()))?;
+    }
+    if !dir.is_dir() {
+        bail!("cannot write {}: {} is not a folder", path.display(), dir.display());
+    }
+    if path.is_dir() {
+        bail!("cannot write {}: it is a folder", path.display());
+    }
+    let probe = dir.join(format!(".caustic-write-check-{}", std::process::id()));
+    std::fs::write(&probe, b"").with_context(|| format!("cannot write {}", path.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Samples per pass: about a million pixel samples, whole multiples of the image, never more than asked.
+fn pass_size(pixels: u64, total: Option<u32>) -> u32 {
+    let p = (1_000_000 / pixels.max(1)).clamp(1, 64) as u32;
+    total.map_or(p, |t| p.min(t.max(1)))
+}
+
+/// Runs `estimator` to `spp` samples or for `time`; returns the film, the samples per pixel done and
+/// the rays traced.
+pub fn render_with(
+    scene: &Scene,
+    estimator: &dyn PixelEstimator,
+    seed: u64,
+    spp: Option<u32>,
+    time: Option<Duration>,
+    progress: &Progress,
+) -> (Film, u32, RayStats) {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let mut film = Film::new(w, h);
+    let pass = pass_size(w as u64 * h as u64, spp);
+    let start = Instant::now();
+    let mut done = 0u32;
+    let mut rays = RayStats::default();
+    loop {
+        let count = match spp {
+            Some(t) if done >= t => break,
+            Some(t) => pass.min(t - done),
+            None => pass,
+        };
+        if let Some(limit) = time {
+            if start.elapsed() >= limit && done > 0 {
+                break;
+            }
+        }
+        match render_pass(scene, estimator, seed, done, count, &mut film, progress) {
+            Some(r) => rays += r,
+            None => break,
+        }
+        done += count;
+    }
+    (film, done, rays)
+}
+
+/// Renders and writes the images.
+pub fn run(a: &RenderArgs) -> Result<()> {
+    let scene = load_scene(&a.scene)?;
+    check_writable(&a.output)?;
+    check_writable(&png_path(&a.output))?;
+    if let Some(t) = a.time {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time must be a positive number of seconds, got {t}");
+        }
+    }
+    if a.spp == Some(0) {
+        bail!("--spp must be at least 1");
+    }
+    let mut settings = scene.settings;
+    if let Some(d) = a.max_depth {
+        settings.max_depth = d;
+    }
+    if let Some(s) = a.seed {
+        settings.seed = s;
+    }
+    let spp = if a.time.is_some() { None } else { Some(a.spp.unwrap_or(settings.spp)) };
+    let time = a.time.map(Duration::from_secs_f64);
+
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = a.threads {
+        if n == 0 {
+            bail!("--threads must be at least 1");
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start worker threads")?;
+    let threads = pool.current_num_threads();
+
+    let estimator: Box<dyn PixelEstimator> = match a.integrator {
+        IntegratorKind::Pt => Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } }),
+    };
+
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let bvh = scene.geometry.bvh_stats();
+    eprintln!(
+        "{}: {}x{}, {} primitives, BVH built in {:.1} ms, {} lights, {} degenerate triangles dropped",
+        a.scene.display(), w, h, bvh.primitives, bvh.build_time.as_secs_f64() * 1e3, scene.lights.len(), scene.dropped_triangles
+    );
+    if scene.lights.is_empty() {
+        eprintln!("warning: the scene has no light; the image will be black");
+    }
+
+    let progress = Progress::default();
+    let pixels = w as u64 * h as u64;
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else if let Some(s) = spp {
+        ProgressBar::new(pixels * s as u64)
+    } else {
+        ProgressBar::new((time.unwrap_or_default().as_secs_f64() * 10.0) as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent:>3}% {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    let start = Instant::now();
+    let (film, done, rays) = std::thread::scope(|s| {
+        let worker = s.spawn(|| pool.install(|| render_with(&scene, estimator.as_ref(), settings.seed, spp, time, &progress)));
+        while !worker.is_finished() {
+            let samples = progress.samples.load(Ordering::Relaxed);
+            if spp.is_some() {
+                bar.set_position(samples);
+            } else {
+                bar.set_position((start.elapsed().as_secs_f64() * 10.0) as u64);
+            }
+            bar.set_message(format!("{:.1} spp", samples as f64 / pixels as f64));
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        worker.join().expect("render thread panicked")
+    });
+    bar.finish_and_clear();
+    let elapsed = start.elapsed().as_secs_f64();
+
+    let image = film.image(1.0 / done.max(1) as f64, 1.0 / done.max(1) as f64);
+    write_exr(&a.output, w, h, &image)?;
+    let png = png_path(&a.output);
+    write_png(&png, w, h, &image, a.exposure)?;
+
+    let samples = pixels * done as u64;
+    let total_rays = rays.extension + rays.shadow;
+    eprintln!("rendered {done} spp in {elapsed:.2} s on {threads} threads");
+    eprintln!(
+        "  {:.3} M samples/s, {:.3} M rays/s ({} extension, {} shadow)",
+        samples as f64 / elapsed / 1e6,
+        total_rays as f64 / elapsed / 1e6,
+        rays.extension,
+        rays.shadow
+    );
+    eprintln!("  dropped non-finite samples: {}", film.dropped());
+    eprintln!("wrote {} and {}", a.output.display(), png.display());
+    Ok(())
+}

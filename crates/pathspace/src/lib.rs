@@ -16,3 +16,4 @@ pub mod materials;
 pub mod measure;
 pub mod sampling;
 pub mod scene;
+pub mod stats;

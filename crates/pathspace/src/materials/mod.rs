@@ -14,11 +14,13 @@ mod fresnel;
 mod microfacet;
 mod rough_conductor;
 mod rough_dielectric;
+#[cfg(test)]
+mod tests;
 
 pub use conductor::Mirror;
 pub use dielectric::Glass;
 pub use diffuse::Diffuse;
-pub use fresnel::{fresnel_dielectric, refract};
+pub use fresnel::{fresnel_dielectric, fresnel_dielectric_polarized, fresnel_schlick, refract};
 pub use microfacet::Ggx;
 pub use rough_conductor::RoughConductor;
 pub use rough_dielectric::RoughGlass;
@@ -70,7 +72,18 @@ pub enum Material {
 }
 
 impl Material {
-    /// BSDF value f(wo, wi), without the cosine. Zero for delta materials.
+    /// A GGX rough conductor of width `alpha` (clamped to [0, 1]) with Schlick F0 `reflectance`.
+    pub fn rough_conductor(alpha: f32, reflectance: Rgb) -> Self {
+        Material::RoughConductor(RoughConductor::new(alpha, reflectance))
+    }
+
+    /// A GGX rough dielectric of width `alpha` (clamped to [0, 1]) and index of refraction `ior`.
+    pub fn rough_glass(alpha: f32, ior: f32) -> Self {
+        Material::RoughGlass(RoughGlass::new(alpha, ior))
+    }
+
+    /// BSDF value f(wo, wi), without the cosine. Zero for delta materials (including rough ones whose
+    /// roughness is below [`Ggx::SMOOTH_ALPHA`]).
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {
             Material::Diffuse(m) => m.eval(wo, wi),
@@ -104,8 +117,10 @@ impl Material {
     /// True when every lobe is a Dirac delta: light sampling and connections are pointless there.
     pub fn is_delta(&self) -> bool {
         match self {
-            Material::Diffuse(_) | Material::RoughConductor(_) | Material::RoughGlass(_) => false,
+            Material::Diffuse(_) => false,
             Material::Mirror(_) | Material::Glass(_) => true,
+            Material::RoughConductor(m) => m.distribution.effectively_smooth(),
+            Material::RoughGlass(m) => m.distribution.effectively_smooth(),
         }
     }
 

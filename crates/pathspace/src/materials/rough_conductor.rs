@@ -1,6 +1,26 @@
-//! GGX rough conductor (interim: not yet implemented).
+//! Rough conductor (brushed or sand-blasted metal): Cook–Torrance microfacet reflection with the GGX
+//! distribution and height-correlated Smith masking-shadowing,
+//!
+//! f(wo, wi) = D(wm) F(wo·wm) G(wo, wi) / (4 |cos o| |cos i|),   wm = normalize(wo + wi).
+//!
+//! Fresnel: Schlick's approximation with `reflectance` as F0, the reflectance at normal incidence,
+//! F = F0 + (1 - F0)(1 - |wo·wm|)^5 per channel. This is a deliberate simplification: a scene gives an
+//! artist-friendly colour instead of a complex index of refraction per channel.
+//!
+//! Parameters: `roughness` (GGX alpha, used directly: alpha = roughness, in [0, 1], default 0.1) and
+//! `reflectance` (F0 per channel in [0, 1], default 0.9 grey). The surface is two-sided: seen from below
+//! it behaves like its mirror image from above. Sampling draws normals visible from wo, so the weight
+//! f |cos| / pdf is F G / G1(wo) ≤ 1. Single scattering only: energy reflected more than once between
+//! microfacets is lost, so rough surfaces come out slightly darker than reality.
+//!
+//! When roughness is below 1e-3 ([`Ggx::effectively_smooth`]) the material is a Dirac delta: a perfect
+//! reflection weighted by Schlick's Fresnel at the incident angle, only ever sampled.
+//!
+//! ```ron
+//! "brushed_gold": RoughConductor(roughness: 0.2, reflectance: (1.0, 0.78, 0.34)),
+//! ```
 
-use super::{BsdfSample, Ggx};
+use super::{fresnel::fresnel_schlick, BsdfSample, Ggx};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
 use glam::{Vec2, Vec3};
@@ -10,21 +30,79 @@ use glam::{Vec2, Vec3};
 pub struct RoughConductor {
     /// Microfacet distribution.
     pub distribution: Ggx,
-    /// Reflectance at normal incidence per channel.
+    /// Reflectance at normal incidence per channel (Schlick's F0).
     pub reflectance: Rgb,
 }
 
+/// Mirrors a direction through the surface plane, so the configuration below looks like one above.
+#[inline]
+fn flip(w: Vec3) -> Vec3 {
+    Vec3::new(w.x, w.y, -w.z)
+}
+
 impl RoughConductor {
-    /// f(wo, wi).
-    pub fn eval(&self, _wo: Vec3, _wi: Vec3) -> Rgb {
-        Rgb::ZERO
+    /// A rough conductor with GGX width `alpha` and Schlick F0 `reflectance`.
+    pub fn new(alpha: f32, reflectance: Rgb) -> Self {
+        Self { distribution: Ggx::new(alpha), reflectance }
     }
-    /// Density of wi.
-    pub fn pdf(&self, _wo: Vec3, _wi: Vec3) -> PdfSolidAngle {
-        PdfSolidAngle(0.0)
+
+    /// Brings (wo, wi) to wo's hemisphere being +z; None when the pair cannot scatter.
+    #[inline]
+    fn upper(wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3, Vec3)> {
+        if wo.z * wi.z <= 0.0 {
+            return None;
+        }
+        let (wo, wi) = if wo.z < 0.0 { (flip(wo), flip(wi)) } else { (wo, wi) };
+        let wm = (wo + wi).try_normalize()?;
+        Some((wo, wi, wm))
     }
-    /// Samples wi.
-    pub fn sample(&self, _wo: Vec3, _u: Vec2) -> Option<BsdfSample> {
-        None
+
+    /// f(wo, wi). Zero when effectively smooth (a delta lobe) and across the surface.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        if self.distribution.effectively_smooth() {
+            return Rgb::ZERO;
+        }
+        let Some((wo, wi, wm)) = Self::upper(wo, wi) else { return Rgb::ZERO };
+        let ggx = &self.distribution;
+        let f = fresnel_schlick(wo.dot(wm), self.reflectance);
+        f * (0.25 * ggx.d(wm) * ggx.g_over_cos2(wo, wi))
+    }
+
+    /// Density of wi: the visible-normal density times the reflection Jacobian 1 / (4 |wo·wm|).
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> PdfSolidAngle {
+        if self.distribution.effectively_smooth() {
+            return PdfSolidAngle(0.0);
+        }
+        let Some((wo, _, wm)) = Self::upper(wo, wi) else { return PdfSolidAngle(0.0) };
+        let c = wo.dot(wm);
+        if c <= 0.0 {
+            return PdfSolidAngle(0.0);
+        }
+        PdfSolidAngle(self.distribution.d_visible(wo, wm) / (4.0 * c))
+    }
+
+    /// Samples wi by reflecting wo about a visible normal (or perfectly, when effectively smooth).
+    pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+        if wo.z == 0.0 {
+            return None;
+        }
+        if self.distribution.effectively_smooth() {
+            let wi = Vec3::new(-wo.x, -wo.y, wo.z);
+            let f = fresnel_schlick(wo.z, self.reflectance) / wi.z.abs();
+            return Some(BsdfSample { wi, f, pdf: PdfSolidAngle(1.0), delta: true, eta: 1.0 });
+        }
+        let below = wo.z < 0.0;
+        let wo_up = if below { flip(wo) } else { wo };
+        let wm = self.distribution.sample_wm(wo_up, u);
+        let wi_up = 2.0 * wo_up.dot(wm) * wm - wo_up;
+        if wi_up.z <= 0.0 {
+            return None;
+        }
+        let wi = if below { flip(wi_up) } else { wi_up };
+        let pdf = self.pdf(wo, wi);
+        if !(pdf.0 > 0.0 && pdf.0.is_finite()) {
+            return None;
+        }
+        Some(BsdfSample { wi, f: self.eval(wo, wi), pdf, delta: false, eta: 1.0 })
     }
 }

@@ -257,7 +257,7 @@ mod tests {
         assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-12);
         // Q(1, x) = e^-x on both branches.
         for x in [0.1, 1.5, 2.5, 30.0] {
-            assert!((gamma_q(1.0, x) - (-x as f64).exp()).abs() < 1e-12);
+            assert!((gamma_q(1.0, x) - (-x).exp()).abs() < 1e-12);
         }
         // Chi-square quantiles from tables: P(X > 3.841) = 0.05 (1 dof), P(X > 18.307) = 0.05 (10 dof).
         assert!((chi2_sf(3.841_458_820_694_124, 1.0) - 0.05).abs() < 1e-9);

@@ -14,7 +14,7 @@ fn plane_under_point_light_matches_irradiance_per_pixel() {
     let (albedo, light, intensity) = (0.6, Vec3::new(0.4, 0.2, 1.5), 3.0);
     let scene = plane_under_point_light(albedo, light, intensity, 24, 16);
     for depth in [1, 8] {
-        let pt = PathTracer { settings: PtSettings { max_depth: depth, rr_depth: 3 } };
+        let pt = PathTracer { settings: PtSettings { max_depth: depth, rr_depth: 3, ..PtSettings::default() } };
         let mut checked = 0;
         for y in 0..scene.camera.height {
             for x in 0..scene.camera.width {

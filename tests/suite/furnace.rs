@@ -40,7 +40,7 @@ fn cube_furnace() -> Scene {
 }
 
 fn check(name: &str, scene: &Scene) {
-    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3 } };
+    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3, ..PtSettings::default() } };
     let stats = pixel_stats(scene, &pt, 4000, 1);
     for c in 0..3 {
         assert_chi2(&format!("{name} furnace, channel {c}"), chi2_against(&stats, c, |_| exact()), ALPHA);
@@ -59,7 +59,7 @@ fn cube_furnace_converges_to_le_over_one_minus_albedo() {
 
 #[test]
 fn furnace_mean_is_within_its_standard_error() {
-    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3 } };
+    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3, ..PtSettings::default() } };
     let stats = pixel_stats(&sphere_furnace(), &pt, 4000, 9);
     let n = stats.mean.len() as f64;
     let mean = stats.mean.iter().fold(DVec3::ZERO, |a, &b| a + b) / n;

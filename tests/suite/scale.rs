@@ -9,7 +9,7 @@ use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::materials::{Glass, Material, Mirror};
 
 fn check(material: Material, world: Mat4, what: &str) {
-    let pt = PathTracer { settings: PtSettings { max_depth: 8, rr_depth: 3 } };
+    let pt = PathTracer { settings: PtSettings { max_depth: 8, rr_depth: 3, ..PtSettings::default() } };
     // Caustic paths (light found only by BSDF sampling through the sphere) make per-pixel means
     // skewed; 2 x 2 blocks gather enough of them for the normal approximation.
     let reference = pixel_stats(&cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(material) }, 32, 32), &pt, 1000, 1).blocks(2);

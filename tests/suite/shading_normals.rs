@@ -60,7 +60,7 @@ fn tilted_furnace(albedo: f32, le: f32) -> Scene {
 #[test]
 fn tilted_normals_in_a_furnace_never_gain_energy() {
     let (albedo, le) = (0.7, 1.0);
-    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3 } };
+    let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3, ..PtSettings::default() } };
     let stats = pixel_stats(&tilted_furnace(albedo, le), &pt, 2000, 4);
     let n = stats.mean.len() as f64;
     let mean = stats.mean.iter().fold(DVec3::ZERO, |a, &v| a + v).x / n;

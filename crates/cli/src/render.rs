@@ -5,6 +5,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use pathspace::film::{write_exr, write_png, Film};
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{render_pass, PixelEstimator, Progress, RayStats};
 use pathspace::scene::{load_scene, Scene};
@@ -17,6 +18,8 @@ use std::time::{Duration, Instant};
 pub enum IntegratorKind {
     /// Unidirectional path tracing with next-event estimation and MIS: the unbiased baseline.
     Pt,
+    /// Bidirectional path tracing: every connection strategy, MIS-weighted.
+    Bdpt,
 }
 
 /// Arguments of `caustic render`.
@@ -156,6 +159,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
 
     let estimator: Box<dyn PixelEstimator> = match a.integrator {
         IntegratorKind::Pt => Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } }),
+        IntegratorKind::Bdpt => Box::new(Bdpt { settings: BdptSettings { max_depth: settings.max_depth } }),
     };
 
     let (w, h) = (scene.camera.width, scene.camera.height);

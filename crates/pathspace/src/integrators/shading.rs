@@ -38,7 +38,14 @@ impl<'a> ShadingPoint<'a> {
     /// Prepares to scatter at `hit`, with `wo` pointing away from the surface.
     pub fn new(hit: SurfaceHit, wo: Vec3, material: &'a Material, mode: TransportMode) -> Self {
         let frame = Frame::from_normal(hit.ns);
-        Self { hit, frame, wo, wo_local: frame.to_local(wo), material, mode }
+        Self {
+            hit,
+            frame,
+            wo,
+            wo_local: frame.to_local(wo),
+            material,
+            mode,
+        }
     }
 
     /// True when `wo` lies on a consistent side of the surface.
@@ -46,14 +53,42 @@ impl<'a> ShadingPoint<'a> {
         sides_agree(self.wo, self.hit.ng, self.wo_local)
     }
 
-    /// f(wo, wi) · |cos(wi, ns)| and the density of sampling `wi`, for a world direction `wi`.
+    /// f(wo, wi) · |cos(wi, ns)| and the density of sampling `wi`, for a world direction `wi`. On paths
+    /// that carry importance the value includes the adjoint correction for shading normals.
     pub fn eval(&self, wi: Vec3) -> (Rgb, PdfSolidAngle) {
         let wi_local = self.frame.to_local(wi);
         if !self.valid() || !sides_agree(wi, self.hit.ng, wi_local) {
             return (Rgb::ZERO, PdfSolidAngle(0.0));
         }
-        let f = self.material.eval(self.wo_local, wi_local, self.mode) * wi_local.z.abs();
+        let f = self.material.eval(self.wo_local, wi_local, self.mode)
+            * wi_local.z.abs()
+            * self.shading_correction(wi, wi_local);
         (f, self.material.pdf(self.wo_local, wi_local, self.mode))
+    }
+
+    /// Density of sampling `wo` had the walk arrived from `wi` instead (the reverse density).
+    pub fn pdf_reverse(&self, wi: Vec3) -> PdfSolidAngle {
+        let wi_local = self.frame.to_local(wi);
+        if !self.valid() || !sides_agree(wi, self.hit.ng, wi_local) {
+            return PdfSolidAngle(0.0);
+        }
+        self.material.pdf(wi_local, self.wo_local, self.mode)
+    }
+
+    /// Veach's correction that keeps shading normals from breaking the symmetry of light transport
+    /// when importance is carried: |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|); 1 for radiance.
+    #[inline]
+    fn shading_correction(&self, wi: Vec3, wi_local: Vec3) -> f32 {
+        if self.mode == TransportMode::Radiance {
+            return 1.0;
+        }
+        let num = self.wo_local.z.abs() * wi.dot(self.hit.ng).abs();
+        let den = self.wo.dot(self.hit.ng).abs() * wi_local.z.abs();
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
     }
 
     /// Samples an incident direction: (world direction, the sample record). The weight f |cos| / pdf is
@@ -70,6 +105,8 @@ impl<'a> ShadingPoint<'a> {
         if !sides_agree(wi, self.hit.ng, s.wi) {
             return None;
         }
+        let mut s = s;
+        s.f *= self.shading_correction(wi, s.wi);
         Some((wi, s))
     }
 }

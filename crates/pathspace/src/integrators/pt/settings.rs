@@ -10,10 +10,18 @@ pub struct PtSettings {
     pub max_depth: u32,
     /// Number of bounces before Russian roulette may end a path. Default 3.
     pub rr_depth: u32,
+    /// Paths with fewer scattering events than this contribute nothing. Default 0. With
+    /// `min_depth = max_depth = d` the image holds the light of depth d alone, which the tests compare
+    /// with single bidirectional strategies.
+    pub min_depth: u32,
 }
 
 impl Default for PtSettings {
     fn default() -> Self {
-        Self { max_depth: 16, rr_depth: 3 }
+        Self {
+            max_depth: 16,
+            rr_depth: 3,
+            min_depth: 0,
+        }
     }
 }

@@ -20,7 +20,13 @@ pub struct PathTracer {
 impl PathTracer {
     /// Radiance arriving along `ray`. Random numbers come from the camera stream in a fixed pattern per
     /// bounce (light choice, light point, BSDF lobe and direction, roulette).
-    pub fn radiance(&self, scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, rays: &mut RayStats) -> Rgb {
+    pub fn radiance(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        sampler: &mut dyn Sampler,
+        rays: &mut RayStats,
+    ) -> Rgb {
         let mut l = Rgb::ZERO;
         let mut beta = Rgb::ONE;
         let mut eta_scale = 1.0f32;
@@ -31,16 +37,21 @@ impl PathTracer {
         sampler.start_stream(Stream::Camera);
         loop {
             rays.extension += 1;
-            let Some(hit) = scene.intersect(&ray) else { break };
+            let Some(hit) = scene.intersect(&ray) else {
+                break;
+            };
             let wo = -ray.dir.normalize();
-            if let Some((li, light)) = scene.area_light(&hit) {
-                let le = light.le(hit.ng, wo);
-                if le != Rgb::ZERO {
-                    if specular {
-                        l += beta * le;
-                    } else {
-                        let pdf_light = scene.light_distribution.pmf(li as usize) * light.pdf_li(prev_p, hit.p, hit.ng).0;
-                        l += beta * le * power_heuristic(prev_bsdf_pdf, pdf_light);
+            if bounces >= self.settings.min_depth {
+                if let Some((li, light)) = scene.area_light(&hit) {
+                    let le = light.le(hit.ng, wo);
+                    if le != Rgb::ZERO {
+                        if specular {
+                            l += beta * le;
+                        } else {
+                            let pdf_light = scene.light_distribution.pmf(li as usize)
+                                * light.pdf_li(prev_p, hit.p, hit.ng).0;
+                            l += beta * le * power_heuristic(prev_bsdf_pdf, pdf_light);
+                        }
                     }
                 }
             }
@@ -55,11 +66,13 @@ impl PathTracer {
             let u_dir = sampler.next_2d();
             let u_rr = sampler.next_1d();
 
-            if !sp.material.is_delta() {
+            if !sp.material.is_delta() && bounces + 1 >= self.settings.min_depth {
                 l += beta * self.next_event(scene, &sp, u_light, u_prim, u_point, rays);
             }
 
-            let Some((wi, bs)) = sp.sample(u_lobe, u_dir) else { break };
+            let Some((wi, bs)) = sp.sample(u_lobe, u_dir) else {
+                break;
+            };
             let cos = bs.wi.z.abs();
             beta *= bs.f * (cos / bs.pdf.0);
             if !crate::color::is_finite(beta) || beta == Rgb::ZERO {
@@ -88,10 +101,22 @@ impl PathTracer {
         l
     }
 
-    fn next_event(&self, scene: &Scene, sp: &ShadingPoint, u_light: f32, u_prim: f32, u_point: Vec2, rays: &mut RayStats) -> Rgb {
-        let Some((li, p_light, _)) = scene.light_distribution.sample(u_light) else { return Rgb::ZERO };
+    fn next_event(
+        &self,
+        scene: &Scene,
+        sp: &ShadingPoint,
+        u_light: f32,
+        u_prim: f32,
+        u_point: Vec2,
+        rays: &mut RayStats,
+    ) -> Rgb {
+        let Some((li, p_light, _)) = scene.light_distribution.sample(u_light) else {
+            return Rgb::ZERO;
+        };
         let light = &scene.lights[li];
-        let Some(ls) = light.sample_li(&scene.geometry, sp.hit.p, u_prim, u_point) else { return Rgb::ZERO };
+        let Some(ls) = light.sample_li(&scene.geometry, sp.hit.p, u_prim, u_point) else {
+            return Rgb::ZERO;
+        };
         if ls.li == Rgb::ZERO {
             return Rgb::ZERO;
         }
@@ -115,7 +140,14 @@ impl PathTracer {
 }
 
 impl PixelEstimator for PathTracer {
-    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
+    fn estimate(
+        &self,
+        scene: &Scene,
+        x: u32,
+        y: u32,
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+    ) {
         sampler.start_stream(Stream::Camera);
         let jitter = sampler.next_2d();
         let lens = sampler.next_2d();

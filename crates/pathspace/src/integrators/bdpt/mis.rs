@@ -1,0 +1,125 @@
+//! Multiple importance sampling across the strategies (s, t) that can produce the same path.
+//!
+//! Caustic uses the balance heuristic. Every strategy's density differs from its neighbour's by the
+//! ratio of one vertex's reverse and forward densities, so the weight of (s, t) is 1 / (1 + Σ r_i) with
+//! r_i running products of those ratios along both subpaths. The balance heuristic keeps the weights of
+//! one path summing to exactly one under this recursion, and it is the weight the multiplexed
+//! Metropolis target multiplies back out (Hachisuka et al. 2014), so the two integrators share one
+//! definition. Densities of delta vertices are zero and are remapped to one, and strategies that would
+//! have to connect at a delta vertex (or start at a delta light) are left out of the sum, as in Veach's
+//! thesis.
+
+use super::Vertex;
+use crate::scene::Scene;
+
+/// The densities that the weight of one strategy reads, per vertex.
+#[derive(Clone, Copy, Debug)]
+struct Densities {
+    fwd: f32,
+    rev: f32,
+    delta: bool,
+}
+
+impl Densities {
+    fn of(v: &Vertex) -> Self {
+        Self {
+            fwd: v.pdf_fwd.0,
+            rev: v.pdf_rev.0,
+            delta: v.delta,
+        }
+    }
+}
+
+#[inline]
+fn remap0(x: f32) -> f32 {
+    if x != 0.0 {
+        x
+    } else {
+        1.0
+    }
+}
+
+/// Balance-heuristic weight of connecting light vertex s - 1 with camera vertex t - 1. `sampled` is
+/// the freshly sampled endpoint that replaces light[0] when s = 1 or camera[0] when t = 1.
+pub fn mis_weight(
+    scene: &Scene,
+    light: &[Vertex],
+    camera: &[Vertex],
+    sampled: Option<&Vertex>,
+    s: usize,
+    t: usize,
+) -> f32 {
+    if s + t == 2 {
+        return 1.0;
+    }
+    let vertex_light = |i: usize| -> Vertex {
+        if s == 1 && i == 0 {
+            *sampled.expect("s = 1 samples its light vertex")
+        } else {
+            light[i]
+        }
+    };
+    let vertex_camera = |i: usize| -> Vertex {
+        if t == 1 && i == 0 {
+            *sampled.expect("t = 1 samples its camera vertex")
+        } else {
+            camera[i]
+        }
+    };
+    let qs = (s > 0).then(|| vertex_light(s - 1));
+    let pt = (t > 0).then(|| vertex_camera(t - 1));
+    let qs_minus = (s > 1).then(|| vertex_light(s - 2));
+    let pt_minus = (t > 1).then(|| vertex_camera(t - 2));
+
+    // Densities of the connection's endpoints and their neighbours as the other side would generate them.
+    let mut cam: Vec<Densities> = (0..t).map(|i| Densities::of(&vertex_camera(i))).collect();
+    let mut lig: Vec<Densities> = (0..s).map(|i| Densities::of(&vertex_light(i))).collect();
+    if let Some(pt) = &pt {
+        let d = &mut cam[t - 1];
+        d.delta = false;
+        d.rev = match &qs {
+            Some(qs) => qs.pdf(scene, qs_minus.as_ref(), pt).0,
+            None => pt.pdf_light_origin(scene).0,
+        };
+    }
+    if let (Some(pt), Some(pm)) = (&pt, &pt_minus) {
+        cam[t - 2].rev = match &qs {
+            Some(qs) => pt.pdf(scene, Some(qs), pm).0,
+            None => pt.pdf_light(scene, pm).0,
+        };
+    }
+    if let (Some(qs), Some(pt)) = (&qs, &pt) {
+        let d = &mut lig[s - 1];
+        d.delta = false;
+        d.rev = pt.pdf(scene, pt_minus.as_ref(), qs).0;
+    }
+    if let (Some(qs), Some(qm), Some(pt)) = (&qs, &qs_minus, &pt) {
+        lig[s - 2].rev = qs.pdf(scene, Some(pt), qm).0;
+    }
+
+    let mut sum = 0.0f32;
+    // Strategies with fewer light vertices: move the connection towards the camera end.
+    let mut r = 1.0f32;
+    for i in (1..t).rev() {
+        r *= remap0(cam[i].rev) / remap0(cam[i].fwd);
+        if !cam[i].delta && !cam[i - 1].delta {
+            sum += r;
+        }
+    }
+    // Strategies with more light vertices: move the connection towards the light end.
+    r = 1.0;
+    let delta_light = s > 0 && vertex_light(0).is_delta_light(scene);
+    for i in (0..s).rev() {
+        r *= remap0(lig[i].rev) / remap0(lig[i].fwd);
+        let prev_delta = if i > 0 { lig[i - 1].delta } else { delta_light };
+        if !lig[i].delta && !prev_delta {
+            sum += r;
+        }
+    }
+    let w = 1.0 / (1.0 + sum);
+    if w.is_finite() {
+        w
+    } else {
+        0.0
+    }
+}

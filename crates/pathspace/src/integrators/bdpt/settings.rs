@@ -1,0 +1,17 @@
+//! Settings of bidirectional path tracing.
+
+use serde::Deserialize;
+
+/// Bidirectional path tracing settings.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct BdptSettings {
+    /// Largest number of scattering events on a path (1 = direct light only). Default 16.
+    pub max_depth: u32,
+}
+
+impl Default for BdptSettings {
+    fn default() -> Self {
+        Self { max_depth: 16 }
+    }
+}

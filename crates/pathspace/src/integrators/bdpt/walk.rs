@@ -1,0 +1,146 @@
+//! Camera and light subpaths by random walk.
+
+use super::Vertex;
+use crate::color::{is_finite, Rgb};
+use crate::geometry::Ray;
+use crate::integrators::{RayStats, ShadingPoint};
+use crate::materials::TransportMode;
+use crate::measure::{PdfArea, PdfSolidAngle};
+use crate::sampling::{Sampler, Stream};
+use crate::scene::Scene;
+use glam::Vec2;
+
+/// Extends `path` (which holds its first vertex) by tracing `ray` and sampling BSDFs until it holds
+/// `max_vertices` vertices, the path leaves the scene, or it is absorbed. Each bounce reads three
+/// numbers from the sampler's current stream.
+pub fn random_walk(
+    scene: &Scene,
+    mut ray: Ray,
+    sampler: &mut dyn Sampler,
+    mut beta: Rgb,
+    pdf_dir: PdfSolidAngle,
+    max_vertices: usize,
+    mode: TransportMode,
+    path: &mut Vec<Vertex>,
+    rays: &mut RayStats,
+) {
+    let mut pdf_fwd = pdf_dir;
+    while path.len() < max_vertices {
+        rays.extension += 1;
+        let Some(hit) = scene.intersect(&ray) else {
+            break;
+        };
+        let wo = (-ray.dir).normalize();
+        let prev = *path.last().expect("a walk starts from a vertex");
+        let mut v = Vertex::surface(hit, wo, beta);
+        v.pdf_fwd = prev.convert_density(pdf_fwd, &v);
+        path.push(v);
+        if path.len() >= max_vertices {
+            break;
+        }
+        let uc = sampler.next_1d();
+        let u = sampler.next_2d();
+        let sp = ShadingPoint::new(hit, wo, scene.material(&hit), mode);
+        let Some((wi, bs)) = sp.sample(uc, u) else {
+            break;
+        };
+        beta *= bs.f * (bs.wi.z.abs() / bs.pdf.0);
+        if !is_finite(beta) || beta == Rgb::ZERO {
+            break;
+        }
+        let n = path.len();
+        let (fwd, rev) = if bs.delta {
+            path[n - 1].delta = true;
+            (PdfSolidAngle(0.0), PdfSolidAngle(0.0))
+        } else {
+            (bs.pdf, sp.pdf_reverse(wi))
+        };
+        pdf_fwd = fwd;
+        let cur = path[n - 1];
+        path[n - 2].pdf_rev = cur.convert_density(rev, &path[n - 2]);
+        ray = hit.spawn_ray(wi);
+    }
+}
+
+/// The camera subpath through raster position `raster` (the first vertex is on the lens). Reads the lens
+/// sample and then each bounce from the camera stream.
+pub fn camera_subpath(
+    scene: &Scene,
+    raster: Vec2,
+    sampler: &mut dyn Sampler,
+    max_vertices: usize,
+    path: &mut Vec<Vertex>,
+    rays: &mut RayStats,
+) {
+    path.clear();
+    if max_vertices == 0 {
+        return;
+    }
+    sampler.start_stream(Stream::Camera);
+    let lens = sampler.next_2d();
+    let ray = scene.camera.generate_ray(raster, lens);
+    // Camera rays are generated with density We, so the lens vertex starts with unit throughput.
+    path.push(Vertex::camera(ray.origin, Rgb::ONE));
+    let (_, pdf_dir) = scene.camera.pdf_we(ray.dir);
+    random_walk(
+        scene,
+        ray,
+        sampler,
+        Rgb::ONE,
+        pdf_dir,
+        max_vertices,
+        TransportMode::Radiance,
+        path,
+        rays,
+    );
+}
+
+/// The light subpath: a light chosen in proportion to power, a point and direction on it, then each
+/// bounce, all from the light stream.
+pub fn light_subpath(
+    scene: &Scene,
+    sampler: &mut dyn Sampler,
+    max_vertices: usize,
+    path: &mut Vec<Vertex>,
+    rays: &mut RayStats,
+) {
+    path.clear();
+    if max_vertices == 0 {
+        return;
+    }
+    sampler.start_stream(Stream::Light);
+    let u_light = sampler.next_1d();
+    let u_prim = sampler.next_1d();
+    let u_pos = sampler.next_2d();
+    let u_dir = sampler.next_2d();
+    let Some((li, pmf, _)) = scene.light_distribution.sample(u_light) else {
+        return;
+    };
+    let light = &scene.lights[li];
+    let Some(e) = light.sample_le(&scene.geometry, u_prim, u_pos, u_dir) else {
+        return;
+    };
+    if e.le == Rgb::ZERO || !(e.pdf_pos.0 > 0.0) || !(e.pdf_dir.0 > 0.0) {
+        return;
+    }
+    let delta = light.is_delta();
+    let ng = if delta { glam::Vec3::ZERO } else { e.n };
+    let pdf_origin = PdfArea(pmf * e.pdf_pos.0);
+    path.push(Vertex::light(
+        li as u32, e.p, e.p_error, ng, e.le, pdf_origin,
+    ));
+    let cos = if delta { 1.0 } else { e.n.dot(e.dir).abs() };
+    let beta = e.le * (cos / (pdf_origin.0 * e.pdf_dir.0));
+    let origin = crate::geometry::offset_ray_origin(e.p, e.p_error, e.n, e.dir);
+    random_walk(
+        scene,
+        Ray::new(origin, e.dir),
+        sampler,
+        beta,
+        e.pdf_dir,
+        max_vertices,
+        TransportMode::Importance,
+        path,
+        rays,
+    );
+}

@@ -1,0 +1,262 @@
+//! One bidirectional sample: the pixel estimator, and the path evaluations that Metropolis chains run
+//! on.
+
+use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
+use crate::color::{luminance, Rgb};
+use crate::integrators::{PixelEstimator, RayStats, SampleOutput};
+use crate::sampling::{Sampler, Stream};
+use crate::scene::Scene;
+use glam::Vec2;
+
+/// Bidirectional path tracer.
+#[derive(Clone, Copy, Debug)]
+pub struct Bdpt {
+    /// Settings.
+    pub settings: BdptSettings,
+}
+
+/// One strategy's result on one sample, for the per-strategy debug images.
+#[derive(Clone, Copy, Debug)]
+pub struct StrategyRecord {
+    /// Light vertices.
+    pub s: usize,
+    /// Camera vertices.
+    pub t: usize,
+    /// Where it lands.
+    pub raster: Vec2,
+    /// Unweighted contribution.
+    pub l: Rgb,
+    /// MIS weight.
+    pub weight: f32,
+}
+
+/// The value of a path evaluated from a sample stream: where its light lands and the scalar that a
+/// Metropolis chain targets.
+#[derive(Clone, Debug, Default)]
+pub struct PathContribution {
+    /// Contributions to raster positions.
+    pub splats: Vec<(Vec2, Rgb)>,
+    /// Luminance of the sum of the splats.
+    pub contribution: f32,
+    /// Rays traced.
+    pub rays: RayStats,
+}
+
+impl PathContribution {
+    fn finish(mut self) -> Self {
+        let sum = self.splats.iter().fold(Rgb::ZERO, |a, (_, v)| a + *v);
+        self.contribution = luminance(sum);
+        self
+    }
+}
+
+/// Number of strategies (s, t) with t >= 1 for paths of `depth` scattering events.
+pub fn strategy_count(depth: u32) -> u32 {
+    if depth == 0 {
+        1
+    } else {
+        depth + 2
+    }
+}
+
+/// Scratch space of one sample.
+#[derive(Default)]
+struct Paths {
+    camera: Vec<Vertex>,
+    light: Vec<Vertex>,
+}
+
+impl Bdpt {
+    /// All strategies of one camera subpath through `raster` and one light subpath. `emit` receives
+    /// each weighted contribution with its raster position when it is light tracing (t = 1), or None
+    /// when it belongs to `raster`. `record` sees each strategy when given.
+    fn sample(
+        &self,
+        scene: &Scene,
+        raster: Vec2,
+        sampler: &mut dyn Sampler,
+        rays: &mut RayStats,
+        mut emit: impl FnMut(Option<Vec2>, Rgb),
+        mut record: Option<&mut dyn FnMut(StrategyRecord)>,
+    ) {
+        let max_depth = self.settings.max_depth as usize;
+        let mut p = Paths::default();
+        camera_subpath(
+            scene,
+            raster,
+            sampler,
+            max_depth.saturating_add(2),
+            &mut p.camera,
+            rays,
+        );
+        light_subpath(
+            scene,
+            sampler,
+            max_depth.saturating_add(1),
+            &mut p.light,
+            rays,
+        );
+        sampler.start_stream(Stream::Connection);
+        for t in 1..=p.camera.len() {
+            for s in 0..=p.light.len() {
+                let depth = (s + t) as i64 - 2;
+                if (s == 1 && t == 1) || depth < 0 || depth > max_depth as i64 {
+                    continue;
+                }
+                let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
+                    continue;
+                };
+                if let Some(rec) = record.as_deref_mut() {
+                    rec(StrategyRecord {
+                        s,
+                        t,
+                        raster: c.raster.unwrap_or(raster),
+                        l: c.l,
+                        weight: c.weight,
+                    });
+                }
+                emit(c.raster, c.l * c.weight);
+            }
+        }
+    }
+
+    /// One sample of pixel (x, y), also reporting every strategy to `record`.
+    pub fn estimate_recorded(
+        &self,
+        scene: &Scene,
+        x: u32,
+        y: u32,
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+        record: &mut dyn FnMut(StrategyRecord),
+    ) {
+        self.estimate_inner(scene, x, y, sampler, out, Some(record));
+    }
+
+    fn estimate_inner(
+        &self,
+        scene: &Scene,
+        x: u32,
+        y: u32,
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+        record: Option<&mut dyn FnMut(StrategyRecord)>,
+    ) {
+        sampler.start_stream(Stream::Camera);
+        let raster = Vec2::new(x as f32, y as f32) + sampler.next_2d();
+        let mut value = Rgb::ZERO;
+        let mut splats = std::mem::take(&mut out.splats);
+        let mut rays = RayStats::default();
+        self.sample(
+            scene,
+            raster,
+            sampler,
+            &mut rays,
+            |at, v| match at {
+                None => value += v,
+                Some(p) => splats.push((p, v)),
+            },
+            record,
+        );
+        out.value = value;
+        out.splats = splats;
+        out.rays += rays;
+    }
+}
+
+impl PixelEstimator for Bdpt {
+    fn estimate(
+        &self,
+        scene: &Scene,
+        x: u32,
+        y: u32,
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+    ) {
+        self.estimate_inner(scene, x, y, sampler, out, None);
+    }
+}
+
+/// Uniform raster position over the whole image from the camera stream.
+fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> Vec2 {
+    sampler.start_stream(Stream::Camera);
+    let u = sampler.next_2d();
+    Vec2::new(
+        u.x * scene.camera.width as f32,
+        u.y * scene.camera.height as f32,
+    )
+}
+
+/// Full bidirectional evaluation of one state: the raster position, both subpaths and every
+/// strategy, MIS-weighted. The image estimate of a pixel is (pixel count) x the mean of the splats
+/// landing in it.
+pub fn evaluate_full(
+    scene: &Scene,
+    settings: &BdptSettings,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
+    let raster = sample_raster(scene, sampler);
+    let mut out = PathContribution::default();
+    let bdpt = Bdpt {
+        settings: *settings,
+    };
+    let mut splats = Vec::new();
+    bdpt.sample(
+        scene,
+        raster,
+        sampler,
+        &mut out.rays,
+        |at, v| splats.push((at.unwrap_or(raster), v)),
+        None,
+    );
+    out.splats = splats;
+    out.finish()
+}
+
+/// One strategy of one depth (multiplexed): the strategy is `strategy` or, when None, chosen by the
+/// first number of the connection stream among the [`strategy_count`] strategies of `depth`. The
+/// contribution is the MIS-weighted connection times the number of strategies, so its mean over the
+/// strategy choice is the full bidirectional estimate of that depth.
+pub fn evaluate_strategy(
+    scene: &Scene,
+    depth: u32,
+    strategy: Option<(usize, usize)>,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
+    let mut out = PathContribution::default();
+    let n = strategy_count(depth);
+    let (s, t) = match strategy {
+        Some(st) => st,
+        None => {
+            sampler.start_stream(Stream::Connection);
+            let u = sampler.next_1d();
+            if depth == 0 {
+                (0, 2)
+            } else {
+                let s = ((u * n as f32) as u32).min(depth + 1) as usize;
+                (s, depth as usize + 2 - s)
+            }
+        }
+    };
+    if s + t != depth as usize + 2 || t == 0 || (s == 1 && t == 1) {
+        return out;
+    }
+    let raster = sample_raster(scene, sampler);
+    let mut camera = Vec::new();
+    let mut light = Vec::new();
+    camera_subpath(scene, raster, sampler, t, &mut camera, &mut out.rays);
+    if camera.len() != t {
+        return out;
+    }
+    light_subpath(scene, sampler, s, &mut light, &mut out.rays);
+    if light.len() != s {
+        return out;
+    }
+    sampler.start_stream(Stream::Connection);
+    if let Some(c) = connect(scene, &light, &camera, s, t, sampler, &mut out.rays) {
+        let scale = if strategy.is_some() { 1.0 } else { n as f32 };
+        out.splats
+            .push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
+    }
+    out.finish()
+}

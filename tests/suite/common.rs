@@ -35,6 +35,9 @@ pub fn camera(pos: Vec3, target: Vec3, fov_deg: f32, w: u32, h: u32) -> Camera {
 pub struct CornellExtras {
     /// A sphere of this material in the middle of the floor.
     pub sphere: Option<Material>,
+    /// Half the side of the square light; 0 means the default 0.25 (a light a sixteenth of the
+    /// ceiling).
+    pub light_half_size: f32,
 }
 
 /// The Cornell box, a cube [-1, 1]³ open towards +z, with a small area light under the ceiling, mapped
@@ -54,7 +57,8 @@ pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
     b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0)) * Mat4::from_rotation_y(FRAC_PI_2))), red, black, false);
     b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0)) * Mat4::from_rotation_y(-FRAC_PI_2))), green, black, false);
     // Light: a 0.5 x 0.5 square just below the ceiling, facing down.
-    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2) * Mat4::from_scale(Vec3::new(0.25, 0.25, 1.0));
+    let half = if extras.light_half_size > 0.0 { extras.light_half_size } else { 0.25 };
+    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2) * Mat4::from_scale(Vec3::new(half, half, 1.0));
     b.add_triangles(rect(t(light_m)), white, Rgb::new(17.0, 12.0, 4.0), false);
     if let Some(m) = extras.sphere {
         let mat = b.add_material(m);
@@ -88,6 +92,35 @@ pub struct PixelStats {
     pub mean: Vec<DVec3>,
     /// Estimated variance of each mean (sample variance / n).
     pub var: Vec<DVec3>,
+    /// When the variance comes from this many batch images rather than from many samples.
+    pub batches: Option<u32>,
+}
+
+/// Per-pixel statistics from `batches` independent renders of `spp` samples per pixel each (through
+/// the orchestrator, so light-tracing splats count). The variance comes from the spread of the batch
+/// images, so each pixel's z-score follows Student's t with `batches - 1` degrees of freedom; the
+/// chi-square assertions correct for that.
+pub fn batch_stats(scene: &Scene, est: &dyn PixelEstimator, spp: u32, batches: u32, seed: u64) -> PixelStats {
+    use pathspace::film::Film;
+    use pathspace::integrators::{render_pass, Progress};
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let n = (w * h) as usize;
+    let (mut s1, mut s2) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
+    for b in 0..batches {
+        let mut film = Film::new(w, h);
+        render_pass(scene, est, seed.wrapping_mul(1_000_003).wrapping_add(b as u64), 0, spp, &mut film, &Progress::default()).unwrap();
+        assert_eq!(film.dropped(), 0, "non-finite samples were dropped");
+        let img = film.image(1.0 / spp as f64, 1.0 / spp as f64);
+        for (i, v) in img.iter().enumerate() {
+            let v = v.as_dvec3();
+            s1[i] += v;
+            s2[i] += v * v;
+        }
+    }
+    let bf = batches as f64;
+    let mean: Vec<DVec3> = s1.iter().map(|v| *v / bf).collect();
+    let var = s2.iter().zip(&mean).map(|(q, m)| ((*q / bf - *m * *m) * bf / (bf - 1.0)).max(DVec3::ZERO) / bf).collect();
+    PixelStats { width: w, height: h, mean, var, batches: Some(batches) }
 }
 
 /// Runs `n` samples per pixel with seeds derived from `seed`, keeping per-pixel statistics.
@@ -114,7 +147,7 @@ pub fn pixel_stats(scene: &Scene, est: &dyn PixelEstimator, n: u32, seed: u64) -
             (m, var)
         })
         .unzip();
-    PixelStats { width: w, height: h, mean, var }
+    PixelStats { width: w, height: h, mean, var, batches: None }
 }
 
 impl PixelStats {
@@ -134,7 +167,7 @@ impl PixelStats {
                 var[j] += self.var[i] / (kk * kk);
             }
         }
-        PixelStats { width: bw, height: bh, mean, var }
+        PixelStats { width: bw, height: bh, mean, var, batches: self.batches }
     }
 }
 
@@ -204,8 +237,40 @@ pub fn chi2_against(a: &PixelStats, c: usize, exact: impl Fn(usize) -> DVec3) ->
 /// Asserts that two estimates agree in every channel, each channel at significance `alpha`.
 pub fn assert_agree(what: &str, a: &PixelStats, b: &PixelStats, alpha: f64) {
     for c in 0..3 {
-        assert_chi2(&format!("{what} (channel {c})"), chi2_between(a, b, c), alpha);
+        let (chi2, dof) = chi2_between(a, b, c);
+        assert_chi2(&format!("{what} (channel {c})"), (chi2 / t_inflation(a, b), dof), alpha);
     }
+}
+
+/// Expected value of a squared z-score whose variance was estimated from few batches: Student's t with
+/// nu degrees of freedom has E[t²] = nu / (nu - 2). With two independent estimates the smaller batch
+/// count is the conservative choice of nu.
+pub fn t_inflation(a: &PixelStats, b: &PixelStats) -> f64 {
+    match a.batches.into_iter().chain(b.batches).min() {
+        Some(n) => {
+            let nu = n as f64 - 1.0;
+            nu / (nu - 2.0)
+        }
+        None => 1.0,
+    }
+}
+
+/// Image mean of channel-weighted luminance with its standard error (pixels are independent; the
+/// channels of one pixel are bounded as fully correlated).
+pub fn mean_luminance(a: &PixelStats) -> (f64, f64) {
+    let wts = DVec3::new(0.2126, 0.7152, 0.0722);
+    let n = a.mean.len() as f64;
+    let m = a.mean.iter().map(|v| v.dot(wts)).sum::<f64>() / n;
+    let var = a
+        .var
+        .iter()
+        .map(|v| {
+            let s = v.x.sqrt() * wts.x + v.y.sqrt() * wts.y + v.z.sqrt() * wts.z;
+            s * s
+        })
+        .sum::<f64>()
+        / (n * n);
+    (m, var.sqrt())
 }
 
 /// Asserts a chi-square statistic is consistent with its degrees of freedom at significance `alpha`

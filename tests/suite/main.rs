@@ -3,11 +3,13 @@
 //! Every tolerance is derived from the measured variance (chi-square over pixels at a stated
 //! significance), so a test fails when the estimator is biased, not when it is merely noisy.
 
+mod bdpt;
 mod common;
 mod determinism;
 mod direct_light;
 mod furnace;
 mod glass_invisible;
+mod mis;
 mod scale;
 mod shading_normals;
 

@@ -60,6 +60,8 @@ fn assert_mean_luminance_close(what: &str, a: &PixelStats, b: &PixelStats, rel: 
     // The measurement must be able to resolve the tolerance, and the difference must be within it.
     assert!(se < 0.25 * rel * mb, "{what}: too noisy to check {rel} (se {se})");
     assert!((ma - mb).abs() < rel * mb, "{what}: mean luminance {ma} vs {mb}");
+    let z = (ma - mb) / se;
+    assert!(z.abs() < crate::common::normal_quantile_upper(ALPHA / 2.0), "{what}: means differ significantly (z = {z:.2})");
 }
 
 #[test]
@@ -83,8 +85,8 @@ fn bdpt_and_the_path_tracer_agree_on_mean_luminance() {
         // Light seen directly is left out of both (its pixel-edge noise is large and identical in
         // kind); every path of depth 1 to 5 is compared.
         let est = Strategies { bdpt: bdpt(5), keep: |s, t| s + t > 2, weighted: true };
-        let a = batch_stats(&scene, &est, 1000, 40, 21);
-        let b = pixel_stats(&scene, &pt(5, 1), 50_000, 22);
+        let a = batch_stats(&scene, &est, 2000, 40, 21);
+        let b = pixel_stats(&scene, &pt(5, 1), 250_000, 22);
         assert_mean_luminance_close(&format!("bdpt vs pt, {name}"), &a, &b, 0.005);
     }
 }

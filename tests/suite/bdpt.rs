@@ -128,3 +128,28 @@ fn light_tracing_alone_matches_the_path_tracer() {
     let b = pixel_stats(&scene, &pt(5, 1), 2000, 8);
     assert_agree("light tracing vs pt", &a, &b, ALPHA);
 }
+
+#[test]
+fn strategy_images_sum_to_the_bidirectional_image() {
+    use pathspace::film::Film;
+    use pathspace::integrators::bdpt::{render_strategy_images, strategy_list};
+    use pathspace::integrators::{render_pass, Progress};
+    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(pathspace::materials::Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() }, 12, 12);
+    let b = bdpt(4);
+    let images = render_strategy_images(&scene, &b, 5, 4, 9, &Progress::default()).unwrap();
+    assert_eq!(images.len(), strategy_list(4).len());
+    let mut film = Film::new(12, 12);
+    render_pass(&scene, &b, 9, 0, 4, &mut film, &Progress::default()).unwrap();
+    let reference = film.image(0.25, 0.25);
+    let mut sum = vec![Rgb::ZERO; reference.len()];
+    for im in &images {
+        for (s, p) in sum.iter_mut().zip(im.weighted.image(0.25, 0.25)) {
+            *s += p;
+        }
+    }
+    // The same samples, summed in another order: equal up to float rounding.
+    for (i, (a, r)) in sum.iter().zip(&reference).enumerate() {
+        assert!((*a - *r).abs().max_element() <= 1e-4 * r.max_element().max(1e-3), "pixel {i}: {a} vs {r}");
+    }
+    assert!(reference.iter().any(|p| p.max_element() > 0.0));
+}

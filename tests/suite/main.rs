@@ -7,9 +7,11 @@ mod bdpt;
 mod common;
 mod determinism;
 mod direct_light;
+mod finite;
 mod furnace;
 mod glass_invisible;
 mod mis;
+mod point_caustic;
 mod scale;
 mod shading_normals;
 

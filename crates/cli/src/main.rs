@@ -2,6 +2,7 @@
 
 mod compare;
 mod render;
+mod strategies;
 
 
 use clap::{Parser, Subcommand};

@@ -54,6 +54,10 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Debug mode of `--integrator bdpt`: write, into this folder, the MIS-weighted and the unweighted
+    /// image of every strategy (s, t) up to depth 5, and their sum to the output.
+    #[arg(long, value_name = "DIR")]
+    pub strategies: Option<PathBuf>,
 }
 
 /// The PNG written beside an EXR.
@@ -156,6 +160,20 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     }
     let pool = pool.build().context("cannot start worker threads")?;
     let threads = pool.current_num_threads();
+
+    if let Some(dir) = &a.strategies {
+        if a.integrator != IntegratorKind::Bdpt {
+            bail!("--strategies needs --integrator bdpt");
+        }
+        if time.is_some() {
+            bail!("--strategies renders a sample count; use --spp instead of --time");
+        }
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        check_writable(&dir.join("s0_t2_weighted.exr"))?;
+        let bdpt = Bdpt { settings: BdptSettings { max_depth: settings.max_depth } };
+        let spp = spp.unwrap_or(settings.spp);
+        return crate::strategies::run(&scene, &bdpt, spp, settings.seed, dir, &a.output, a.exposure, &pool);
+    }
 
     let estimator: Box<dyn PixelEstimator> = match a.integrator {
         IntegratorKind::Pt => Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } }),

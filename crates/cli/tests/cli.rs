@@ -104,3 +104,18 @@ fn shipped_scenes_render() {
         assert!(stderr(&o).contains("dropped non-finite samples: 0"), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn strategies_mode_writes_every_strategy() {
+    let d = scratch("strategies");
+    let scene = repo().join("scenes/point-caustic.ron");
+    let dir = d.join("st");
+    let o = caustic(&["render", scene.to_str().unwrap(), "--integrator", "bdpt", "--strategies", dir.to_str().unwrap(), "--spp", "1", "-o", d.join("sum.exr").to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Depth 0: (0, 2); depth d >= 1: d + 2 strategies; up to depth 5: 1 + 3 + 4 + 5 + 6 + 7 = 26.
+    let exrs = std::fs::read_dir(&dir).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "exr")).count();
+    assert_eq!(exrs, 26 * 2);
+    assert!(dir.join("s4_t1_weighted.exr").exists() && dir.join("s0_t2_unweighted.png").exists());
+    let o = caustic(&["render", scene.to_str().unwrap(), "--strategies", dir.to_str().unwrap(), "--spp", "1", "-o", d.join("x.exr").to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("--integrator bdpt"), "{}", stderr(&o));
+}

@@ -10,7 +10,7 @@ mod orchestrator;
 pub mod pt;
 mod shading;
 
-pub use orchestrator::{render_pass, Progress};
+pub use orchestrator::{render_pass, run_bands, Progress, BAND_HEIGHT};
 pub use shading::ShadingPoint;
 
 use crate::color::Rgb;

@@ -44,47 +44,34 @@ pub fn render_pass(
     film: &mut Film,
     progress: &Progress,
 ) -> Option<RayStats> {
-    let (w, h) = (film.width, film.height);
-    let bands: Vec<u32> = (0..h.div_ceil(BAND_ROWS)).collect();
-    let results: Vec<Option<Band>> = bands
-        .par_iter()
-        .map(|&b| {
-            if progress.cancel.load(Ordering::Relaxed) {
-                return None;
-            }
-            let y0 = b * BAND_ROWS;
-            let y1 = (y0 + BAND_ROWS).min(h);
-            let mut band = Band { sums: vec![DVec3::ZERO; ((y1 - y0) * w) as usize], splats: Vec::new(), dropped: 0, rays: RayStats::default() };
-            let mut out = SampleOutput::default();
-            for y in y0..y1 {
-                for x in 0..w {
-                    let pixel = y as u64 * w as u64 + x as u64;
-                    let mut sum = DVec3::ZERO;
-                    for s in first..first + count {
-                        let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, s as u64));
-                        out.value = Rgb::ZERO;
-                        out.rays = RayStats::default();
-                        estimator.estimate(scene, x, y, &mut sampler, &mut out);
-                        band.rays += out.rays;
-                        if crate::color::is_finite(out.value) {
-                            sum += out.value.as_dvec3();
-                        } else {
-                            band.dropped += 1;
-                        }
-                        band.splats.append(&mut out.splats);
+    let w = film.width;
+    let results = run_bands(w, film.height, count, progress, |y0, y1| {
+        let mut band = Band { sums: vec![DVec3::ZERO; ((y1 - y0) * w) as usize], splats: Vec::new(), dropped: 0, rays: RayStats::default() };
+        let mut out = SampleOutput::default();
+        for y in y0..y1 {
+            for x in 0..w {
+                let pixel = y as u64 * w as u64 + x as u64;
+                let mut sum = DVec3::ZERO;
+                for s in first..first + count {
+                    let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, s as u64));
+                    out.value = Rgb::ZERO;
+                    out.rays = RayStats::default();
+                    estimator.estimate(scene, x, y, &mut sampler, &mut out);
+                    band.rays += out.rays;
+                    if crate::color::is_finite(out.value) {
+                        sum += out.value.as_dvec3();
+                    } else {
+                        band.dropped += 1;
                     }
-                    band.sums[((y - y0) * w + x) as usize] = sum;
+                    band.splats.append(&mut out.splats);
                 }
-                progress.samples.fetch_add(w as u64 * count as u64, Ordering::Relaxed);
+                band.sums[((y - y0) * w + x) as usize] = sum;
             }
-            Some(band)
-        })
-        .collect();
-    if results.iter().any(|r| r.is_none()) {
-        return None;
-    }
+        }
+        band
+    })?;
     let mut rays = RayStats::default();
-    for (b, band) in results.into_iter().flatten().enumerate() {
+    for (b, band) in results.into_iter().enumerate() {
         film.add_row_sums(b as u32 * BAND_ROWS, &band.sums);
         for (p, v) in band.splats {
             film.add_splat(p, v);
@@ -94,3 +81,27 @@ pub fn render_pass(
     }
     Some(rays)
 }
+
+/// Runs `work` on every band of `BAND_ROWS` rows of an image `height` rows tall, in parallel, and
+/// returns the results in band order. `samples` per pixel are reported to `progress` as bands finish.
+/// None when the render was cancelled.
+pub fn run_bands<T: Send>(width: u32, height: u32, samples: u32, progress: &Progress, work: impl Fn(u32, u32) -> T + Sync) -> Option<Vec<T>> {
+    let bands: Vec<u32> = (0..height.div_ceil(BAND_ROWS)).collect();
+    let results: Vec<Option<T>> = bands
+        .par_iter()
+        .map(|&b| {
+            if progress.cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let y0 = b * BAND_ROWS;
+            let y1 = (y0 + BAND_ROWS).min(height);
+            let r = work(y0, y1);
+            progress.samples.fetch_add(width as u64 * (y1 - y0) as u64 * samples as u64, Ordering::Relaxed);
+            Some(r)
+        })
+        .collect();
+    results.into_iter().collect()
+}
+
+/// Rows per band of [`run_bands`].
+pub const BAND_HEIGHT: u32 = BAND_ROWS;

@@ -19,6 +19,7 @@
 mod connect;
 pub mod mis;
 mod settings;
+mod strategies;
 mod vertex;
 mod walk;
 mod worker;
@@ -26,6 +27,7 @@ mod worker;
 pub use connect::{connect, Connection};
 pub use mis::mis_weight;
 pub use settings::BdptSettings;
+pub use strategies::{render_strategy_images, strategy_list, StrategyImages};
 pub use vertex::{Vertex, VertexKind};
 pub use walk::{camera_subpath, light_subpath, random_walk};
 pub use worker::{

@@ -1,0 +1,52 @@
+//! `caustic render --integrator bdpt --strategies DIR`: one image per bidirectional strategy.
+
+use anyhow::{Context, Result};
+use pathspace::color::Rgb;
+use pathspace::film::{write_exr, write_png};
+use pathspace::integrators::bdpt::{render_strategy_images, Bdpt};
+use pathspace::integrators::Progress;
+use pathspace::scene::Scene;
+use std::path::Path;
+use std::time::Instant;
+
+/// Deepest strategies written.
+const MAX_DEBUG_DEPTH: u32 = 5;
+
+/// Renders the strategy images and writes them, with their sum to `output`.
+pub fn run(scene: &Scene, bdpt: &Bdpt, spp: u32, seed: u64, dir: &Path, output: &Path, exposure: f32, pool: &rayon::ThreadPool) -> Result<()> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let start = Instant::now();
+    let progress = Progress::default();
+    let images = pool
+        .install(|| render_strategy_images(scene, bdpt, MAX_DEBUG_DEPTH, spp, seed, &progress))
+        .context("the strategy render was cancelled")?;
+    let scale = 1.0 / spp as f64;
+    let mut total = vec![Rgb::ZERO; (w * h) as usize];
+    let mut dropped = 0;
+    for im in &images {
+        for (kind, film) in [("weighted", &im.weighted), ("unweighted", &im.unweighted)] {
+            let px = film.image(scale, scale);
+            let path = dir.join(format!("s{}_t{}_{kind}.exr", im.s, im.t));
+            write_exr(&path, w, h, &px)?;
+            write_png(&path.with_extension("png"), w, h, &px, exposure)?;
+            if kind == "weighted" {
+                for (t, p) in total.iter_mut().zip(&px) {
+                    *t += *p;
+                }
+            }
+            dropped += film.dropped();
+        }
+    }
+    write_exr(output, w, h, &total)?;
+    write_png(&output.with_extension("png"), w, h, &total, exposure)?;
+    eprintln!(
+        "wrote {} strategy images (depth <= {}, weighted and unweighted) to {} in {:.2} s; their sum to {}",
+        images.len() * 2,
+        bdpt.settings.max_depth.min(MAX_DEBUG_DEPTH),
+        dir.display(),
+        start.elapsed().as_secs_f64(),
+        output.display()
+    );
+    eprintln!("  dropped non-finite samples: {dropped}");
+    Ok(())
+}

@@ -1,31 +1,111 @@
-//! The acceleration structure over the scene's primitives.
+//! The acceleration structure over the scene's primitives: one obvhs CWBVH (eight-wide compressed
+//! BVH, built by PLOC with reinsertion) over triangles and analytic spheres together.
 //!
-//! Interim implementation: a linear scan, correct at any scale; replaced by an obvhs BVH.
+//! Triangles are copied into leaf order as [`LeafTriangle`]s (64 bytes, one cache line each), so a leaf's
+//! primitives sit next to each other in memory; spheres keep their slot but are intersected exactly by
+//! [`super::Sphere::intersect_t`] on the scene's own primitive. Hits report the primitive's index in the
+//! order given to [`Bvh::build`]. Traversal is in [`super::traversal`], whose box test is exact at any
+//! scale (obvhs's own clamps ray distances below 1e-4).
 
+use super::leaf::LeafTriangle;
+use super::traversal::{self, BoxRay};
 use super::{Primitive, Ray};
-use std::time::Duration;
+use glam::UVec2;
+use obvhs::aabb::Aabb;
+use obvhs::cwbvh::CwBvh;
+use obvhs::faststack::{HeapStack, StackStack};
+use obvhs::BvhBuildParams;
+use std::time::{Duration, Instant};
 
 /// Build statistics.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BvhStats {
-    /// Wall-clock build time.
+    /// Wall-clock build time (bounds, BVH, leaf-order copy).
     pub build_time: Duration,
-    /// Number of primitives.
+    /// Number of primitives in the BVH (non-finite ones, which no ray can hit, are left out).
     pub primitives: usize,
-    /// Number of nodes.
+    /// Number of (eight-wide) nodes.
     pub nodes: usize,
+    /// Depth of the deepest leaf, in nodes.
+    pub depth: usize,
 }
+
+/// Entries of the traversal stack kept on the machine stack; deeper BVHs use a heap stack.
+const STACK_DEPTH: usize = 64;
+
+/// Marks a leaf slot that holds a sphere rather than a triangle.
+const SPHERE: u32 = 1 << 31;
 
 /// Acceleration structure.
 #[derive(Debug)]
 pub struct Bvh {
+    cwbvh: CwBvh,
+    /// Triangles in leaf-slot order (zeroed, never hit, at sphere slots).
+    tris: Vec<LeafTriangle>,
+    /// Original primitive index per leaf slot, `| SPHERE` for spheres.
+    ids: Vec<u32>,
     stats: BvhStats,
 }
 
+/// Build settings: PLOC's medium preset (close to Embree's build time, better trees) up to a million
+/// primitives, then the fast preset; up to three primitives per wide-BVH leaf.
+fn build_params(n: usize) -> BvhBuildParams {
+    let mut p = if n <= 1 << 20 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
+    p.max_prims_per_leaf = 3;
+    p
+}
+
+fn aabb(p: &Primitive) -> Option<Aabb> {
+    let b = p.bounds();
+    (b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()).then(|| Aabb::new(b.min.into(), b.max.into()))
+}
+
 impl Bvh {
-    /// Builds over `prims`.
+    /// Builds over `prims` (on rayon's current pool).
     pub fn build(prims: &[Primitive]) -> Self {
-        Self { stats: BvhStats { primitives: prims.len(), ..Default::default() } }
+        let start = Instant::now();
+        let (aabbs, indices): (Vec<Aabb>, Vec<u32>) =
+            prims.iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip();
+        let params = build_params(aabbs.len());
+        let cwbvh = if aabbs.is_empty() {
+            CwBvh::default()
+        } else {
+            // PLOC stores the given indices in its leaves and the wide-BVH converter then looks them up
+            // in those same indices again, so they must be the identity; `indices` maps back.
+            let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(aabbs.len()).build(
+                params.ploc_search_distance,
+                &aabbs,
+                (0..aabbs.len() as u32).collect(),
+                params.sort_precision,
+                params.search_depth_threshold,
+            );
+            obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(&mut bvh2, params.reinsertion_batch_ratio, None);
+            obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf, true, false)
+        };
+        let mut tris = Vec::with_capacity(cwbvh.primitive_indices.len());
+        let mut ids = Vec::with_capacity(cwbvh.primitive_indices.len());
+        for &pos in &cwbvh.primitive_indices {
+            let i = indices[pos as usize];
+            match &prims[i as usize] {
+                Primitive::Triangle(t) => {
+                    tris.push(LeafTriangle::new(&t.p));
+                    ids.push(i);
+                }
+                Primitive::Sphere(_) => {
+                    tris.push(LeafTriangle::default());
+                    ids.push(i | SPHERE);
+                }
+            }
+        }
+        let stats = BvhStats {
+            build_time: Duration::ZERO,
+            primitives: ids.len(),
+            nodes: cwbvh.nodes.len(),
+            depth: depth(&cwbvh),
+        };
+        let mut bvh = Self { cwbvh, tris, ids, stats };
+        bvh.stats.build_time = start.elapsed();
+        bvh
     }
 
     /// Build statistics.
@@ -34,21 +114,60 @@ impl Bvh {
     }
 
     /// Closest primitive hit in (0, t_max): (primitive index, t).
+    #[inline]
     pub fn closest(&self, ray: &Ray, prims: &[Primitive]) -> Option<(u32, f32)> {
-        let mut best: Option<(u32, f32)> = None;
-        let mut r = *ray;
-        for (i, p) in prims.iter().enumerate() {
-            let t = p.intersect_t(&r);
-            if t < r.t_max {
-                r.t_max = t;
-                best = Some((i as u32, t));
+        let box_ray = BoxRay::new(ray.origin.into(), ray.dir.into());
+        let hit_prim = |slot: usize, t_max: f32| {
+            let id = self.ids[slot];
+            if id & SPHERE == 0 {
+                self.tris[slot].intersect_t(box_ray.origin, box_ray.dir, t_max)
+            } else {
+                prims[(id & !SPHERE) as usize].intersect_t(&Ray { t_max, ..*ray })
             }
-        }
-        best
+        };
+        let hit = if self.stats.depth < STACK_DEPTH {
+            traversal::closest(&self.cwbvh, StackStack::<UVec2, STACK_DEPTH>::default(), &box_ray, ray.t_max, hit_prim)
+        } else {
+            traversal::closest(&self.cwbvh, HeapStack::new_with_capacity(self.stats.depth + 1), &box_ray, ray.t_max, hit_prim)
+        };
+        hit.map(|(slot, t)| (self.ids[slot] & !SPHERE, t))
     }
 
     /// True when any primitive is hit in (0, t_max).
+    #[inline]
     pub fn any(&self, ray: &Ray, prims: &[Primitive]) -> bool {
-        prims.iter().any(|p| p.intersect_t(ray) < ray.t_max)
+        let box_ray = BoxRay::new(ray.origin.into(), ray.dir.into());
+        let hit_prim = |slot: usize| {
+            let id = self.ids[slot];
+            if id & SPHERE == 0 {
+                self.tris[slot].intersect(box_ray.origin, box_ray.dir, ray.t_max).is_some()
+            } else {
+                prims[(id & !SPHERE) as usize].intersect_t(ray) < ray.t_max
+            }
+        };
+        if self.stats.depth < STACK_DEPTH {
+            traversal::any(&self.cwbvh, StackStack::<UVec2, STACK_DEPTH>::default(), &box_ray, ray.t_max, hit_prim)
+        } else {
+            traversal::any(&self.cwbvh, HeapStack::new_with_capacity(self.stats.depth + 1), &box_ray, ray.t_max, hit_prim)
+        }
     }
+}
+
+/// Depth of the deepest node (the root alone has depth 1; zero for an empty BVH).
+fn depth(bvh: &CwBvh) -> usize {
+    if bvh.nodes.is_empty() {
+        return 0;
+    }
+    let mut deepest = 0;
+    let mut todo = vec![(0u32, 1usize)];
+    while let Some((i, d)) = todo.pop() {
+        deepest = deepest.max(d);
+        let node = &bvh.nodes[i as usize];
+        for ch in 0..8 {
+            if !node.is_child_empty(ch) && !node.is_leaf(ch) {
+                todo.push((node.child_node_index(ch), d + 1));
+            }
+        }
+    }
+    deepest
 }

@@ -2,11 +2,19 @@
 //! acceleration structure that finds the closest hit among all primitives of a scene.
 
 mod bvh;
+#[cfg(test)]
+mod bvh_tests;
 mod frame;
 mod hit;
+mod leaf;
 mod offset;
 mod ray;
 mod sphere;
+#[cfg(test)]
+mod spawn_tests;
+#[cfg(test)]
+mod test_scenes;
+mod traversal;
 mod triangle;
 
 pub use bvh::{Bvh, BvhStats};

@@ -1,5 +1,6 @@
 //! Triangles: intersection, surface records with error bounds, area.
 
+use super::leaf::LeafTriangle;
 use super::{gamma, Bounds, Ray, SurfaceHit};
 use glam::Vec3;
 
@@ -36,34 +37,12 @@ impl Triangle {
         !(self.p.iter().all(|v| v.is_finite()) && c.is_finite() && c.length_squared() > 0.0)
     }
 
-    /// Barycentric coordinates (b1, b2) and parameter t of the hit, or None (Möller–Trumbore in f32
-    /// with the determinant test against zero, so edges shared by two triangles are not missed twice).
+    /// Barycentric coordinates (b1, b2) of vertices 1 and 2 and parameter t of the hit in (0, t_max), or
+    /// None (Möller–Trumbore in f32; a zero determinant is a miss). The BVH runs the very same test on
+    /// its leaf copy of the triangle, so this always agrees with what the traversal found.
     #[inline]
     pub fn intersect_bary(&self, ray: &Ray) -> Option<(f32, f32, f32)> {
-        let e1 = self.p[1] - self.p[0];
-        let e2 = self.p[2] - self.p[0];
-        let pv = ray.dir.cross(e2);
-        let det = e1.dot(pv);
-        if det == 0.0 || !det.is_finite() {
-            return None;
-        }
-        let inv = 1.0 / det;
-        let tv = ray.origin - self.p[0];
-        let b1 = tv.dot(pv) * inv;
-        if !(0.0..=1.0).contains(&b1) {
-            return None;
-        }
-        let qv = tv.cross(e1);
-        let b2 = ray.dir.dot(qv) * inv;
-        if b2 < 0.0 || b1 + b2 > 1.0 {
-            return None;
-        }
-        let t = e2.dot(qv) * inv;
-        if t > 0.0 && t < ray.t_max {
-            Some((b1, b2, t))
-        } else {
-            None
-        }
+        LeafTriangle::new(&self.p).intersect(ray.origin.into(), ray.dir.into(), ray.t_max)
     }
 
     /// Ray parameter of the hit in (0, t_max), or infinity.

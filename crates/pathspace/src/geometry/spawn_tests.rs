@@ -152,5 +152,6 @@ fn rays_never_leave_a_closed_box() {
                 }
             }
         }
+        assert!(edge_escapes <= 100, "{edge_escapes} of 10000 rays escaped through edges at scale {scale}, offset {offset}");
     }
 }

@@ -1,0 +1,246 @@
+//! `caustic bench`: BVH build time, incoherent closest-hit and shadow-ray throughput on one and two
+//! threads, peak memory, and path-tracer samples and rays per second.
+//!
+//! Geometry is generated in code (see [`scenes`]): a ~20k-triangle Cornell box with a tessellated
+//! sphere and a ~1M-triangle displaced sphere. Rays have origins uniform in the scene's bounding box
+//! and uniform directions, drawn from `IndependentSampler` with a fixed seed and generated before
+//! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters
+//! some (not all) of the noise of a shared machine.
+
+mod scenes;
+
+use anyhow::Context;
+use glam::{Vec2, Vec3};
+use pathspace::film::Film;
+use pathspace::geometry::{Bounds, Geometry, Primitive, Ray, Triangle};
+use pathspace::integrators::pt::{PathTracer, PtSettings};
+use pathspace::integrators::{render_pass, Progress};
+use pathspace::sampling::{warp, IndependentSampler, Sampler};
+use pathspace::scene::Scene;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Options of `caustic bench`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct BenchArgs {
+    /// Benchmark rendering this scene file instead of the generated geometry.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Incoherent rays per measurement.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub rays: usize,
+    /// Timed runs per measurement; the fastest is reported.
+    #[arg(long, default_value_t = 3)]
+    pub repeats: u32,
+    /// Rings of the displaced sphere (500 gives 998,000 triangles; 0 skips it).
+    #[arg(long, default_value_t = 500)]
+    pub mesh_rings: u32,
+    /// Also time obvhs's own CWBVH and BVH2 traversal (stock node test, triangles only) for comparison.
+    #[arg(long)]
+    pub compare_obvhs: bool,
+    /// Samples per pixel of the path-tracer measurement (0 skips it).
+    #[arg(long, default_value_t = 8)]
+    pub spp: u32,
+}
+
+/// Runs the benchmark and prints its figures.
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.scene {
+        anyhow::bail!(
+            "--scene {}: scene files need pathspace::scene::load_scene, which is not merged yet; once it is, \
+             call bench_scene(&load_scene(path)?, spp)",
+            path.display()
+        );
+    }
+    println!("caustic bench: {} rays per measurement, best of {} runs", args.rays, args.repeats.max(1));
+    bench_triangles("cornell box + sphere", &scenes::cornell_20k(), args)?;
+    if args.mesh_rings > 0 {
+        bench_triangles("displaced sphere", &scenes::displaced_sphere(args.mesh_rings), args)?;
+    }
+    if args.spp > 0 {
+        bench_scene(&scenes::cornell_scene(256, 256), args.spp)?;
+    }
+    Ok(())
+}
+
+fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("building a rayon pool")
+}
+
+/// Fastest of `repeats` runs of `f`, which returns a count that is kept so the work is not elided.
+fn best_of(repeats: u32, mut f: impl FnMut() -> usize) -> (Duration, usize) {
+    (0..repeats.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            let n = f();
+            (t.elapsed(), n)
+        })
+        .min()
+        .unwrap_or_default()
+}
+
+/// `count` rays with origins uniform in `b` and uniform directions.
+fn incoherent_rays(b: Bounds, count: usize, seed: u64) -> Vec<Ray> {
+    let mut s = IndependentSampler::new(seed);
+    (0..count)
+        .map(|_| {
+            let o = b.min + (b.max - b.min) * Vec3::new(s.next_1d(), s.next_1d(), s.next_1d());
+            Ray::new(o, warp::sample_uniform_sphere(Vec2::new(s.next_1d(), s.next_1d())))
+        })
+        .collect()
+}
+
+/// Peak and current resident memory of the process, in MiB, from /proc/self/status.
+fn memory_mib() -> (f64, f64) {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let field = |name: &str| {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+            .map_or(f64::NAN, |kb| kb / 1024.0)
+    };
+    (field("VmHWM:"), field("VmRSS:"))
+}
+
+fn mrays(rays: usize, d: Duration) -> f64 {
+    rays as f64 / d.as_secs_f64() / 1e6
+}
+
+/// Prints the 1- and 2-thread rates of one kind of query, and their ratio.
+fn report_rates(what: &str, rays: usize, repeats: u32, run: impl Fn() -> usize + Send + Sync) -> anyhow::Result<()> {
+    let mut rates = [0.0; 2];
+    let mut hits = 0;
+    for (i, threads) in [1, 2].into_iter().enumerate() {
+        let (d, n) = pool(threads)?.install(|| best_of(repeats, &run));
+        rates[i] = mrays(rays, d);
+        hits = n;
+    }
+    println!(
+        "  {what:<34} {:>7.2} Mrays/s (1 thread) {:>7.2} (2 threads)  x{:.2}   [{:.1}% hit]",
+        rates[0],
+        rates[1],
+        rates[1] / rates[0],
+        100.0 * hits as f64 / rays as f64
+    );
+    Ok(())
+}
+
+fn bench_triangles(name: &str, tris: &[[Vec3; 3]], args: &BenchArgs) -> anyhow::Result<()> {
+    let prims: Vec<Primitive> = tris.iter().map(|&p| Primitive::Triangle(Triangle { p, n: None, shape: 0 })).collect();
+    println!("\n{name}: {} triangles", prims.len());
+    let mut geometry: Option<Geometry> = None;
+    for threads in [1, 2] {
+        geometry = None; // at most one BVH alive, so the peak memory is that of one build
+        let input = prims.clone();
+        let t = Instant::now();
+        let g = pool(threads)?.install(|| Geometry::new(input));
+        let wall = t.elapsed();
+        let s = g.bvh_stats();
+        println!(
+            "  build ({threads} thread{}): {:>8.1} ms (Geometry::new {:.1} ms), {} nodes, depth {}",
+            if threads == 1 { "" } else { "s" },
+            s.build_time.as_secs_f64() * 1e3,
+            wall.as_secs_f64() * 1e3,
+            s.nodes,
+            s.depth
+        );
+        geometry = Some(g);
+    }
+    let g = geometry.context("no geometry built")?;
+    let (peak, rss) = memory_mib();
+    println!("  memory after build: peak {peak:.0} MiB, resident {rss:.0} MiB");
+    let rays = incoherent_rays(g.bounds(), args.rays, 0x5eed);
+    let chunk = 1024;
+    report_rates("closest hit (Geometry::intersect)", rays.len(), args.repeats, || {
+        rays.par_chunks(chunk).map(|c| c.iter().filter(|r| g.intersect(r).is_some()).count()).sum()
+    })?;
+    let shadow: Vec<Ray> = rays.iter().map(|r| Ray { t_max: 0.25 * g.bounds().diagonal(), ..*r }).collect();
+    report_rates("shadow, t_max = diag/4 (occluded)", rays.len(), args.repeats, || {
+        shadow.par_chunks(chunk).map(|c| c.iter().filter(|r| g.occluded(r)).count()).sum()
+    })?;
+    if args.compare_obvhs {
+        stock::compare(tris, &rays, args.repeats)?;
+    }
+    let (peak, rss) = memory_mib();
+    println!("  memory after tracing: peak {peak:.0} MiB, resident {rss:.0} MiB");
+    Ok(())
+}
+
+/// Path-tracer throughput on a scene: samples and rays (extension + shadow) per second on one and two
+/// threads, `spp` samples per pixel at the camera's resolution.
+pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    println!("\npath tracer: {w}x{h}, {spp} spp, max depth {}, {} primitives", scene.settings.max_depth, scene.geometry.primitives().len());
+    let pt = PathTracer { settings: PtSettings { max_depth: scene.settings.max_depth, ..PtSettings::default() } };
+    let mut rates = [0.0f64; 2];
+    for (i, threads) in [1, 2].into_iter().enumerate() {
+        let mut film = Film::new(w, h);
+        let progress = Progress::default();
+        let t = Instant::now();
+        let rays = pool(threads)?
+            .install(|| render_pass(scene, &pt, scene.settings.seed, 0, spp, &mut film, &progress))
+            .context("render cancelled")?;
+        let secs = t.elapsed().as_secs_f64();
+        let samples = w as f64 * h as f64 * spp as f64;
+        let traced = (rays.extension + rays.shadow) as f64;
+        rates[i] = samples / secs;
+        println!(
+            "  {threads} thread{}: {:>8.3} Msamples/s, {:>6.2} Mrays/s ({:.2} rays per sample: {} extension, {} shadow)",
+            if threads == 1 { " " } else { "s" },
+            samples / secs / 1e6,
+            traced / secs / 1e6,
+            traced / samples,
+            rays.extension,
+            rays.shadow
+        );
+    }
+    println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
+    Ok(())
+}
+
+/// obvhs's own traversal (stock node test with its 1e-4 clamp) over obvhs `RtTriangle`s in BVH order:
+/// the reference for what our traversal costs, and the CWBVH-versus-BVH2 comparison.
+mod stock {
+    use super::{report_rates, Ray};
+    use glam::Vec3;
+    use obvhs::ray::{Ray as ORay, RayHit};
+    use obvhs::rt_triangle::RtTriangle;
+    use obvhs::triangle::Triangle as OTri;
+    use obvhs::BvhBuildParams;
+    use rayon::prelude::*;
+    use std::time::{Duration, Instant};
+
+    pub fn compare(tris: &[[Vec3; 3]], rays: &[Ray], repeats: u32) -> anyhow::Result<()> {
+        let tris: Vec<OTri> = tris.iter().map(|p| OTri { v0: p[0].into(), v1: p[1].into(), v2: p[2].into() }).collect();
+        let mut params = if tris.len() <= 1 << 20 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
+        params.max_prims_per_leaf = 3;
+        let rays: Vec<ORay> = rays.iter().map(|r| ORay::new_inf(r.origin.into(), r.dir.into())).collect();
+
+        let t = Instant::now();
+        let cw = obvhs::cwbvh::builder::build_cwbvh_from_tris(&tris, params, &mut Duration::default());
+        let cw_build = t.elapsed();
+        let cw_tris: Vec<RtTriangle> = cw.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        println!("  obvhs stock CWBVH build (rayon pool of the caller): {:.1} ms", cw_build.as_secs_f64() * 1e3);
+        report_rates("obvhs stock CWBVH closest hit", rays.len(), repeats, || {
+            rays.par_chunks(1024)
+                .map(|c| c.iter().filter(|r| cw.ray_traverse(**r, &mut RayHit::none(), |r, i| cw_tris[i].intersect(r))).count())
+                .sum()
+        })?;
+
+        let mut p2 = params;
+        p2.max_prims_per_leaf = 8;
+        let t = Instant::now();
+        let b2 = obvhs::bvh2::builder::build_bvh2_from_tris(&tris, p2, &mut Duration::default());
+        let b2_build = t.elapsed();
+        let b2_tris: Vec<RtTriangle> = b2.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        println!("  obvhs stock BVH2 build: {:.1} ms", b2_build.as_secs_f64() * 1e3);
+        report_rates("obvhs stock BVH2 closest hit", rays.len(), repeats, || {
+            rays.par_chunks(1024)
+                .map(|c| c.iter().filter(|r| b2.ray_traverse(**r, &mut RayHit::none(), |r, i| b2_tris[i].intersect(r))).count())
+                .sum()
+        })?;
+        Ok(())
+    }
+}

@@ -1,0 +1,103 @@
+//! Deterministically generated benchmark geometry: a Cornell box with a finely tessellated sphere
+//! (about 20k triangles), a displaced sphere of about a million triangles, and a small renderable
+//! Cornell box scene with analytic spheres for the path-tracer measurement.
+
+use glam::{Mat3, Vec3};
+use pathspace::camera::Camera;
+use pathspace::color::Rgb;
+use pathspace::materials::{Diffuse, Glass, Material, Mirror};
+use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
+
+/// Triangle vertices.
+pub type Tri = [Vec3; 3];
+
+fn quad(o: Vec3, u: Vec3, v: Vec3) -> [Tri; 2] {
+    [[o, o + u, o + u + v], [o, o + u + v, o + v]]
+}
+
+/// The five walls of a unit Cornell box ([0, 1]³, open towards +z), a tall block and a short block.
+fn cornell_walls() -> Vec<Tri> {
+    let mut t = Vec::new();
+    t.extend(quad(Vec3::ZERO, Vec3::Z, Vec3::X)); // floor
+    t.extend(quad(Vec3::Y, Vec3::X, Vec3::Z)); // ceiling
+    t.extend(quad(Vec3::ZERO, Vec3::X, Vec3::Y)); // back
+    t.extend(quad(Vec3::ZERO, Vec3::Y, Vec3::Z)); // left
+    t.extend(quad(Vec3::X, Vec3::Z, Vec3::Y)); // right
+    for (lo, size) in [(Vec3::new(0.15, 0.0, 0.25), Vec3::new(0.3, 0.6, 0.3)), (Vec3::new(0.6, 0.0, 0.55), Vec3::new(0.25, 0.3, 0.25))] {
+        let (x, y, z) = (Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z);
+        for (o, u, v) in [(lo, x, z), (lo + y, z, x), (lo, y, x), (lo + z, x, y), (lo, z, y), (lo + x, y, z)] {
+            t.extend(quad(o, u, v));
+        }
+    }
+    t
+}
+
+/// A UV sphere, radially displaced by `bump(direction)` (relative to the radius).
+fn uv_sphere(center: Vec3, radius: f32, rings: u32, segments: u32, bump: impl Fn(Vec3) -> f32) -> Vec<Tri> {
+    let at = |i: u32, j: u32| {
+        let theta = std::f32::consts::PI * i as f32 / rings as f32;
+        let phi = std::f32::consts::TAU * (j % segments) as f32 / segments as f32;
+        let d = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+        center + radius * (1.0 + bump(d)) * d
+    };
+    let mut t = Vec::with_capacity((2 * rings * segments) as usize);
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if i > 0 {
+                t.push([a, b, d]);
+            }
+            if i + 1 < rings {
+                t.push([b, c, d]);
+            }
+        }
+    }
+    t
+}
+
+/// A Cornell box with a tessellated sphere: 19,834 triangles.
+pub fn cornell_20k() -> Vec<Tri> {
+    let mut t = cornell_walls();
+    t.extend(uv_sphere(Vec3::new(0.7, 0.55, 0.3), 0.2, 100, 100, |_| 0.0));
+    t
+}
+
+/// A sphere of radius 1 with sum-of-sines displacement, 4 rings² - 4 rings triangles
+/// (rings = 500: 998,000 triangles).
+pub fn displaced_sphere(rings: u32) -> Vec<Tri> {
+    let bump = |d: Vec3| 0.08 * ((9.0 * d.x).sin() * (7.0 * d.y).sin() * (11.0 * d.z).sin()) + 0.02 * (40.0 * d.x + 33.0 * d.y).sin();
+    uv_sphere(Vec3::ZERO, 1.0, rings, 2 * rings, bump)
+}
+
+/// A renderable Cornell box: diffuse walls, a mirror and a glass sphere, a small emissive rectangle
+/// under the ceiling, seen by a pinhole camera at `width` × `height`.
+pub fn cornell_scene(width: u32, height: u32) -> Scene {
+    let mut b = SceneBuilder::new();
+    let white = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(0.73) }));
+    let red = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::new(0.65, 0.05, 0.05) }));
+    let green = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::new(0.12, 0.45, 0.15) }));
+    let mirror = b.add_material(Material::Mirror(Mirror { reflectance: Rgb::splat(0.9) }));
+    let glass = b.add_material(Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE }));
+    let walls = cornell_walls();
+    let no_n = |t: &[Tri]| t.iter().map(|&p| (p, None)).collect::<Vec<_>>();
+    b.add_triangles(no_n(&walls[0..6]), white, Rgb::ZERO, false);
+    b.add_triangles(no_n(&walls[6..8]), red, Rgb::ZERO, false);
+    b.add_triangles(no_n(&walls[8..10]), green, Rgb::ZERO, false);
+    b.add_triangles(no_n(&walls[10..]), white, Rgb::ZERO, false);
+    b.add_sphere(Vec3::new(0.3, 0.75, 0.7), 0.12, mirror, Rgb::ZERO, false);
+    b.add_sphere(Vec3::new(0.72, 0.45, 0.68), 0.15, glass, Rgb::ZERO, false);
+    let light = quad(Vec3::new(0.4, 0.999, 0.4), Vec3::X * 0.2, Vec3::Z * 0.2).map(|p| (p, None));
+    b.add_triangles(light, white, Rgb::splat(15.0), false);
+    let position = Vec3::new(0.5, 0.5, 2.2);
+    let rotation = Camera::look_at_rotation(position, Vec3::new(0.5, 0.5, 0.0), Vec3::Y).unwrap_or(Mat3::IDENTITY);
+    let camera = Camera {
+        position,
+        rotation,
+        tan_half_fov: (20f32.to_radians()).tan(),
+        width,
+        height,
+        lens_radius: 0.0,
+        focus_distance: 1.0,
+    };
+    b.build(camera, RenderSettings { max_depth: 16, spp: 4, seed: 1 })
+}

@@ -132,7 +132,7 @@ fn bench_triangles(name: &str, tris: &[[Vec3; 3]], args: &BenchArgs) -> anyhow::
     println!("\n{name}: {} triangles", prims.len());
     let mut geometry: Option<Geometry> = None;
     for threads in [1, 2] {
-        geometry = None; // at most one BVH alive, so the peak memory is that of one build
+        drop(geometry.take()); // at most one BVH alive, so the peak memory is that of one build
         let input = prims.clone();
         let t = Instant::now();
         let g = pool(threads)?.install(|| Geometry::new(input));

@@ -30,8 +30,19 @@ pub struct BvhStats {
     pub depth: usize,
 }
 
-/// Entries of the traversal stack kept on the machine stack; deeper BVHs use a heap stack.
-const STACK_DEPTH: usize = 64;
+/// Runs `$f` with a traversal stack just deep enough for a BVH of depth `$depth` (at most one entry per
+/// level is pushed): a small stack on the machine stack (each is zeroed per ray, so size matters), a
+/// heap stack for freakishly deep BVHs.
+macro_rules! with_stack {
+    ($depth:expr, |$stack:ident| $f:expr) => {
+        match $depth {
+            0..16 => { let $stack = StackStack::<UVec2, 16>::default(); $f }
+            16..32 => { let $stack = StackStack::<UVec2, 32>::default(); $f }
+            32..64 => { let $stack = StackStack::<UVec2, 64>::default(); $f }
+            d => { let $stack = HeapStack::<UVec2>::new_with_capacity(d + 1); $f }
+        }
+    };
+}
 
 /// Marks a leaf slot that holds a sphere rather than a triangle.
 const SPHERE: u32 = 1 << 31;
@@ -50,7 +61,7 @@ pub struct Bvh {
 /// Build settings: PLOC's medium preset (close to Embree's build time, better trees) up to a million
 /// primitives, then the fast preset; up to three primitives per wide-BVH leaf.
 fn build_params(n: usize) -> BvhBuildParams {
-    let mut p = if n <= 1 << 20 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
+    let mut p = if n <= 1 << 18 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
     p.max_prims_per_leaf = 3;
     p
 }
@@ -116,21 +127,33 @@ impl Bvh {
     /// Closest primitive hit in (0, t_max): (primitive index, t).
     #[inline]
     pub fn closest(&self, ray: &Ray, prims: &[Primitive]) -> Option<(u32, f32)> {
+        self.closest_with_barycentrics(ray, prims).map(|(prim, t, _)| (prim, t))
+    }
+
+    /// Closest hit with the barycentrics (b1, b2) of a triangle hit, exactly as
+    /// [`super::Triangle::intersect_bary`] computes them (None for a sphere).
+    #[inline]
+    pub(crate) fn closest_with_barycentrics(&self, ray: &Ray, prims: &[Primitive]) -> Option<(u32, f32, Option<(f32, f32)>)> {
         let box_ray = BoxRay::new(ray.origin.into(), ray.dir.into());
+        let mut bary = None;
         let hit_prim = |slot: usize, t_max: f32| {
             let id = self.ids[slot];
             if id & SPHERE == 0 {
-                self.tris[slot].intersect_t(box_ray.origin, box_ray.dir, t_max)
+                // Only a hit closer than the best so far is returned, so it becomes the best.
+                self.tris[slot].intersect(box_ray.origin, box_ray.dir, t_max).map_or(f32::INFINITY, |(b1, b2, t)| {
+                    bary = Some((b1, b2));
+                    t
+                })
             } else {
-                prims[(id & !SPHERE) as usize].intersect_t(&Ray { t_max, ..*ray })
+                let t = prims[(id & !SPHERE) as usize].intersect_t(&Ray { t_max, ..*ray });
+                if t < t_max {
+                    bary = None;
+                }
+                t
             }
         };
-        let hit = if self.stats.depth < STACK_DEPTH {
-            traversal::closest(&self.cwbvh, StackStack::<UVec2, STACK_DEPTH>::default(), &box_ray, ray.t_max, hit_prim)
-        } else {
-            traversal::closest(&self.cwbvh, HeapStack::new_with_capacity(self.stats.depth + 1), &box_ray, ray.t_max, hit_prim)
-        };
-        hit.map(|(slot, t)| (self.ids[slot] & !SPHERE, t))
+        let hit = with_stack!(self.stats.depth, |stack| traversal::closest(&self.cwbvh, stack, &box_ray, ray.t_max, hit_prim));
+        hit.map(|(slot, t)| (self.ids[slot] & !SPHERE, t, bary))
     }
 
     /// True when any primitive is hit in (0, t_max).
@@ -145,11 +168,7 @@ impl Bvh {
                 prims[(id & !SPHERE) as usize].intersect_t(ray) < ray.t_max
             }
         };
-        if self.stats.depth < STACK_DEPTH {
-            traversal::any(&self.cwbvh, StackStack::<UVec2, STACK_DEPTH>::default(), &box_ray, ray.t_max, hit_prim)
-        } else {
-            traversal::any(&self.cwbvh, HeapStack::new_with_capacity(self.stats.depth + 1), &box_ray, ray.t_max, hit_prim)
-        }
+        with_stack!(self.stats.depth, |stack| traversal::any(&self.cwbvh, stack, &box_ray, ray.t_max, hit_prim))
     }
 }
 

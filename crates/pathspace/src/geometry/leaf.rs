@@ -47,9 +47,4 @@ impl LeafTriangle {
         }
     }
 
-    /// Parameter of the hit in (0, t_max), or infinity.
-    #[inline(always)]
-    pub(crate) fn intersect_t(&self, origin: Vec3A, dir: Vec3A, t_max: f32) -> f32 {
-        self.intersect(origin, dir, t_max).map_or(f32::INFINITY, |(_, _, t)| t)
-    }
 }

@@ -150,8 +150,11 @@ impl Geometry {
 
     /// Closest intersection along the ray within (0, t_max).
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
-        let (prim, t) = self.bvh.closest(ray, &self.prims)?;
-        Some(self.prims[prim as usize].surface_hit(ray, t, prim))
+        let (prim, t, bary) = self.bvh.closest_with_barycentrics(ray, &self.prims)?;
+        Some(match (&self.prims[prim as usize], bary) {
+            (Primitive::Triangle(tri), Some((b1, b2))) => tri.surface_hit_at(t, b1, b2, prim),
+            (p, _) => p.surface_hit(ray, t, prim),
+        })
     }
 
     /// True when anything blocks the ray within (0, t_max).

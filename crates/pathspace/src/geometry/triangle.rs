@@ -58,6 +58,13 @@ impl Triangle {
             Some((b1, b2, _)) => (b1, b2),
             None => (1.0 / 3.0, 1.0 / 3.0),
         };
+        self.surface_hit_at(t, b1, b2, prim)
+    }
+
+    /// Surface record at barycentrics (b1, b2) found by [`Triangle::intersect_bary`] (or the BVH's
+    /// identical leaf test) at parameter `t`.
+    #[inline]
+    pub(crate) fn surface_hit_at(&self, t: f32, b1: f32, b2: f32, prim: u32) -> SurfaceHit {
         let b0 = (1.0 - b1 - b2).max(0.0);
         let p = b0 * self.p[0] + b1 * self.p[1] + b2 * self.p[2];
         let p_error = gamma(7) * ((b0 * self.p[0]).abs() + (b1 * self.p[1]).abs() + (b2 * self.p[2]).abs());

@@ -2,7 +2,7 @@
 //! threads, peak memory, and path-tracer samples and rays per second.
 //!
 //! Geometry is generated in code (see [`scenes`]): a ~20k-triangle Cornell box with a tessellated
-//! sphere and a ~1M-triangle displaced sphere. Rays have origins uniform in the scene's bounding box
+//! sphere, a ~1M-triangle displaced sphere and a ~1M-triangle noisy terrain. Rays have origins uniform in the scene's bounding box
 //! and uniform directions, drawn from `IndependentSampler` with a fixed seed and generated before
 //! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters
 //! some (not all) of the noise of a shared machine.
@@ -36,6 +36,9 @@ pub struct BenchArgs {
     /// Rings of the displaced sphere (500 gives 998,000 triangles; 0 skips it).
     #[arg(long, default_value_t = 500)]
     pub mesh_rings: u32,
+    /// Vertices per side of the noisy terrain (708 gives 999,698 triangles; 0 skips it).
+    #[arg(long, default_value_t = 708)]
+    pub terrain_size: u32,
     /// Also time obvhs's own CWBVH and BVH2 traversal (stock node test, triangles only) for comparison.
     #[arg(long)]
     pub compare_obvhs: bool,
@@ -57,6 +60,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     bench_triangles("cornell box + sphere", &scenes::cornell_20k(), args)?;
     if args.mesh_rings > 0 {
         bench_triangles("displaced sphere", &scenes::displaced_sphere(args.mesh_rings), args)?;
+    }
+    if args.terrain_size > 1 {
+        bench_triangles("noisy terrain", &scenes::terrain(args.terrain_size), args)?;
     }
     if args.spp > 0 {
         bench_scene(&scenes::cornell_scene(256, 256), args.spp)?;

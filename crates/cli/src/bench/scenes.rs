@@ -101,3 +101,26 @@ pub fn cornell_scene(width: u32, height: u32) -> Scene {
     };
     b.build(camera, RenderSettings { max_depth: 16, spp: 4, seed: 1 })
 }
+
+/// Noisy terrain over the unit square: an `n` × `n` vertex heightfield (sums of sines plus hashed
+/// value noise), 2 (n - 1)² triangles (n = 708: 999,698 triangles).
+pub fn terrain(n: u32) -> Vec<Tri> {
+    let hash = |i: u32, j: u32| {
+        let h = (i.wrapping_mul(0x8da6_b343) ^ j.wrapping_mul(0xd816_3841)).wrapping_mul(0x9e37_79b9);
+        (h >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+    };
+    let at = |i: u32, j: u32| {
+        let (x, z) = (i as f32 / (n - 1) as f32, j as f32 / (n - 1) as f32);
+        let y = 0.08 * (7.0 * x).sin() * (5.0 * z).cos() + 0.03 * (23.0 * x + 17.0 * z).sin() + 0.004 * hash(i, j);
+        Vec3::new(x, y, z)
+    };
+    let mut t = Vec::with_capacity(2 * ((n - 1) * (n - 1)) as usize);
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            t.push([a, b, c]);
+            t.push([a, c, d]);
+        }
+    }
+    t
+}

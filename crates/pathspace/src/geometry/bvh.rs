@@ -47,6 +47,9 @@ macro_rules! with_stack {
 /// Marks a leaf slot that holds a sphere rather than a triangle.
 const SPHERE: u32 = 1 << 31;
 
+/// A closest hit: primitive index, ray parameter, and a triangle's barycentrics (b1, b2).
+pub(crate) type ClosestHit = (u32, f32, Option<(f32, f32)>);
+
 /// Acceleration structure.
 #[derive(Debug)]
 pub struct Bvh {
@@ -133,7 +136,7 @@ impl Bvh {
     /// Closest hit with the barycentrics (b1, b2) of a triangle hit, exactly as
     /// [`super::Triangle::intersect_bary`] computes them (None for a sphere).
     #[inline]
-    pub(crate) fn closest_with_barycentrics(&self, ray: &Ray, prims: &[Primitive]) -> Option<(u32, f32, Option<(f32, f32)>)> {
+    pub(crate) fn closest_with_barycentrics(&self, ray: &Ray, prims: &[Primitive]) -> Option<ClosestHit> {
         let box_ray = BoxRay::new(ray.origin.into(), ray.dir.into());
         let mut bary = None;
         let hit_prim = |slot: usize, t_max: f32| {

@@ -26,7 +26,7 @@ pub struct BvhStats {
     pub primitives: usize,
     /// Number of (eight-wide) nodes.
     pub nodes: usize,
-    /// Depth of the deepest leaf, in nodes.
+    /// Depth of the deepest node (the root alone: 1).
     pub depth: usize,
 }
 
@@ -61,8 +61,9 @@ pub struct Bvh {
     stats: BvhStats,
 }
 
-/// Build settings: PLOC's medium preset (close to Embree's build time, better trees) up to a million
-/// primitives, then the fast preset; up to three primitives per wide-BVH leaf.
+/// Build settings: PLOC's medium preset up to 2^18 primitives, then the fast preset (a million
+/// triangles build in about 0.8 s instead of 1.1 s; half of it is obvhs's BVH2-to-CWBVH conversion);
+/// up to three primitives per wide-BVH leaf.
 fn build_params(n: usize) -> BvhBuildParams {
     let mut p = if n <= 1 << 18 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
     p.max_prims_per_leaf = 3;

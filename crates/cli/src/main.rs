@@ -1,9 +1,9 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
+mod bench;
 mod compare;
 mod render;
 mod strategies;
-
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +23,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Compare two EXR images: relative MSE, RMSE and mean luminance.
     Compare(compare::CompareArgs),
+    /// Measure BVH build and traversal, and integrator throughput.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Bench(a) => bench::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -102,17 +102,19 @@ fn scene_world_transform_scales_everything() {
         assert!(c1.rotation.abs_diff_eq(c0.rotation, 1e-6));
         assert!((c1.focus_distance - c0.focus_distance * scale).abs() <= 1e-5 * c1.focus_distance);
         assert_eq!(c1.tan_half_fov, c0.tan_half_fov);
-        // The same pixels see the same shapes.
+        // The same pixels see the same shapes. Rays through (x + 0.5, y + 0.5) with x = y run exactly
+        // along the box's corner edges, where either wall is a correct first hit; the samples sit off
+        // that diagonal.
         let mut same = 0;
         for y in (0..256).step_by(8) {
             for x in (0..256).step_by(8) {
-                let r = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let r = Vec2::new(x as f32 + 0.5, y as f32 + 0.3);
                 let h0 = base.intersect(&base.camera.generate_ray(r, Vec2::ZERO)).map(|h| h.shape);
                 let h1 = s.intersect(&s.camera.generate_ray(r, Vec2::ZERO)).map(|h| h.shape);
                 same += (h0 == h1) as u32;
             }
         }
-        assert!(same >= 1020, "scale {scale} shift {shift}: only {same} of 1024 pixels see the same shape");
+        assert_eq!(same, 1024, "scale {scale} shift {shift}: only {same} of 1024 pixels see the same shape");
     }
 }
 

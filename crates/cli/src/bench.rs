@@ -13,8 +13,9 @@ use anyhow::Context;
 use glam::{Vec2, Vec3};
 use pathspace::film::Film;
 use pathspace::geometry::{Bounds, Geometry, Primitive, Ray, Triangle};
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{render_pass, Progress};
+use pathspace::integrators::{render_pass, PixelEstimator, Progress};
 use pathspace::sampling::{warp, IndependentSampler, Sampler};
 use pathspace::scene::Scene;
 use rayon::prelude::*;
@@ -42,9 +43,21 @@ pub struct BenchArgs {
     /// Also time obvhs's own CWBVH and BVH2 traversal (stock node test, triangles only) for comparison.
     #[arg(long)]
     pub compare_obvhs: bool,
-    /// Samples per pixel of the path-tracer measurement (0 skips it).
+    /// Samples per pixel of the path-tracer measurement (BDPT runs a quarter of it; 0 skips both).
     #[arg(long, default_value_t = 8)]
     pub spp: u32,
+    /// Seconds each integrator renders the scene for the equal-time error comparison (0 skips it).
+    #[arg(long, default_value_t = 10.0)]
+    pub equal_time: f64,
+    /// Seconds of the BDPT reference of the equal-time comparison.
+    #[arg(long, default_value_t = 300.0)]
+    pub reference_time: f64,
+    /// Reference EXR of the equal-time comparison: read when it exists, else rendered and written here.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Skip the geometry measurements (20k and 1M triangles).
+    #[arg(long)]
+    pub no_geometry: bool,
 }
 
 /// Runs the benchmark and prints its figures.
@@ -54,12 +67,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let scene = pathspace::scene::load_scene(&args.scene)?;
     let load_time = t.elapsed();
     println!("caustic bench: {} rays per measurement, best of {} runs", args.rays, args.repeats.max(1));
-    bench_triangles("cornell box + sphere", &scenes::cornell_20k(), args)?;
-    if args.mesh_rings > 0 {
-        bench_triangles("displaced sphere", &scenes::displaced_sphere(args.mesh_rings), args)?;
-    }
-    if args.terrain_size > 1 {
-        bench_triangles("noisy terrain", &scenes::terrain(args.terrain_size), args)?;
+    if !args.no_geometry {
+        bench_geometry(args)?;
     }
     if args.spp > 0 {
         let bvh = scene.geometry.bvh_stats();
@@ -73,6 +82,20 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             bvh.depth
         );
         bench_scene(&scene, args.spp)?;
+    }
+    if args.equal_time > 0.0 {
+        bench_equal_time(&scene, args.equal_time, args.reference_time, args.reference.as_deref())?;
+    }
+    Ok(())
+}
+
+fn bench_geometry(args: &BenchArgs) -> anyhow::Result<()> {
+    bench_triangles("cornell box + sphere", &scenes::cornell_20k(), args)?;
+    if args.mesh_rings > 0 {
+        bench_triangles("displaced sphere", &scenes::displaced_sphere(args.mesh_rings), args)?;
+    }
+    if args.terrain_size > 1 {
+        bench_triangles("noisy terrain", &scenes::terrain(args.terrain_size), args)?;
     }
     Ok(())
 }
@@ -181,35 +204,88 @@ fn bench_triangles(name: &str, tris: &[[Vec3; 3]], args: &BenchArgs) -> anyhow::
     Ok(())
 }
 
-/// Path-tracer throughput on a scene: samples and rays (extension + shadow) per second on one and two
-/// threads, `spp` samples per pixel at the camera's resolution.
+/// Integrator throughput on a scene: samples and rays (extension + shadow) per second on one and two
+/// threads, `spp` samples per pixel at the camera's resolution, for the path tracer and BDPT.
 pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     let (w, h) = (scene.camera.width, scene.camera.height);
-    println!("\npath tracer: {w}x{h}, {spp} spp, max depth {}, {} primitives", scene.settings.max_depth, scene.geometry.primitives().len());
-    let pt = PathTracer { settings: PtSettings { max_depth: scene.settings.max_depth, ..PtSettings::default() } };
-    let mut rates = [0.0f64; 2];
-    for (i, threads) in [1, 2].into_iter().enumerate() {
-        let mut film = Film::new(w, h);
-        let progress = Progress::default();
-        let t = Instant::now();
-        let rays = pool(threads)?
-            .install(|| render_pass(scene, &pt, scene.settings.seed, 0, spp, &mut film, &progress))
-            .context("render cancelled")?;
-        let secs = t.elapsed().as_secs_f64();
-        let samples = w as f64 * h as f64 * spp as f64;
-        let traced = (rays.extension + rays.shadow) as f64;
-        rates[i] = samples / secs;
-        println!(
-            "  {threads} thread{}: {:>8.3} Msamples/s, {:>6.2} Mrays/s ({:.2} rays per sample: {} extension, {} shadow)",
-            if threads == 1 { " " } else { "s" },
-            samples / secs / 1e6,
-            traced / secs / 1e6,
-            traced / samples,
-            rays.extension,
-            rays.shadow
-        );
+    let depth = scene.settings.max_depth;
+    let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
+    let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
+    let integrators: [(&str, &dyn PixelEstimator, u32); 2] = [("path tracer", &pt, spp), ("bdpt", &bdpt, spp.div_ceil(4).max(1))];
+    for (name, est, spp) in integrators {
+        println!("\n{name}: {w}x{h}, {spp} spp, max depth {depth}, {} primitives", scene.geometry.primitives().len());
+        let mut rates = [0.0f64; 2];
+        for (i, threads) in [1, 2].into_iter().enumerate() {
+            let mut film = Film::new(w, h);
+            let progress = Progress::default();
+            let t = Instant::now();
+            let rays = pool(threads)?
+                .install(|| render_pass(scene, est, scene.settings.seed, 0, spp, &mut film, &progress))
+                .context("render cancelled")?;
+            let secs = t.elapsed().as_secs_f64();
+            let samples = w as f64 * h as f64 * spp as f64;
+            let traced = (rays.extension + rays.shadow) as f64;
+            rates[i] = samples / secs;
+            println!(
+                "  {threads} thread{}: {:>8.3} Msamples/s, {:>6.2} Mrays/s ({:.2} rays per sample: {} extension, {} shadow)",
+                if threads == 1 { " " } else { "s" },
+                samples / secs / 1e6,
+                traced / secs / 1e6,
+                traced / samples,
+                rays.extension,
+                rays.shadow
+            );
+        }
+        println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
     }
-    println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
+    let (peak, rss) = memory_mib();
+    println!("  memory after rendering: peak {peak:.0} MiB, resident {rss:.0} MiB");
+    Ok(())
+}
+
+/// Relative MSE of the path tracer and BDPT after `seconds` each (all threads), against a BDPT
+/// reference rendered for `reference_seconds` with another seed (or read from `reference`).
+pub fn bench_equal_time(scene: &Scene, seconds: f64, reference_seconds: f64, reference: Option<&std::path::Path>) -> anyhow::Result<()> {
+    use pathspace::film::{metrics, read_exr, write_exr};
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let depth = scene.settings.max_depth;
+    let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
+    let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
+    let run = |est: &dyn PixelEstimator, seed: u64, secs: f64| {
+        let progress = Progress::default();
+        let (film, done, _) = crate::render::render_with(scene, est, seed, None, Some(Duration::from_secs_f64(secs)), &progress);
+        let s = 1.0 / done.max(1) as f64;
+        (film.image(s, s), done, film.dropped())
+    };
+    let reference_image = match reference {
+        Some(p) if p.exists() => {
+            let (rw, rh, px) = read_exr(p).map_err(anyhow::Error::msg)?;
+            anyhow::ensure!((rw, rh) == (w, h), "{} is {rw}x{rh}, the scene renders {w}x{h}", p.display());
+            println!("\nequal time: reference read from {}", p.display());
+            px
+        }
+        _ => {
+            let t = Instant::now();
+            let (px, done, dropped) = run(&bdpt, scene.settings.seed ^ 0xbeef, reference_seconds);
+            println!("\nequal time: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)", t.elapsed().as_secs_f64());
+            if let Some(p) = reference {
+                write_exr(p, w, h, &px)?;
+                println!("  reference written to {}", p.display());
+            }
+            px
+        }
+    };
+    let mut errors = Vec::new();
+    for (name, est) in [("path tracer", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
+        let (px, done, dropped) = run(est, scene.settings.seed, seconds);
+        let m = metrics::compare(&px, &reference_image);
+        println!(
+            "  {name:<12} {seconds:.0} s: {done:>5} spp, relative MSE {:.4e}, mean luminance {:.5} (reference {:.5}), {dropped} dropped",
+            m.rel_mse, m.mean_lum_a, m.mean_lum_b
+        );
+        errors.push(m.rel_mse);
+    }
+    println!("  relative MSE, path tracer / bdpt at equal time: x{:.2}", errors[0] / errors[1]);
     Ok(())
 }
 

@@ -119,3 +119,17 @@ fn strategies_mode_writes_every_strategy() {
     let o = caustic(&["render", scene.to_str().unwrap(), "--strategies", dir.to_str().unwrap(), "--spp", "1", "-o", d.join("x.exr").to_str().unwrap()]);
     assert!(!o.status.success() && stderr(&o).contains("--integrator bdpt"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_readme_scene_example_loads() {
+    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let start = readme.find("```ron\n").expect("README has a RON example") + 7;
+    let end = start + readme[start..].find("```").unwrap();
+    let d = scratch("readme");
+    // The example's mesh path is relative to scenes/, where it is meant to live.
+    let path = repo().join("scenes").join(format!(".readme-example-{}.ron", std::process::id()));
+    std::fs::write(&path, &readme[start..end]).unwrap();
+    let o = caustic(&["render", path.to_str().unwrap(), "--spp", "1", "-o", d.join("r.exr").to_str().unwrap(), "--quiet"]);
+    let _ = std::fs::remove_file(&path);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -71,50 +71,74 @@ pub fn mis_weight(
     let qs_minus = (s > 1).then(|| vertex_light(s - 2));
     let pt_minus = (t > 1).then(|| vertex_camera(t - 2));
 
-    // Densities of the connection's endpoints and their neighbours as the other side would generate them.
-    let mut cam: Vec<Densities> = (0..t).map(|i| Densities::of(&vertex_camera(i))).collect();
-    let mut lig: Vec<Densities> = (0..s).map(|i| Densities::of(&vertex_light(i))).collect();
-    if let Some(pt) = &pt {
-        let d = &mut cam[t - 1];
-        d.delta = false;
-        d.rev = match &qs {
-            Some(qs) => qs.pdf(scene, qs_minus.as_ref(), pt).0,
-            None => pt.pdf_light_origin(scene).0,
-        };
-    }
-    if let (Some(pt), Some(pm)) = (&pt, &pt_minus) {
-        cam[t - 2].rev = match &qs {
+    // Reverse densities of the connection's endpoints and their neighbours, as the other side would
+    // generate them. Everything else is read from the subpaths as stored (no allocation).
+    let pt_rev = pt.as_ref().map(|pt| match &qs {
+        Some(qs) => qs.pdf(scene, qs_minus.as_ref(), pt).0,
+        None => pt.pdf_light_origin(scene).0,
+    });
+    let pt_minus_rev = match (&pt, &pt_minus) {
+        (Some(pt), Some(pm)) => Some(match &qs {
             Some(qs) => pt.pdf(scene, Some(qs), pm).0,
             None => pt.pdf_light(scene, pm).0,
-        };
-    }
-    if let (Some(qs), Some(pt)) = (&qs, &pt) {
-        let d = &mut lig[s - 1];
-        d.delta = false;
-        d.rev = pt.pdf(scene, pt_minus.as_ref(), qs).0;
-    }
-    if let (Some(qs), Some(qm), Some(pt)) = (&qs, &qs_minus, &pt) {
-        lig[s - 2].rev = qs.pdf(scene, Some(pt), qm).0;
-    }
+        }),
+        _ => None,
+    };
+    let qs_rev = match (&qs, &pt) {
+        (Some(qs), Some(pt)) => Some(pt.pdf(scene, pt_minus.as_ref(), qs).0),
+        _ => None,
+    };
+    let qs_minus_rev = match (&qs, &qs_minus, &pt) {
+        (Some(qs), Some(qm), Some(pt)) => Some(qs.pdf(scene, Some(pt), qm).0),
+        _ => None,
+    };
+    let cam = |i: usize| -> Densities {
+        let mut d = Densities::of(&vertex_camera(i));
+        if i + 1 == t {
+            d.delta = false;
+            d.rev = pt_rev.unwrap_or(d.rev);
+        } else if i + 2 == t {
+            d.rev = pt_minus_rev.unwrap_or(d.rev);
+        }
+        d
+    };
+    let lig = |i: usize| -> Densities {
+        let mut d = Densities::of(&vertex_light(i));
+        if i + 1 == s {
+            d.delta = false;
+            d.rev = qs_rev.unwrap_or(d.rev);
+        } else if i + 2 == s {
+            d.rev = qs_minus_rev.unwrap_or(d.rev);
+        }
+        d
+    };
 
     let mut sum = 0.0f32;
     // Strategies with fewer light vertices: move the connection towards the camera end.
     let mut r = 1.0f32;
+    let mut next = if t > 0 { Some(cam(t - 1)) } else { None };
     for i in (1..t).rev() {
-        r *= remap0(cam[i].rev) / remap0(cam[i].fwd);
-        if !cam[i].delta && !cam[i - 1].delta {
+        let di = next.take().expect("set for every i");
+        let below = cam(i - 1);
+        r *= remap0(di.rev) / remap0(di.fwd);
+        if !di.delta && !below.delta {
             sum += r;
         }
+        next = Some(below);
     }
     // Strategies with more light vertices: move the connection towards the light end.
     r = 1.0;
     let delta_light = s > 0 && vertex_light(0).is_delta_light(scene);
+    let mut next = if s > 0 { Some(lig(s - 1)) } else { None };
     for i in (0..s).rev() {
-        r *= remap0(lig[i].rev) / remap0(lig[i].fwd);
-        let prev_delta = if i > 0 { lig[i - 1].delta } else { delta_light };
-        if !lig[i].delta && !prev_delta {
+        let di = next.take().expect("set for every i");
+        let below = if i > 0 { Some(lig(i - 1)) } else { None };
+        r *= remap0(di.rev) / remap0(di.fwd);
+        let prev_delta = below.map_or(delta_light, |b| b.delta);
+        if !di.delta && !prev_delta {
             sum += r;
         }
+        next = below;
     }
     let w = 1.0 / (1.0 + sum);
     if w.is_finite() {

@@ -13,6 +13,7 @@ mod glass_invisible;
 mod mis;
 mod point_caustic;
 mod scale;
+mod seam;
 mod shading_normals;
 
 /// Significance level of each statistical assertion.

@@ -14,4 +14,4 @@ mod settings;
 mod worker;
 
 pub use settings::PtSettings;
-pub use worker::PathTracer;
+pub use worker::{evaluate, PathTracer};

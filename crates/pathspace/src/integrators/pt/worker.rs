@@ -156,3 +156,17 @@ impl PixelEstimator for PathTracer {
         out.value = self.radiance(scene, ray, sampler, &mut out.rays);
     }
 }
+
+/// Unidirectional evaluation of one state (Kelemen's original primary-sample-space target): a raster
+/// position uniform over the image, then the path traced from it. The image estimate of a pixel is
+/// (pixel count) x the mean of the splats landing in it.
+pub fn evaluate(scene: &Scene, settings: &PtSettings, sampler: &mut dyn Sampler) -> crate::integrators::bdpt::PathContribution {
+    sampler.start_stream(Stream::Camera);
+    let u = sampler.next_2d();
+    let lens = sampler.next_2d();
+    let raster = Vec2::new(u.x * scene.camera.width as f32, u.y * scene.camera.height as f32);
+    let ray = scene.camera.generate_ray(raster, lens);
+    let mut rays = RayStats::default();
+    let l = PathTracer { settings: *settings }.radiance(scene, ray, sampler, &mut rays);
+    crate::integrators::bdpt::PathContribution { splats: vec![(raster, l)], contribution: crate::color::luminance(l), rays }
+}

@@ -1,0 +1,139 @@
+//! The bootstrap: the normalisation b and the chains' start states.
+//!
+//! For every sample i < N and every target d, a fresh [`PrimarySample`] keyed by (seed, i * D + d)
+//! (D targets, pbrt-v4's indexing) is evaluated once with a large step. Then
+//!
+//! - b_d = mean over i of f(i, d), with its standard error (invalid f counted and taken as 0);
+//! - b = sum over d of b_d: the integral of f over primary sample space summed over targets, whose
+//!   standard error comes from the per-i sums over d (independent across i);
+//! - start states are drawn from all (i, d) in proportion to f, and rebuilt exactly from their key:
+//!   [`Bootstrap::rebuild`] re-evaluates the state and fails with
+//!   [`MltError::BootstrapMismatch`] unless it reproduces f bit for bit.
+//!
+//! The states are evaluated in parallel, but every sum is formed in index order afterwards, so the
+//! result does not depend on the thread count. If every f is zero the scene carries no light and
+//! [`Bootstrap::new`] returns [`MltError::NoLight`].
+
+use crate::error::MltError;
+use crate::primary_sample::PrimarySample;
+use crate::seeds::{key, Domain};
+use crate::settings::MltSettings;
+use crate::target::{Evaluation, Target};
+use pathspace::sampling::Distribution1d;
+use pathspace::stats::Running;
+use rayon::prelude::*;
+
+/// A Monte Carlo estimate with its standard error.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Estimate {
+    /// The estimate.
+    pub mean: f64,
+    /// Its standard error.
+    pub std_error: f64,
+}
+
+/// The outcome of the bootstrap.
+#[derive(Clone, Debug)]
+pub struct Bootstrap {
+    /// Global seed it was run with.
+    pub seed: u64,
+    /// Samples per target (N).
+    pub samples: usize,
+    /// Number of targets (D).
+    pub targets: usize,
+    /// The normalisation b = sum of the per-target means, with its standard error.
+    pub b: Estimate,
+    /// b_d for each target.
+    pub per_target: Vec<Estimate>,
+    /// Invalid states (f NaN, infinite or negative), counted as 0.
+    pub invalid: u64,
+    /// f of state i * D + d (0 for invalid states).
+    values: Vec<f32>,
+    distribution: Distribution1d,
+}
+
+impl Bootstrap {
+    /// Runs the bootstrap with `settings.bootstrap` samples per target.
+    pub fn new<T: Target>(targets: &[T], settings: &MltSettings) -> Result<Self, MltError> {
+        settings.validate()?;
+        if targets.is_empty() {
+            return Err(MltError::TargetCount { expected: 1, found: 0 });
+        }
+        let (n, d) = (settings.bootstrap, targets.len());
+        let raw: Vec<f32> = (0..n * d)
+            .into_par_iter()
+            .map(|index| evaluate_state(targets, settings.seed, index).f)
+            .collect();
+        let invalid = raw.iter().filter(|&&f| !(f.is_finite() && f >= 0.0)).count() as u64;
+        let values: Vec<f32> = raw.iter().map(|&f| if f.is_finite() && f >= 0.0 { f } else { 0.0 }).collect();
+        let mut per = vec![Running::default(); d];
+        let mut total = Running::default();
+        for row in values.chunks_exact(d) {
+            let mut sum = 0.0;
+            for (acc, &f) in per.iter_mut().zip(row) {
+                acc.push(f as f64);
+                sum += f as f64;
+            }
+            total.push(sum);
+        }
+        if values.iter().all(|&f| f == 0.0) {
+            return Err(MltError::NoLight { states: (n * d) as u64, invalid });
+        }
+        let per_target = per.iter().map(|r| Estimate { mean: r.mean(), std_error: r.std_error() }).collect();
+        Ok(Self {
+            seed: settings.seed,
+            samples: n,
+            targets: d,
+            b: Estimate { mean: total.mean(), std_error: total.std_error() },
+            per_target,
+            invalid,
+            distribution: Distribution1d::new(&values),
+            values,
+        })
+    }
+
+    /// f of bootstrap state (i, d) as recorded (0 if it was invalid).
+    pub fn value(&self, sample: usize, target: usize) -> f32 {
+        self.values[sample * self.targets + target]
+    }
+
+    /// The state (i, d) chosen by `u` in [0, 1), in proportion to f.
+    pub fn choose(&self, u: f32) -> (usize, usize) {
+        // `new` guarantees a positive total, so sampling succeeds.
+        let (index, _, _) = self.distribution.sample(u).unwrap_or((0, 0.0, 0.0));
+        (index / self.targets, index % self.targets)
+    }
+
+    /// Rebuilds bootstrap state (i, d) from its key: the primary sample after its one accepted
+    /// large step, and its evaluation, checked against the recorded f.
+    pub fn rebuild<T: Target>(
+        &self,
+        targets: &[T],
+        settings: &MltSettings,
+        sample: usize,
+        target: usize,
+    ) -> Result<(PrimarySample, Evaluation), MltError> {
+        if targets.len() != self.targets {
+            return Err(MltError::TargetCount { expected: self.targets, found: targets.len() });
+        }
+        let index = sample * self.targets + target;
+        let mut ps = PrimarySample::new(key(self.seed, Domain::Bootstrap, index as u64), settings.sigma as f64);
+        ps.start_iteration(true);
+        let e = targets[target].evaluate(&mut ps);
+        ps.accept();
+        let expected = self.values[index];
+        let found = if e.is_valid() { e.f } else { 0.0 };
+        if found.to_bits() != expected.to_bits() {
+            return Err(MltError::BootstrapMismatch { sample, target, expected, found: e.f });
+        }
+        Ok((ps, e))
+    }
+}
+
+/// Evaluates bootstrap state `index` = i * D + d.
+fn evaluate_state<T: Target>(targets: &[T], seed: u64, index: usize) -> Evaluation {
+    // Sigma is irrelevant: a bootstrap state is one large step.
+    let mut ps = PrimarySample::new(key(seed, Domain::Bootstrap, index as u64), 0.0);
+    ps.start_iteration(true);
+    targets[index % targets.len()].evaluate(&mut ps)
+}

@@ -1,0 +1,223 @@
+//! One Markov chain over primary sample space, with expected-value splatting.
+//!
+//! A chain holds a [`PrimarySample`], the [`Evaluation`] of its current state, the index of the
+//! target it runs on (fixed for its life: multiplexing over path depths) and its own PCG32 for its
+//! decisions (which bootstrap state to start from, large or small step, accept or not), keyed by
+//! (seed, chain index) and separate from the bootstrap's and from its sample's mutation generator.
+//!
+//! A step proposes a large step with probability `large_step_prob`, else a small one, and evaluates
+//! it. Invalid proposals (f NaN, infinite or negative) are counted and rejected, never splatted.
+//! Otherwise the acceptance is a = min(1, f*/f) (1 when f = 0), the proposal's splats are added with
+//! weight a / f* and the current state's with weight (1 - a) / f, and the proposal is accepted with
+//! probability a. Each step therefore adds splats whose luminance totals exactly 1 when f is the
+//! luminance of the sum of the splats; see [`calibration_scale`](crate::calibration_scale).
+//!
+//! A chain's state after n steps depends only on (settings, bootstrap, chain index, n): [`replay`]
+//! re-runs it for debugging.
+
+use crate::bootstrap::Bootstrap;
+use crate::error::MltError;
+use crate::mutation::uniform_f64;
+use crate::primary_sample::PrimarySample;
+use crate::seeds::{key, pcg, Domain};
+use crate::settings::MltSettings;
+use crate::target::{Evaluation, Target};
+use glam::Vec2;
+use pathspace::color::Rgb;
+use rand_pcg::Pcg32;
+use serde::Serialize;
+
+/// Counts of one chain (or, merged, of many).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ChainStats {
+    /// Small-step proposals.
+    pub small_proposed: u64,
+    /// Small-step proposals accepted.
+    pub small_accepted: u64,
+    /// Large-step proposals.
+    pub large_proposed: u64,
+    /// Large-step proposals accepted.
+    pub large_accepted: u64,
+    /// Proposals rejected because their f was NaN, infinite or negative (included in the
+    /// proposal counts).
+    pub invalid: u64,
+}
+
+impl ChainStats {
+    /// Adds other counts into these.
+    pub fn merge(&mut self, o: &ChainStats) {
+        self.small_proposed += o.small_proposed;
+        self.small_accepted += o.small_accepted;
+        self.large_proposed += o.large_proposed;
+        self.large_accepted += o.large_accepted;
+        self.invalid += o.invalid;
+    }
+
+    /// The counts added since `before` (an earlier copy of these counts).
+    pub fn since(&self, before: &ChainStats) -> ChainStats {
+        ChainStats {
+            small_proposed: self.small_proposed - before.small_proposed,
+            small_accepted: self.small_accepted - before.small_accepted,
+            large_proposed: self.large_proposed - before.large_proposed,
+            large_accepted: self.large_accepted - before.large_accepted,
+            invalid: self.invalid - before.invalid,
+        }
+    }
+
+    /// All proposals.
+    pub fn proposed(&self) -> u64 {
+        self.small_proposed + self.large_proposed
+    }
+
+    /// All accepted proposals.
+    pub fn accepted(&self) -> u64 {
+        self.small_accepted + self.large_accepted
+    }
+}
+
+/// One chain.
+#[derive(Clone, Debug)]
+pub struct Chain {
+    index: usize,
+    target: usize,
+    start: (usize, usize),
+    sample: PrimarySample,
+    current: Evaluation,
+    rng: Pcg32,
+    steps: u64,
+    /// Counts so far.
+    pub stats: ChainStats,
+}
+
+impl Chain {
+    /// Chain `index`: draws its bootstrap start state in proportion to f and rebuilds it.
+    pub fn start<T: Target>(
+        targets: &[T],
+        bootstrap: &Bootstrap,
+        settings: &MltSettings,
+        index: usize,
+    ) -> Result<Self, MltError> {
+        let mut rng = pcg(key(settings.seed, Domain::ChainDecisions, index as u64));
+        let (i, d) = bootstrap.choose(uniform_f64(&mut rng) as f32);
+        let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
+        sample.reseed(key(settings.seed, Domain::ChainMutations, index as u64));
+        Ok(Self {
+            index,
+            target: d,
+            start: (i, d),
+            sample,
+            current,
+            rng,
+            steps: 0,
+            stats: ChainStats::default(),
+        })
+    }
+
+    /// The chain's index.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// The target (path depth) it runs on.
+    pub fn target(&self) -> usize {
+        self.target
+    }
+
+    /// The bootstrap state (i, d) it started from.
+    pub fn start_state(&self) -> (usize, usize) {
+        self.start
+    }
+
+    /// The current primary sample.
+    pub fn sample(&self) -> &PrimarySample {
+        &self.sample
+    }
+
+    /// The evaluation of the current state.
+    pub fn current(&self) -> &Evaluation {
+        &self.current
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// One mutation on `target` (the chain's own, `targets[self.target()]`); splats go to `splat`.
+    pub fn step<T: Target + ?Sized>(
+        &mut self,
+        target: &T,
+        settings: &MltSettings,
+        splat: &mut impl FnMut(Vec2, Rgb),
+    ) {
+        self.steps += 1;
+        let large = uniform_f64(&mut self.rng) < settings.large_step_prob as f64;
+        if large {
+            self.stats.large_proposed += 1;
+        } else {
+            self.stats.small_proposed += 1;
+        }
+        self.sample.start_iteration(large);
+        let proposal = target.evaluate(&mut self.sample);
+        let f = self.current.f;
+        if !proposal.is_valid() {
+            self.stats.invalid += 1;
+            self.sample.reject();
+            splat_all(&self.current, weight(1.0, f), splat);
+            return;
+        }
+        let fp = proposal.f;
+        let a = if f > 0.0 { (fp as f64 / f as f64).min(1.0) } else { 1.0 };
+        if a > 0.0 {
+            splat_all(&proposal, weight(a, fp), splat);
+        }
+        if a < 1.0 {
+            splat_all(&self.current, weight(1.0 - a, f), splat);
+        }
+        if a >= 1.0 || uniform_f64(&mut self.rng) < a {
+            self.sample.accept();
+            self.current = proposal;
+            if large {
+                self.stats.large_accepted += 1;
+            } else {
+                self.stats.small_accepted += 1;
+            }
+        } else {
+            self.sample.reject();
+        }
+    }
+}
+
+/// `share / f`, or 0 when f is not positive (a state without light splats nothing).
+#[inline]
+fn weight(share: f64, f: f32) -> f32 {
+    if f > 0.0 {
+        (share / f as f64) as f32
+    } else {
+        0.0
+    }
+}
+
+fn splat_all(e: &Evaluation, w: f32, splat: &mut impl FnMut(Vec2, Rgb)) {
+    if w > 0.0 {
+        for &(p, v) in &e.splats {
+            splat(p, v * w);
+        }
+    }
+}
+
+/// Chain `index` re-run from its start for `steps` mutations (splats discarded): the same state as
+/// the chain reached in a render after that many steps.
+pub fn replay<T: Target>(
+    targets: &[T],
+    bootstrap: &Bootstrap,
+    settings: &MltSettings,
+    index: usize,
+    steps: u64,
+) -> Result<Chain, MltError> {
+    let mut chain = Chain::start(targets, bootstrap, settings, index)?;
+    for _ in 0..steps {
+        chain.step(&targets[chain.target], settings, &mut |_, _| {});
+    }
+    Ok(chain)
+}

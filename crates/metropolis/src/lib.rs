@@ -1,0 +1,41 @@
+//! Primary-sample-space Metropolis light transport (Kelemen et al. 2002), with pbrt-v4's multiplexed
+//! bootstrap and expected-value splatting.
+//!
+//! A chain's state is a vector of uniform numbers in [0, 1) ([`PrimarySample`]) that a [`Target`]
+//! reads through pathspace's [`Sampler`](pathspace::sampling::Sampler) trait and turns into splats and
+//! a scalar contribution f. The crate knows nothing about rendering beyond splats:
+//!
+//! 1. [`Bootstrap::new`] evaluates N fresh states per target and estimates the normalisation b (the
+//!    integral of f over primary sample space, summed over targets) with its standard error.
+//! 2. [`ChainSet::start`] starts each chain from a bootstrap state drawn in proportion to f, rebuilt
+//!    from its seed and checked against the bootstrap value.
+//! 3. [`ChainSet::run`] runs a round of mutations on every chain in parallel and returns exact,
+//!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
+//!
+//! Every random number derives from [`MltSettings::seed`] and a chain or bootstrap index, so results
+//! are bit-identical at any thread count and under any split of the chains into shards.
+
+pub mod analytic;
+mod bootstrap;
+mod chain;
+mod error;
+mod mutation;
+mod primary_sample;
+mod run;
+mod seeds;
+mod settings;
+mod splat_sums;
+mod target;
+
+pub use bootstrap::{Bootstrap, Estimate};
+pub use chain::{replay, Chain, ChainStats};
+pub use error::MltError;
+pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
+pub use primary_sample::{Coordinate, PrimarySample, SampleState};
+pub use run::{calibration_scale, mutations_for_chain, run_chains, ChainSet, ChainsResult};
+pub use settings::MltSettings;
+pub use splat_sums::SplatSums;
+pub use target::{Evaluation, Target};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,213 @@
+//! Exact, order-independent per-pixel splat sums.
+//!
+//! Each splat value is rounded once to a fixed-point number with [`FRAC_BITS`] fractional bits
+//! (a quantum of 2^-72, far below any splat that matters) and added as a 128-bit two's-complement
+//! integer kept in two atomic 64-bit words (the carry out of the low word is detected from the
+//! value `fetch_add` returns, so concurrent adds are exact). Integer addition is associative and
+//! commutative: the sums are bit-identical whatever the number of threads, the order in which
+//! chains run, or how chains are split into shards and merged. All threads share one buffer, so
+//! memory is 48 bytes per pixel whatever the thread count.
+//!
+//! Splats that are non-finite, or too large for the fixed-point range (|v| >= 2^54), are dropped
+//! and counted; splats off the image are ignored, as on pathspace's film.
+
+use glam::{DVec3, Vec2};
+use pathspace::color::Rgb;
+use pathspace::film::Film;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Fractional bits of the fixed-point sums.
+pub const FRAC_BITS: i32 = 72;
+
+/// Largest magnitude a single splat component may have.
+const MAX_SPLAT: f64 = (1u64 << 54) as f64;
+
+/// Per-pixel RGB splat sums in 128-bit fixed point.
+#[derive(Debug)]
+pub struct SplatSums {
+    width: u32,
+    height: u32,
+    /// (low, high) words of each pixel's three channels: 6 words per pixel.
+    words: Vec<AtomicU64>,
+    dropped: AtomicU64,
+}
+
+impl Clone for SplatSums {
+    fn clone(&self) -> Self {
+        let words = self.words.iter().map(|w| AtomicU64::new(w.load(Ordering::Relaxed))).collect();
+        Self {
+            width: self.width,
+            height: self.height,
+            words,
+            dropped: AtomicU64::new(self.dropped()),
+        }
+    }
+}
+
+impl PartialEq for SplatSums {
+    fn eq(&self, other: &Self) -> bool {
+        (self.width, self.height, self.dropped()) == (other.width, other.height, other.dropped())
+            && self
+                .words
+                .iter()
+                .zip(&other.words)
+                .all(|(a, b)| a.load(Ordering::Relaxed) == b.load(Ordering::Relaxed))
+    }
+}
+
+impl SplatSums {
+    /// Zero sums over a `width` x `height` image.
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize * 6;
+        Self {
+            width,
+            height,
+            words: (0..n).map(|_| AtomicU64::new(0)).collect(),
+            dropped: AtomicU64::new(0),
+        }
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Splats dropped because they were non-finite or out of range.
+    pub fn dropped(&self) -> u64 {
+        self.dropped.load(Ordering::Relaxed)
+    }
+
+    /// Adds `value` to the pixel containing raster position `p` (safe to call from many threads).
+    pub fn add(&self, p: Vec2, value: Rgb) {
+        let fixed = |v: f32| {
+            let v = v as f64;
+            (v.is_finite() && v.abs() < MAX_SPLAT).then(|| (v * 2f64.powi(FRAC_BITS)).round() as i128)
+        };
+        let (Some(r), Some(g), Some(b)) = (fixed(value.x), fixed(value.y), fixed(value.z)) else {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+            return;
+        };
+        if !(p.x >= 0.0 && p.y >= 0.0) {
+            return;
+        }
+        let (x, y) = (p.x as u32, p.y as u32);
+        if x >= self.width || y >= self.height {
+            return;
+        }
+        let base = (y as usize * self.width as usize + x as usize) * 6;
+        for (c, v) in [r, g, b].into_iter().enumerate() {
+            if v != 0 {
+                self.add_word(base + 2 * c, v);
+            }
+        }
+    }
+
+    fn add_word(&self, at: usize, v: i128) {
+        let bits = v as u128;
+        let (lo, hi) = (bits as u64, (bits >> 64) as u64);
+        let old = self.words[at].fetch_add(lo, Ordering::Relaxed);
+        let carry = u64::from(old.checked_add(lo).is_none());
+        let hi = hi.wrapping_add(carry);
+        if hi != 0 {
+            self.words[at + 1].fetch_add(hi, Ordering::Relaxed);
+        }
+    }
+
+    fn word(&self, at: usize) -> i128 {
+        let lo = self.words[at].load(Ordering::Relaxed) as u128;
+        let hi = self.words[at + 1].load(Ordering::Relaxed) as u128;
+        (lo | (hi << 64)) as i128
+    }
+
+    /// The exact fixed-point sum of pixel (x, y), channel c, in units of 2^-[`FRAC_BITS`].
+    pub fn fixed(&self, x: u32, y: u32, c: usize) -> i128 {
+        self.word((y as usize * self.width as usize + x as usize) * 6 + 2 * c)
+    }
+
+    /// Adds other sums of the same size into these (exact).
+    pub fn merge(&mut self, other: &SplatSums) {
+        assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
+        for at in (0..self.words.len()).step_by(2) {
+            let v = other.word(at);
+            if v != 0 {
+                self.add_word(at, v);
+            }
+        }
+        self.dropped.fetch_add(other.dropped(), Ordering::Relaxed);
+    }
+
+    /// Per-pixel sums in f64 (each rounded once from the exact value), row-major.
+    pub fn sums(&self) -> Vec<DVec3> {
+        let scale = 2f64.powi(-FRAC_BITS);
+        (0..self.words.len() / 6)
+            .map(|p| {
+                let c = |k: usize| self.word(p * 6 + 2 * k) as f64 * scale;
+                DVec3::new(c(0), c(1), c(2))
+            })
+            .collect()
+    }
+
+    /// The sums times `scale`, as an image (row-major).
+    pub fn image(&self, scale: f64) -> Vec<Rgb> {
+        self.sums().into_iter().map(|s| (s * scale).as_vec3()).collect()
+    }
+
+    /// A pathspace film whose splat sums are exactly [`sums`](Self::sums) (each f64 is written as
+    /// three f32 splats whose f64 sum is exact) and whose dropped count is these sums'.
+    pub fn to_film(&self) -> Film {
+        let mut film = Film::new(self.width, self.height);
+        for (i, s) in self.sums().into_iter().enumerate() {
+            let p = Vec2::new((i as u32 % self.width) as f32 + 0.5, (i as u32 / self.width) as f32 + 0.5);
+            let hi = s.as_vec3();
+            let rest = s - hi.as_dvec3();
+            let mid = rest.as_vec3();
+            let lo = (rest - mid.as_dvec3()).as_vec3();
+            for part in [hi, mid, lo] {
+                if part != Rgb::ZERO {
+                    film.add_splat(p, part);
+                }
+            }
+        }
+        film.add_dropped(self.dropped());
+        film
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sums_are_exact_and_order_independent_and_the_film_holds_them() {
+        let values = [1.0f32, 1e-12, -3.5, 7e8, 1e-20, 0.1, -7e8, 2.5e-7];
+        let mut forward = SplatSums::new(2, 1);
+        let backward = SplatSums::new(2, 1);
+        for &v in &values {
+            forward.add(Vec2::new(0.5, 0.5), Rgb::new(v, -v, 2.0 * v));
+        }
+        for &v in values.iter().rev() {
+            backward.add(Vec2::new(0.5, 0.5), Rgb::new(v, -v, 2.0 * v));
+        }
+        assert!(forward == backward);
+        let exact: i128 = values.iter().map(|&v| (v as f64 * 2f64.powi(FRAC_BITS)).round() as i128).sum();
+        assert_eq!(forward.fixed(0, 0, 0), exact);
+        assert_eq!(forward.fixed(0, 0, 1), -exact);
+        let s = forward.sums()[0];
+        let film = forward.to_film();
+        assert_eq!(film.splat_sums()[0], s);
+        assert_eq!(film.splat_sums()[1], DVec3::ZERO);
+        // Non-finite and huge splats are dropped and counted; off-image ones ignored.
+        forward.add(Vec2::new(0.5, 0.5), Rgb::new(f32::NAN, 0.0, 0.0));
+        forward.add(Vec2::new(0.5, 0.5), Rgb::new(1e30, 0.0, 0.0));
+        forward.add(Vec2::new(5.5, 0.5), Rgb::ONE);
+        assert_eq!(forward.dropped(), 2);
+        assert_eq!(forward.sums()[0], s);
+        forward.merge(&backward);
+        assert_eq!(forward.fixed(0, 0, 0), 2 * exact);
+    }
+}

@@ -1,0 +1,56 @@
+//! What a chain runs on: a deterministic function of the primary sample that returns splats and a
+//! scalar contribution.
+//!
+//! A [`Target`] reads uniform numbers through [`Sampler`] (in any stream) and returns an
+//! [`Evaluation`]: the splats (raster position, value) the state contributes, and `f`, the scalar the
+//! chain's stationary density is proportional to (for rendering, the luminance of the sum of the
+//! splats). The splat values divided by `f` are what the chain accumulates, so the film estimates
+//! the integral of the splats over primary sample space, times b.
+//!
+//! A state whose `f` is NaN, infinite or negative is invalid: chains reject it and count it, the
+//! bootstrap counts it and treats it as zero.
+
+use glam::Vec2;
+use pathspace::color::Rgb;
+use pathspace::sampling::Sampler;
+
+/// The value of one primary-sample state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Evaluation {
+    /// Scalar contribution (the chain's unnormalised density); must be finite and non-negative.
+    pub f: f32,
+    /// Contributions to raster positions.
+    pub splats: Vec<(Vec2, Rgb)>,
+}
+
+impl Evaluation {
+    /// A state carrying no light.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// True when `f` is finite and non-negative.
+    #[inline]
+    pub fn is_valid(&self) -> bool {
+        self.f.is_finite() && self.f >= 0.0
+    }
+}
+
+/// A function of the primary sample that chains can run on. Must be deterministic: the same
+/// numbers read give the same evaluation (bootstrap states are rebuilt from their seeds).
+pub trait Target: Sync {
+    /// Evaluates the state whose numbers `sampler` returns.
+    fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation;
+}
+
+impl<T: Target + ?Sized> Target for &T {
+    fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
+        (**self).evaluate(sampler)
+    }
+}
+
+impl<T: Target + ?Sized> Target for Box<T> {
+    fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
+        (**self).evaluate(sampler)
+    }
+}

@@ -1,0 +1,12 @@
+//! The crate's statistical and determinism tests, on the analytic targets.
+//!
+//! Significance: each test function rejects with probability at most
+//! [`SIGNIFICANCE`](pathspace::stats::SIGNIFICANCE) = 1e-3 when the code is correct (Šidák-corrected
+//! when one function runs several tests); thresholds come from the test statistics' distributions,
+//! never from observed values.
+
+mod determinism;
+mod errors;
+mod histogram;
+mod lazy;
+mod stats;

@@ -1,0 +1,61 @@
+//! No light, invalid proposals and non-reproducible targets are reported, not propagated as NaN.
+
+use crate::analytic::{Analytic, PoisonedTarget};
+use crate::{run_chains, Bootstrap, ChainSet, Evaluation, MltError, MltSettings, Target};
+use pathspace::sampling::Sampler;
+use std::sync::atomic::{AtomicU32, Ordering};
+
+#[test]
+fn an_all_zero_target_is_a_no_light_error() {
+    let s = MltSettings { bootstrap: 500, ..Default::default() };
+    let err = Bootstrap::new(&[Analytic::zero(2, 4)], &s).unwrap_err();
+    assert_eq!(err, MltError::NoLight { states: 500, invalid: 0 });
+    assert!(err.to_string().contains("no light"));
+}
+
+#[test]
+fn invalid_proposals_are_counted_and_never_splatted() {
+    // NaN wherever the first number lies in [0.6, 0.8), over the peak at 0.7: bins 6 and 7 of 10.
+    let target = PoisonedTarget { inner: Analytic::peaks_1d(10), lo: 0.6, hi: 0.8 };
+    let s = MltSettings { chains: 8, bootstrap: 2000, seed: 3, ..Default::default() };
+    let targets = [&target];
+    let boot = Bootstrap::new(&targets, &s).unwrap();
+    assert!(boot.invalid > 0);
+    assert!(boot.b.mean.is_finite());
+    let r = run_chains(&targets, &boot, &s, 0..8, 40_000, 10, 1).unwrap();
+    let stats = r.total_stats();
+    assert!(stats.invalid > 0, "{stats:?}");
+    assert_eq!(r.sums.dropped(), 0);
+    let sums = r.sums.sums();
+    assert_eq!((sums[6].y, sums[7].y), (0.0, 0.0));
+    assert!(sums.iter().all(|v| v.y.is_finite()));
+    // Every mutation still splats total luminance one (invalid proposals leave it to the current
+    // state), within f32 rounding of the weights.
+    let total: f64 = sums.iter().map(|v| v.y).sum();
+    assert!((total - 40_000.0).abs() < 40_000.0 * 4.0 * f32::EPSILON as f64);
+    assert!(r.image(boot.b.mean, 40_000).iter().all(|c| c.is_finite()));
+}
+
+/// A target whose value changes on every call: not a function of its numbers.
+struct Drifting(AtomicU32);
+
+impl Target for Drifting {
+    fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
+        let x = sampler.next_1d();
+        let k = self.0.fetch_add(1, Ordering::Relaxed);
+        Evaluation { f: x + 1.0 + k as f32, splats: Vec::new() }
+    }
+}
+
+#[test]
+fn a_non_reproducible_target_fails_the_bootstrap_check() {
+    let s = MltSettings { chains: 2, bootstrap: 50, ..Default::default() };
+    let targets = [Drifting(AtomicU32::new(0))];
+    let boot = Bootstrap::new(&targets, &s).unwrap();
+    let err = ChainSet::start(&targets, &boot, &s, 0..2).unwrap_err();
+    assert!(matches!(err, MltError::BootstrapMismatch { .. }), "{err}");
+    assert!(matches!(
+        ChainSet::start(&targets, &boot, &s, 1..3),
+        Err(MltError::ChainRange { .. })
+    ));
+}

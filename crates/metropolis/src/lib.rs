@@ -12,6 +12,13 @@
 //! 3. [`ChainSet::run`] runs a round of mutations on every chain in parallel and returns exact,
 //!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
 //!
+//! Adapting an evaluator is one small impl per evaluator (the planned `render.rs`): a struct
+//! holding the scene and settings whose [`Target::evaluate`] calls e.g. pathspace's
+//! `evaluate_strategy(scene, depth, None, sampler)` and returns
+//! `Evaluation { f: c.contribution, splats: c.splats }`; one such target per depth gives the
+//! multiplexed chains (`targets[d]`), and the image is [`ChainsResult::image`]`(bootstrap.b.mean,
+//! total_mutations)`.
+//!
 //! Every random number derives from [`MltSettings::seed`] and a chain or bootstrap index, so results
 //! are bit-identical at any thread count and under any split of the chains into shards.
 
@@ -34,7 +41,7 @@ pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleState};
 pub use run::{calibration_scale, mutations_for_chain, run_chains, ChainSet, ChainsResult};
 pub use settings::MltSettings;
-pub use splat_sums::SplatSums;
+pub use splat_sums::{SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};
 
 #[cfg(test)]

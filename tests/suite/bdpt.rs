@@ -153,3 +153,17 @@ fn strategy_images_sum_to_the_bidirectional_image() {
     }
     assert!(reference.iter().any(|p| p.max_element() > 0.0));
 }
+
+#[test]
+fn light_tracing_through_a_thin_lens_matches_the_path_tracer() {
+    let mut scene = diffuse_box();
+    scene.camera.lens_radius = 0.15;
+    scene.camera.focus_distance = 3.0;
+    let est = Strategies { bdpt: bdpt(3), keep: |_, t| t == 1, weighted: false };
+    let a = batch_stats(&scene, &est, 16, 40, 31);
+    let b = pixel_stats(&scene, &pt(3, 1), 2000, 32);
+    assert_agree("light tracing vs pt, thin lens", &a, &b, ALPHA);
+    let full = batch_stats(&scene, &bdpt(3), 16, 40, 33);
+    let b0 = pixel_stats(&scene, &pt(3, 0), 2000, 34);
+    assert_agree("bdpt vs pt, thin lens", &full, &b0, ALPHA);
+}

@@ -2,6 +2,8 @@
 
 mod bench;
 mod compare;
+mod merge;
+mod mlt;
 mod render;
 mod strategies;
 
@@ -23,6 +25,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Compare two EXR images: relative MSE, RMSE and mean luminance.
     Compare(compare::CompareArgs),
+    /// Merge Metropolis shards (`render --shard I/N`) into the calibrated image.
+    Merge(merge::MergeArgs),
     /// Measure BVH build and traversal, and integrator throughput.
     Bench(bench::BenchArgs),
 }
@@ -32,6 +36,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Merge(a) => merge::run(&a),
         Command::Bench(a) => bench::run(&a),
     };
     match result {

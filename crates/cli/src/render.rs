@@ -20,6 +20,8 @@ pub enum IntegratorKind {
     Pt,
     /// Bidirectional path tracing: every connection strategy, MIS-weighted.
     Bdpt,
+    /// Primary-sample-space Metropolis over bidirectional paths, calibrated to the path tracer.
+    Mlt,
 }
 
 /// Arguments of `caustic render`.
@@ -58,6 +60,9 @@ pub struct RenderArgs {
     /// image of every strategy (s, t) up to depth 5, and their sum to the output.
     #[arg(long, value_name = "DIR")]
     pub strategies: Option<PathBuf>,
+    /// Metropolis settings.
+    #[command(flatten)]
+    pub mlt: crate::mlt::MltArgs,
 }
 
 /// The PNG written beside an EXR.
@@ -175,9 +180,21 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         return crate::strategies::run(&scene, &bdpt, spp, settings.seed, dir, &a.output, a.exposure, &pool);
     }
 
+    if a.integrator == IntegratorKind::Mlt {
+        if a.spp.is_some() {
+            bail!("--integrator mlt takes --mutations-per-pixel (or --time), not --spp");
+        }
+        let job = crate::mlt::Job { scene: &scene, scene_path: &a.scene, max_depth: settings.max_depth, seed: settings.seed, time, output: &a.output, exposure: a.exposure, quiet: a.quiet };
+        return crate::mlt::run(&job, &a.mlt, &pool);
+    }
+    if a.mlt.shard.is_some() || a.mlt.snapshot_every.is_some() {
+        bail!("--shard and --snapshot-every belong to --integrator mlt");
+    }
+
     let estimator: Box<dyn PixelEstimator> = match a.integrator {
         IntegratorKind::Pt => Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } }),
         IntegratorKind::Bdpt => Box::new(Bdpt { settings: BdptSettings { max_depth: settings.max_depth } }),
+        IntegratorKind::Mlt => unreachable!("handled above"),
     };
 
     let (w, h) = (scene.camera.width, scene.camera.height);

@@ -133,3 +133,69 @@ fn the_readme_scene_example_loads() {
     let _ = std::fs::remove_file(&path);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+fn mlt_args<'a>(scene: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec!["render", scene, "--integrator", "mlt", "-o", out, "--mutations-per-pixel", "16", "--chains", "24", "--bootstrap", "2000", "--quiet"];
+    a.extend_from_slice(extra);
+    a
+}
+
+fn exr_bytes(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn mlt_shards_merge_to_the_single_run_and_threads_do_not_matter() {
+    let d = scratch("mlt");
+    let scene = d.join("tiny.ron");
+    std::fs::write(&scene, TINY).unwrap();
+    let s = scene.to_str().unwrap();
+    let single = d.join("single.exr");
+    let o = caustic(&mlt_args(s, single.to_str().unwrap(), &["--threads", "2"]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = std::fs::read_to_string(single.with_extension("report.txt")).unwrap();
+    for needle in ["b   ", "acceptance", "rejected invalid", "R-hat mean luminance", "bootstrap"] {
+        assert!(report.contains(needle), "report lacks {needle}: {report}");
+    }
+    assert!(single.with_extension("error.exr").exists());
+    let one = d.join("one.exr");
+    let o = caustic(&mlt_args(s, one.to_str().unwrap(), &["--threads", "1"]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(exr_bytes(&single), exr_bytes(&one), "1 and 2 threads must give the same image");
+
+    let mut parts = Vec::new();
+    for i in 0..3 {
+        let p = d.join(format!("part{i}.exr"));
+        let shard = format!("{i}/3");
+        let o = caustic(&mlt_args(s, p.to_str().unwrap(), &["--shard", &shard]));
+        assert!(o.status.success(), "{}", stderr(&o));
+        parts.push(p);
+    }
+    let merged = d.join("merged.exr");
+    let mut a = vec!["merge".to_string()];
+    a.extend(parts.iter().map(|p| p.to_str().unwrap().to_string()));
+    a.extend(["-o".to_string(), merged.to_str().unwrap().to_string()]);
+    let o = Command::new(env!("CARGO_BIN_EXE_caustic")).args(&a).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(exr_bytes(&merged), exr_bytes(&single), "merged shards must equal the single run bit for bit");
+
+    // Shards of another seed are refused.
+    let other = d.join("other.exr");
+    let o = caustic(&mlt_args(s, other.to_str().unwrap(), &["--shard", "1/3", "--seed", "9"]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = caustic(&["merge", parts[0].to_str().unwrap(), other.to_str().unwrap(), "-o", d.join("bad.exr").to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("different renders"), "{}", stderr(&o));
+}
+
+#[test]
+fn mlt_without_light_says_so_and_writes_black() {
+    let d = scratch("mlt-dark");
+    let scene = d.join("dark.ron");
+    std::fs::write(&scene, TINY.replace("emission: (10, 10, 10)", "emission: (0, 0, 0)")).unwrap();
+    let out = d.join("dark.exr");
+    let o = caustic(&mlt_args(scene.to_str().unwrap(), out.to_str().unwrap(), &[]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("b = 0") && stderr(&o).contains("black"), "{}", stderr(&o));
+    let (_, _, px) = pathspace::film::read_exr(&out).unwrap();
+    assert!(px.iter().all(|p| *p == pathspace::color::Rgb::ZERO));
+}

@@ -12,11 +12,8 @@
 //! 3. [`ChainSet::run`] runs a round of mutations on every chain in parallel and returns exact,
 //!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
 //!
-//! Adapting an evaluator is one small impl per evaluator (the planned `render.rs`): a struct
-//! holding the scene and settings whose [`Target::evaluate`] calls e.g. pathspace's
-//! `evaluate_strategy(scene, depth, None, sampler)` and returns
-//! `Evaluation { f: c.contribution, splats: c.splats }`; one such target per depth gives the
-//! multiplexed chains (`targets[d]`), and the image is [`ChainsResult::image`]`(bootstrap.b.mean,
+//! [`render`] is the one module that knows pathspace's evaluators: it adapts them into targets (one
+//! per depth for the multiplexed chains), and the image is [`ChainsResult::image`]`(bootstrap.b.mean,
 //! total_mutations)`.
 //!
 //! Every random number derives from [`MltSettings::seed`] and a chain or bootstrap index, so results
@@ -28,6 +25,7 @@ mod chain;
 mod error;
 mod mutation;
 mod primary_sample;
+pub mod render;
 mod run;
 mod seeds;
 mod settings;
@@ -39,6 +37,7 @@ pub use chain::{replay, Chain, ChainStats};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleState};
+pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{calibration_scale, mutations_for_chain, run_chains, ChainSet, ChainsResult};
 pub use settings::MltSettings;
 pub use splat_sums::{SplatSums, FRAC_BITS};

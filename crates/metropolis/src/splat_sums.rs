@@ -129,6 +129,27 @@ impl SplatSums {
         self.word((y as usize * self.width as usize + x as usize) * 6 + 2 * c)
     }
 
+    /// Sums rebuilt from their exact fixed-point values (as read by [`fixed`](Self::fixed), row-major,
+    /// three channels per pixel), e.g. from a shard file.
+    pub fn from_fixed(width: u32, height: u32, values: &[i128], dropped: u64) -> Option<Self> {
+        if values.len() != width as usize * height as usize * 3 {
+            return None;
+        }
+        let sums = Self::new(width, height);
+        for (k, &v) in values.iter().enumerate() {
+            let bits = v as u128;
+            sums.words[2 * k].store(bits as u64, Ordering::Relaxed);
+            sums.words[2 * k + 1].store((bits >> 64) as u64, Ordering::Relaxed);
+        }
+        sums.dropped.store(dropped, Ordering::Relaxed);
+        Some(sums)
+    }
+
+    /// All exact fixed-point values, row-major, three channels per pixel.
+    pub fn fixed_values(&self) -> Vec<i128> {
+        (0..self.words.len() / 2).map(|k| self.word(2 * k)).collect()
+    }
+
     /// Adds other sums of the same size into these (exact).
     pub fn merge(&mut self, other: &SplatSums) {
         assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");

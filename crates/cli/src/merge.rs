@@ -1,0 +1,56 @@
+//! `caustic merge parts... -o image.exr`: adds Metropolis shards into the image the single-process
+//! render gives, bit for bit, after checking that they belong to one render.
+
+use crate::mlt::shard;
+use anyhow::{bail, Result};
+use clap::Args;
+use metropolis::ChainsResult;
+use pathspace::film::{write_exr, write_png};
+use std::path::PathBuf;
+
+/// Arguments of `caustic merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard images (their `.mlt.ron` and `.sums` files are read from beside them).
+    #[arg(required = true)]
+    pub parts: Vec<PathBuf>,
+    /// Merged EXR (the PNG preview is written beside it).
+    #[arg(short, long, default_value = "merged.exr")]
+    pub output: PathBuf,
+    /// Exposure of the PNG preview in stops.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub exposure: f32,
+}
+
+/// Merges the shards.
+pub fn run(a: &MergeArgs) -> Result<()> {
+    crate::render::check_writable(&a.output)?;
+    let mut parts = Vec::new();
+    for p in &a.parts {
+        parts.push((p, shard::read(p)?));
+    }
+    let (first_path, (first, _)) = &parts[0];
+    let mut seen = vec![false; first.shard.1];
+    for (p, (rec, _)) in &parts {
+        if !first.same_render(rec) {
+            bail!("{} and {} are shards of different renders (scene, size, seed, settings or shard count differ)", first_path.display(), p.display());
+        }
+        if std::mem::replace(&mut seen[rec.shard.0], true) {
+            bail!("shard {}/{} is given twice ({})", rec.shard.0, rec.shard.1, p.display());
+        }
+    }
+    let missing: Vec<usize> = seen.iter().enumerate().filter(|(_, s)| !**s).map(|(i, _)| i).collect();
+    if !missing.is_empty() {
+        eprintln!("warning: shards {missing:?} of {} are missing; the image is calibrated for the mutations present", first.shard.1);
+    }
+    let mut total = ChainsResult::new(first.width, first.height);
+    for (_, (rec, sums)) in &parts {
+        total.sums.merge(sums);
+        total.mutations += rec.mutations;
+    }
+    let image = total.image(first.b, total.mutations);
+    write_exr(&a.output, first.width, first.height, &image)?;
+    write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;
+    eprintln!("merged {} shards ({} mutations, b = {:.6e}) into {}", parts.len(), total.mutations, first.b, a.output.display());
+    Ok(())
+}

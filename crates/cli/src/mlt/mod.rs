@@ -1,0 +1,306 @@
+//! `caustic render --integrator mlt`: bootstrap, chains in groups and rounds, snapshots, shards,
+//! the calibrated image and its report. The chain mathematics lives in the metropolis crate; this
+//! module only schedules it and writes files.
+
+pub mod report;
+pub mod shard;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::ProgressBar;
+use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltError, MltSettings, MltTarget};
+use pathspace::color::Rgb;
+use pathspace::film::{write_exr, write_png};
+use pathspace::scene::Scene;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Which evaluator the chains explore (command-line names).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TargetArg {
+    /// One path depth per chain, one bidirectional strategy per state (default).
+    Multiplexed,
+    /// Full bidirectional samples, all strategies per state.
+    Bdpt,
+    /// Unidirectional path tracing (Kelemen's original).
+    Pt,
+}
+
+/// Metropolis options of `caustic render`.
+#[derive(Debug, Args)]
+pub struct MltArgs {
+    /// Evaluator the Metropolis chains explore.
+    #[arg(long, value_enum, default_value_t = TargetArg::Multiplexed)]
+    pub mlt_target: TargetArg,
+    /// Mutations per pixel (total mutations = pixels x this).
+    #[arg(long, default_value_t = 100)]
+    pub mutations_per_pixel: u64,
+    /// Number of Markov chains.
+    #[arg(long, default_value_t = 1000)]
+    pub chains: usize,
+    /// Bootstrap samples per path depth.
+    #[arg(long, default_value_t = 100_000)]
+    pub bootstrap: usize,
+    /// Probability of a large step (fresh numbers).
+    #[arg(long, default_value_t = 0.3)]
+    pub large_step_prob: f32,
+    /// Standard deviation of a small step.
+    #[arg(long, default_value_t = 0.01)]
+    pub sigma: f32,
+    /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Write the calibrated image every this many seconds while rendering.
+    #[arg(long, value_name = "SECONDS")]
+    pub snapshot_every: Option<f64>,
+}
+
+/// Independent groups of chains for the convergence check.
+const GROUPS: usize = 8;
+
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let (i, n) = s.split_once('/').context("--shard takes I/N, e.g. 0/4")?;
+    let (i, n): (usize, usize) = (i.trim().parse().context("--shard I must be a whole number")?, n.trim().parse().context("--shard N must be a whole number")?);
+    if n == 0 || i >= n {
+        bail!("--shard {i}/{n}: need 0 <= I < N");
+    }
+    Ok((i, n))
+}
+
+/// Chains of shard i of n: a contiguous range.
+pub fn shard_range(chains: usize, (i, n): (usize, usize)) -> std::ops::Range<usize> {
+    (i * chains / n)..((i + 1) * chains / n)
+}
+
+/// Number of rounds of a render of `total` mutations: a function of the total alone, so every shard
+/// and every thread count runs the same schedule.
+fn rounds_for(total: u64) -> u64 {
+    (total / 250_000).clamp(8, 10_000)
+}
+
+/// What the render needs from the rest of `caustic render`.
+pub struct Job<'a> {
+    /// The loaded scene.
+    pub scene: &'a Scene,
+    /// Scene path (for the shard record).
+    pub scene_path: &'a Path,
+    /// Longest path.
+    pub max_depth: u32,
+    /// Seed.
+    pub seed: u64,
+    /// Time budget instead of a mutation count.
+    pub time: Option<Duration>,
+    /// Output EXR.
+    pub output: &'a Path,
+    /// PNG exposure.
+    pub exposure: f32,
+    /// Progress bar hidden.
+    pub quiet: bool,
+}
+
+/// Runs the Metropolis render.
+pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
+    let scene = job.scene;
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let pixels = w as u64 * h as u64;
+    let settings = MltSettings {
+        mutations_per_pixel: a.mutations_per_pixel,
+        chains: a.chains,
+        bootstrap: a.bootstrap,
+        large_step_prob: a.large_step_prob,
+        sigma: a.sigma,
+        seed: job.seed,
+    };
+    settings.validate()?;
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    if let Some(s) = a.snapshot_every {
+        if !(s.is_finite() && s > 0.0) {
+            bail!("--snapshot-every must be a positive number of seconds, got {s}");
+        }
+    }
+    if job.time.is_none() && a.mutations_per_pixel == 0 {
+        bail!("--mutations-per-pixel must be at least 1");
+    }
+    let kind = match a.mlt_target {
+        TargetArg::Multiplexed => MltTarget::Multiplexed,
+        TargetArg::Bdpt => MltTarget::Bdpt,
+        TargetArg::Pt => MltTarget::Pt,
+    };
+    let targets = render_targets(scene, kind, job.max_depth);
+
+    let t0 = Instant::now();
+    let bootstrap = match pool.install(|| Bootstrap::new(&targets, &settings)) {
+        Ok(b) => b,
+        Err(MltError::NoLight { states, invalid }) => {
+            eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0; writing a black image");
+            let black = vec![Rgb::ZERO; pixels as usize];
+            write_exr(job.output, w, h, &black)?;
+            write_png(&job.output.with_extension("png"), w, h, &black, job.exposure)?;
+            return Ok(());
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let bootstrap_time = t0.elapsed();
+    eprintln!(
+        "bootstrap: b = {:.6e} +- {:.2e} from {} samples x {} targets in {:.2} s ({} invalid)",
+        bootstrap.b.mean,
+        bootstrap.b.std_error,
+        bootstrap.samples,
+        bootstrap.targets,
+        bootstrap_time.as_secs_f64(),
+        bootstrap.invalid
+    );
+
+    let range = shard.map_or(0..settings.chains, |s| shard_range(settings.chains, s));
+    let groups: Vec<std::ops::Range<usize>> = (0..GROUPS.min(range.len().max(1)))
+        .map(|g| {
+            let n = range.len();
+            let k = GROUPS.min(n.max(1));
+            (range.start + g * n / k)..(range.start + (g + 1) * n / k)
+        })
+        .filter(|r| !r.is_empty())
+        .collect();
+    let t1 = Instant::now();
+    let mut sets: Vec<ChainSet> = pool.install(|| groups.iter().map(|r| ChainSet::start(&targets, &bootstrap, &settings, r.clone())).collect::<Result<_, _>>())?;
+
+    // The round schedule depends on the total only; with a time budget, rounds of one mutation per
+    // pixel run until the time is spent.
+    let total_planned = job.time.map_or(settings.total_mutations(pixels), |_| 0);
+    let rounds = if job.time.is_some() { u64::MAX } else { rounds_for(total_planned) };
+    let round_total = |r: u64| -> u64 {
+        if job.time.is_some() {
+            pixels
+        } else {
+            total_planned / rounds + u64::from(r < total_planned % rounds)
+        }
+    };
+    let bar = if job.quiet { ProgressBar::hidden() } else { ProgressBar::new(job.time.map_or(total_planned, |t| (t.as_secs_f64() * 10.0) as u64)) };
+    let mut group_results: Vec<ChainsResult> = groups.iter().map(|_| ChainsResult::new(w, h)).collect();
+    let mut series: Vec<Vec<[f64; 5]>> = groups.iter().map(|_| Vec::new()).collect();
+    let mut all_mutations = 0u64; // over every chain of the render, shards included
+    let mut last_snapshot = Instant::now();
+    let mut r = 0u64;
+    while r < rounds {
+        if let Some(limit) = job.time {
+            if t1.elapsed() >= limit && r > 0 {
+                break;
+            }
+        }
+        let rt = round_total(r);
+        pool.install(|| {
+            for (g, set) in sets.iter_mut().enumerate() {
+                let res = set.run(&targets, &settings, rt, w, h);
+                let scale = metropolis::calibration_scale(bootstrap.b.mean, pixels, res.mutations);
+                series[g].push(report::statistics(&res.sums, scale));
+                group_results[g].merge(&res);
+            }
+        });
+        all_mutations += rt;
+        r += 1;
+        if job.time.is_some() {
+            bar.set_position((t1.elapsed().as_secs_f64() * 10.0) as u64);
+        } else {
+            bar.inc(rt);
+        }
+        if let Some(every) = a.snapshot_every {
+            if last_snapshot.elapsed().as_secs_f64() >= every && shard.is_none() {
+                let total = merged(&group_results, w, h);
+                let img = total.image(bootstrap.b.mean, all_mutations);
+                write_exr(job.output, w, h, &img)?;
+                write_png(&job.output.with_extension("png"), w, h, &img, job.exposure)?;
+                last_snapshot = Instant::now();
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let chain_time = t1.elapsed();
+
+    let total = merged(&group_results, w, h);
+    let shard_mutations = total.mutations;
+    // A shard's own preview is calibrated by the mutations its chains ran; the full render by all.
+    let image = total.image(bootstrap.b.mean, if shard.is_some() { shard_mutations } else { all_mutations });
+    write_exr(job.output, w, h, &image)?;
+    write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
+    if let Some(s) = shard {
+        let record = shard::ShardRecord {
+            scene: job.scene_path.display().to_string(),
+            scene_hash: shard::fnv1a(&std::fs::read(job.scene_path).unwrap_or_default()),
+            width: w,
+            height: h,
+            settings,
+            target: kind,
+            max_depth: job.max_depth,
+            b: bootstrap.b.mean,
+            b_std_error: bootstrap.b.std_error,
+            bootstrap_samples: bootstrap.samples,
+            shard: s,
+            chains: (range.start, range.end),
+            mutations: shard_mutations,
+            dropped: total.sums.dropped(),
+        };
+        shard::write(job.output, &record, &total.sums)?;
+    }
+
+    // Report.
+    let group_images: Vec<Vec<Rgb>> = group_results.iter().map(|g| g.image(bootstrap.b.mean, g.mutations)).collect();
+    let error = report::error_image(&group_images);
+    write_exr(&job.output.with_extension("error.exr"), w, h, &error)?;
+    let mut text = String::new();
+    let st = total.total_stats();
+    let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };
+    let _ = writeln!(text, "scene            {}", job.scene_path.display());
+    let _ = writeln!(text, "target           {kind:?}, max depth {}, {} chains ({}..{}), seed {}", job.max_depth, settings.chains, range.start, range.end, settings.seed);
+    let _ = writeln!(text, "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)", bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid);
+    for (d, e) in bootstrap.per_target.iter().enumerate() {
+        if targets.len() > 1 {
+            let _ = writeln!(text, "  b[depth {d:>2}]    {:.6e} +- {:.2e}", e.mean, e.std_error);
+        }
+    }
+    let _ = writeln!(text, "mutations        {} ({:.1} per pixel), {:.3} M/s", total.mutations, total.mutations as f64 / pixels as f64, total.mutations as f64 / chain_time.as_secs_f64() / 1e6);
+    let _ = writeln!(text, "acceptance       {:.4} overall, {:.4} small steps, {:.4} large steps", rate(st.accepted(), st.proposed()), rate(st.small_accepted, st.small_proposed), rate(st.large_accepted, st.large_proposed));
+    if targets.len() > 1 {
+        let mut per = vec![metropolis::ChainStats::default(); targets.len()];
+        for set in &sets {
+            for c in set.chains() {
+                per[c.target()].merge(&c.stats);
+            }
+        }
+        for (d, s) in per.iter().enumerate() {
+            if s.proposed() > 0 {
+                let _ = writeln!(text, "  depth {d:>2}       acceptance {:.4} over {} proposals", rate(s.accepted(), s.proposed()), s.proposed());
+            }
+        }
+    }
+    let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
+    let _ = writeln!(text, "dropped splats   {}", total.sums.dropped());
+    let _ = writeln!(text, "time             bootstrap {:.2} s, chains {:.2} s", bootstrap_time.as_secs_f64(), chain_time.as_secs_f64());
+    let names = ["mean luminance", "top-left quadrant", "top-right quadrant", "bottom-left quadrant", "bottom-right quadrant"];
+    let _ = writeln!(text, "convergence      {} independent groups of chains, {} rounds", sets.len(), series.first().map_or(0, |s| s.len()));
+    for (k, name) in names.iter().enumerate() {
+        let per_group: Vec<Vec<f64>> = series.iter().map(|s| s.iter().map(|v| v[k]).collect()).collect();
+        match report::r_hat(&per_group) {
+            Some(rh) => {
+                let _ = writeln!(text, "  R-hat {name:<22} {rh:.4}");
+            }
+            None => {
+                let _ = writeln!(text, "  R-hat {name:<22} n/a (too few groups or rounds)");
+            }
+        }
+    }
+    let mean_err = error.iter().map(|e| pathspace::color::luminance(*e) as f64).sum::<f64>() / pixels as f64;
+    let _ = writeln!(text, "error image      {} (mean luminance of the per-pixel standard error: {mean_err:.4e})", job.output.with_extension("error.exr").display());
+    let report_path = job.output.with_extension("report.txt");
+    pathspace::film::write_atomic(&report_path, text.as_bytes())?;
+    eprint!("{text}");
+    eprintln!("wrote {} and {}{}", job.output.display(), job.output.with_extension("png").display(), if shard.is_some() { " (shard: merge with `caustic merge`)" } else { "" });
+    Ok(())
+}
+
+fn merged(groups: &[ChainsResult], w: u32, h: u32) -> ChainsResult {
+    let mut total = ChainsResult::new(w, h);
+    for g in groups {
+        total.merge(g);
+    }
+    total
+}

@@ -1,0 +1,97 @@
+//! Shard files: the exact splat sums of a range of chains and what they were rendered with, so
+//! `caustic merge` can add shards into the image a single process would have made, bit for bit.
+//!
+//! A shard written as `out.exr` (its own calibrated preview) comes with `out.mlt.ron` (this record) and
+//! `out.sums` (the fixed-point sums: three little-endian i128 per pixel, row-major).
+
+use anyhow::{bail, Context, Result};
+use metropolis::{MltSettings, MltTarget, SplatSums};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Everything that must agree between shards of one render, and what each shard did.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ShardRecord {
+    /// Scene file as given.
+    pub scene: String,
+    /// FNV-1a hash of the scene file's bytes.
+    pub scene_hash: u64,
+    /// Image size.
+    pub width: u32,
+    /// Image size.
+    pub height: u32,
+    /// Chain settings (including the seed).
+    pub settings: MltSettings,
+    /// Evaluator explored.
+    pub target: MltTarget,
+    /// Longest path.
+    pub max_depth: u32,
+    /// Normalisation b.
+    pub b: f64,
+    /// Its standard error.
+    pub b_std_error: f64,
+    /// Bootstrap samples per target.
+    pub bootstrap_samples: usize,
+    /// This shard, as (index, count).
+    pub shard: (usize, usize),
+    /// Chains run: [start, end).
+    pub chains: (usize, usize),
+    /// Mutations run by these chains.
+    pub mutations: u64,
+    /// Splats dropped as non-finite.
+    pub dropped: u64,
+}
+
+impl ShardRecord {
+    /// True when `other` belongs to the same render.
+    pub fn same_render(&self, o: &ShardRecord) -> bool {
+        self.scene_hash == o.scene_hash
+            && (self.width, self.height) == (o.width, o.height)
+            && self.settings == o.settings
+            && self.target == o.target
+            && self.max_depth == o.max_depth
+            && self.b.to_bits() == o.b.to_bits()
+            && self.shard.1 == o.shard.1
+    }
+}
+
+/// FNV-1a over bytes.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// The record and sums paths beside an image.
+pub fn paths(image: &Path) -> (PathBuf, PathBuf) {
+    (image.with_extension("mlt.ron"), image.with_extension("sums"))
+}
+
+/// Writes the record and sums beside `image`.
+pub fn write(image: &Path, record: &ShardRecord, sums: &SplatSums) -> Result<()> {
+    let (rec, bin) = paths(image);
+    let text = ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
+    pathspace::film::write_atomic(&rec, text.as_bytes())?;
+    let mut bytes = Vec::with_capacity(sums.width() as usize * sums.height() as usize * 48);
+    for v in sums.fixed_values() {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    pathspace::film::write_atomic(&bin, &bytes)?;
+    Ok(())
+}
+
+/// Reads a shard given its image, record or sums path.
+pub fn read(path: &Path) -> Result<(ShardRecord, SplatSums)> {
+    let image = path.with_extension("").with_extension("exr");
+    let base = if path.extension().is_some_and(|e| e == "ron") { image } else { path.with_extension("exr") };
+    let (rec, bin) = paths(&base);
+    let text = std::fs::read_to_string(&rec).with_context(|| format!("cannot read shard record {}", rec.display()))?;
+    let record: ShardRecord = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))?;
+    let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
+    let n = record.width as usize * record.height as usize * 3;
+    if bytes.len() != n * 16 {
+        bail!("{} holds {} bytes, expected {} for a {}x{} image", bin.display(), bytes.len(), n * 16, record.width, record.height);
+    }
+    let values: Vec<i128> = bytes.chunks_exact(16).map(|c| i128::from_le_bytes(c.try_into().expect("16 bytes"))).collect();
+    let sums = SplatSums::from_fixed(record.width, record.height, &values, record.dropped).context("shard sums of the wrong size")?;
+    Ok((record, sums))
+}

@@ -1,0 +1,84 @@
+//! The rendering targets: pathspace's path evaluators seen as functions of the primary sample.
+//!
+//! - [`MltTarget::Multiplexed`] (default): one target per path depth d; each state picks one
+//!   bidirectional strategy of that depth from its numbers and contributes it MIS-weighted, times the
+//!   number of strategies (Hachisuka et al. 2014; pbrt-v4's MLT).
+//! - [`MltTarget::Bdpt`]: one target whose state is a full bidirectional sample, all strategies.
+//! - [`MltTarget::Pt`]: one target whose state is a path-traced sample (Kelemen et al. 2002).
+//!
+//! In every case f is the luminance of the sum of the state's splats, and the splats cover the whole
+//! image (the raster position is part of the state).
+//!
+//! Settings come from the command line (`--mlt-target multiplexed|bdpt|pt`, `--max-depth`); a scene
+//! needs nothing extra.
+
+use crate::target::{Evaluation, Target};
+use pathspace::integrators::bdpt::{evaluate_full, evaluate_strategy, BdptSettings, PathContribution};
+use pathspace::integrators::pt::{self, PtSettings};
+use pathspace::sampling::Sampler;
+use pathspace::scene::Scene;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Which evaluator the chains explore.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum MltTarget {
+    /// One depth per chain, one strategy per state (the default).
+    Multiplexed,
+    /// Full bidirectional samples.
+    Bdpt,
+    /// Unidirectional path tracing.
+    Pt,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    Strategy(u32),
+    Full(BdptSettings),
+    Unidirectional(PtSettings),
+}
+
+/// One rendering target; counts the rays its evaluations trace.
+#[derive(Debug)]
+pub struct RenderTarget<'a> {
+    scene: &'a Scene,
+    kind: Kind,
+    rays: AtomicU64,
+}
+
+impl<'a> RenderTarget<'a> {
+    /// Rays traced by this target's evaluations so far.
+    pub fn rays(&self) -> u64 {
+        self.rays.load(Ordering::Relaxed)
+    }
+
+    /// The path depth of a multiplexed target.
+    pub fn depth(&self) -> Option<u32> {
+        match self.kind {
+            Kind::Strategy(d) => Some(d),
+            _ => None,
+        }
+    }
+}
+
+/// The targets of `kind` for `scene` with paths of at most `max_depth` scattering events: one per
+/// depth 0..=max_depth for the multiplexed target, else one.
+pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<RenderTarget<'_>> {
+    let make = |kind| RenderTarget { scene, kind, rays: AtomicU64::new(0) };
+    match kind {
+        MltTarget::Multiplexed => (0..=max_depth).map(|d| make(Kind::Strategy(d))).collect(),
+        MltTarget::Bdpt => vec![make(Kind::Full(BdptSettings { max_depth }))],
+        MltTarget::Pt => vec![make(Kind::Unidirectional(PtSettings { max_depth, ..PtSettings::default() }))],
+    }
+}
+
+impl Target for RenderTarget<'_> {
+    fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
+        let c: PathContribution = match self.kind {
+            Kind::Strategy(depth) => evaluate_strategy(self.scene, depth, None, sampler),
+            Kind::Full(settings) => evaluate_full(self.scene, &settings, sampler),
+            Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
+        };
+        self.rays.fetch_add(c.rays.extension + c.rays.shadow, Ordering::Relaxed);
+        Evaluation { f: c.contribution, splats: c.splats }
+    }
+}

@@ -11,6 +11,7 @@ mod finite;
 mod furnace;
 mod glass_invisible;
 mod mis;
+mod mlt;
 mod point_caustic;
 mod scale;
 mod seam;

@@ -90,6 +90,19 @@ pub struct Chain {
 }
 
 impl Chain {
+    /// The bootstrap state (i, d) chain `index` starts from, and its decision generator after the
+    /// choice (cheap: nothing is evaluated).
+    fn choose_start(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> (Pcg32, (usize, usize)) {
+        let mut rng = pcg(key(settings.seed, Domain::ChainDecisions, index as u64));
+        let start = bootstrap.choose(uniform_f64(&mut rng) as f32);
+        (rng, start)
+    }
+
+    /// The target (path depth) chain `index` will run on, without starting it.
+    pub fn start_target(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> usize {
+        Self::choose_start(bootstrap, settings, index).1 .1
+    }
+
     /// Chain `index`: draws its bootstrap start state in proportion to f and rebuilds it.
     pub fn start<T: Target>(
         targets: &[T],
@@ -97,8 +110,7 @@ impl Chain {
         settings: &MltSettings,
         index: usize,
     ) -> Result<Self, MltError> {
-        let mut rng = pcg(key(settings.seed, Domain::ChainDecisions, index as u64));
-        let (i, d) = bootstrap.choose(uniform_f64(&mut rng) as f32);
+        let (rng, (i, d)) = Self::choose_start(bootstrap, settings, index);
         let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
         sample.reseed(key(settings.seed, Domain::ChainMutations, index as u64));
         Ok(Self {

@@ -88,6 +88,48 @@ impl ChainsResult {
 pub struct ChainSet {
     range: Range<usize>,
     chains: Vec<Chain>,
+    weights: Vec<f32>,
+}
+
+/// Splat weight of the chains of each target: (b_d / b) / (n_d / n), where n_d of the n chains of
+/// the whole render (every shard) run on target d.
+///
+/// Chains choose their target at random in proportion to the bootstrap's f, so the share of chains
+/// on a target differs from its share of b by the noise of that draw (about 3% for a target holding
+/// half the light with 1000 chains, far more for rare depths). Scaling each target's splats by this
+/// weight calibrates every target by its own b_d and mutation count, which removes that noise from
+/// the image; the sum of the weights times n_d / n is exactly 1, so the image formula
+/// b · pixels / mutations · splat sum is unchanged. A target with no chain gets weight 0: its share
+/// of b ([`lost_share`]) is missing from the image, and the report says so.
+pub fn target_weights(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<f32> {
+    let counts = chains_per_target(bootstrap, settings);
+    let n = settings.chains as f64;
+    bootstrap
+        .per_target
+        .iter()
+        .zip(&counts)
+        .map(|(e, &c)| if c > 0 && bootstrap.b.mean > 0.0 { ((e.mean / bootstrap.b.mean) / (c as f64 / n)) as f32 } else { 0.0 })
+        .collect()
+}
+
+/// How many of the render's chains start on each target.
+pub fn chains_per_target(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<usize> {
+    let mut counts = vec![0usize; bootstrap.targets];
+    for i in 0..settings.chains {
+        counts[Chain::start_target(bootstrap, settings, i)] += 1;
+    }
+    counts
+}
+
+/// Share of b carried by targets that no chain runs on (and that is therefore missing).
+pub fn lost_share(bootstrap: &Bootstrap, settings: &MltSettings) -> f64 {
+    let counts = chains_per_target(bootstrap, settings);
+    let lost: f64 = bootstrap.per_target.iter().zip(&counts).filter(|(_, &c)| c == 0).map(|(e, _)| e.mean).sum();
+    if bootstrap.b.mean > 0.0 {
+        lost / bootstrap.b.mean
+    } else {
+        0.0
+    }
 }
 
 impl ChainSet {
@@ -107,7 +149,7 @@ impl ChainSet {
             .into_par_iter()
             .map(|i| Chain::start(targets, bootstrap, settings, i))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { range, chains })
+        Ok(Self { range, chains, weights: target_weights(bootstrap, settings) })
     }
 
     /// The chain indices held.
@@ -139,8 +181,9 @@ impl ChainSet {
                 let n = mutations_for_chain(round_total, settings.chains, chain.index());
                 let before = chain.stats;
                 let target = &targets[chain.target()];
+                let w = self.weights[chain.target()];
                 for _ in 0..n {
-                    chain.step(target, settings, &mut |p, v| sums.add(p, v));
+                    chain.step(target, settings, &mut |p, v| sums.add(p, v * w));
                 }
                 (chain.index(), chain.stats.since(&before), n)
             })

@@ -260,6 +260,14 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     let _ = writeln!(text, "mutations        {} ({:.1} per pixel), {:.3} M/s", total.mutations, total.mutations as f64 / pixels as f64, total.mutations as f64 / chain_time.as_secs_f64() / 1e6);
     let _ = writeln!(text, "acceptance       {:.4} overall, {:.4} small steps, {:.4} large steps", rate(st.accepted(), st.proposed()), rate(st.small_accepted, st.small_proposed), rate(st.large_accepted, st.large_proposed));
     if targets.len() > 1 {
+        let counts = metropolis::chains_per_target(&bootstrap, &settings);
+        let weights = metropolis::target_weights(&bootstrap, &settings);
+        let _ = writeln!(text, "chains per depth {counts:?}");
+        let _ = writeln!(text, "depth weights    {:?} ((b_d / b) / (chain share); they calibrate each depth by its own b_d)", weights.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>());
+        let lost = metropolis::lost_share(&bootstrap, &settings);
+        if lost > 0.0 {
+            let _ = writeln!(text, "warning          depths without any chain carry {:.3e} of b, which is missing from the image; use more chains", lost);
+        }
         let mut per = vec![metropolis::ChainStats::default(); targets.len()];
         for set in &sets {
             for c in set.chains() {

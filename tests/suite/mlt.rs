@@ -25,7 +25,9 @@ fn mlt(scene: &Scene, kind: MltTarget, mpp: u64, bootstrap: usize, seed: u64) ->
     let total = settings.total_mutations(w as u64 * h as u64);
     let r = set.run(&targets, &settings, total, w, h);
     assert_eq!(r.sums.dropped(), 0);
-    (r.image(b.b.mean, total), b.b.mean, b.b.std_error)
+    let direct = metropolis::render::direct_image(scene, seed);
+    let img = r.image(b.b.mean, total).iter().zip(&direct).map(|(a, d)| *a + *d).collect();
+    (img, b.b.mean, b.b.std_error)
 }
 
 fn image_mean_luminance(img: &[Rgb]) -> f64 {
@@ -39,11 +41,16 @@ fn mlt_brightness_matches_the_path_tracer_within_one_percent() {
     let pt = pixel_stats(&scene, &PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } }, 20_000, 1);
     let (pt_mean, pt_se) = mean_luminance(&pt);
     for kind in [MltTarget::Multiplexed, MltTarget::Bdpt, MltTarget::Pt] {
-        let (img, b, b_se) = mlt(&scene, kind, 16, 1_000_000, 2);
+        let (img, b, b_se) = mlt(&scene, kind, 16, 100_000, 2);
         let m = image_mean_luminance(&img);
-        // The calibrated image's mean luminance is b (per-depth weights preserve it).
-        assert!((m - b).abs() <= 1e-4 * b, "{kind:?}: image mean {m} vs b {b}");
-        let se = (b_se * b_se + pt_se * pt_se).sqrt();
+        // The chains' image has mean luminance b exactly (per-depth weights preserve it); depth 0
+        // (the light seen directly) comes from the per-pixel pass, whose error is added.
+        let direct = metropolis::render::direct_image(&scene, 2);
+        let d_mean = image_mean_luminance(&direct);
+        assert!((m - d_mean - b).abs() <= 1e-4 * b, "{kind:?}: image mean {m} vs b {b} + direct {d_mean}");
+        // The depth-0 pass's standard error, from an independent run of the same size.
+        let (_, direct_se) = mean_luminance(&pixel_stats(&scene, &metropolis::direct_estimator(), metropolis::render::direct_spp(256), 77));
+        let se = (b_se * b_se + pt_se * pt_se + direct_se * direct_se).sqrt();
         let z = (m - pt_mean) / se;
         println!("{kind:?}: mlt {m:.5} (b se {b_se:.1e}) vs pt {pt_mean:.5} (se {pt_se:.1e}): {:.3}%, z {z:.2}", 100.0 * (m / pt_mean - 1.0));
         assert!(se < 0.25 * 0.01 * pt_mean, "too noisy to check 1%: se {se}");

@@ -52,9 +52,13 @@ pub struct BenchArgs {
     /// Seconds of the BDPT reference of the equal-time comparison.
     #[arg(long, default_value_t = 300.0)]
     pub reference_time: f64,
-    /// Reference EXR of the equal-time comparison: read when it exists, else rendered and written here.
-    #[arg(long)]
-    pub reference: Option<PathBuf>,
+    /// Folder of the equal-time references (`<scene name>.exr`): read when present, else rendered
+    /// and written there.
+    #[arg(long, default_value = "out/bench-refs")]
+    pub reference_dir: PathBuf,
+    /// Scenes of the equal-time comparison.
+    #[arg(long, num_args = 1.., default_values = ["scenes/cornell-caustics.ron", "scenes/point-caustic.ron"])]
+    pub equal_scenes: Vec<PathBuf>,
     /// Skip the geometry measurements (20k and 1M triangles).
     #[arg(long)]
     pub no_geometry: bool,
@@ -84,7 +88,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         bench_scene(&scene, args.spp)?;
     }
     if args.equal_time > 0.0 {
-        bench_equal_time(&scene, args.equal_time, args.reference_time, args.reference.as_deref())?;
+        for path in &args.equal_scenes {
+            let scene = pathspace::scene::load_scene(path)?;
+            let name = path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+            let reference = args.reference_dir.join(format!("{name}.exr"));
+            bench_equal_time(&scene, &name, args.equal_time, args.reference_time, Some(&reference))?;
+        }
     }
     Ok(())
 }
@@ -243,9 +252,32 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Relative MSE of the path tracer and BDPT after `seconds` each (all threads), against a BDPT
+/// Metropolis (multiplexed, default settings) for `seconds` after its bootstrap: the calibrated image,
+/// the mutations run, the acceptance rates and the bootstrap time.
+pub fn mlt_for(scene: &Scene, seconds: f64, seed: u64) -> anyhow::Result<(Vec<pathspace::color::Rgb>, u64, metropolis::ChainStats, f64)> {
+    use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltSettings, MltTarget};
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let pixels = w as u64 * h as u64;
+    let settings = MltSettings { seed, ..MltSettings::default() };
+    let targets = render_targets(scene, MltTarget::Multiplexed, scene.settings.max_depth);
+    let t = Instant::now();
+    // The depth-0 pass and the bootstrap count against the budget, as they would for a user.
+    let direct = metropolis::render::direct_image(scene, seed);
+    let bootstrap = Bootstrap::new(&targets, &settings)?;
+    let boot = t.elapsed().as_secs_f64();
+    let mut set = ChainSet::start(&targets, &bootstrap, &settings, 0..settings.chains)?;
+    let mut total = ChainsResult::new(w, h);
+    // The time budget includes the bootstrap, as a user's would.
+    while t.elapsed().as_secs_f64() < seconds || total.mutations == 0 {
+        total.merge(&set.run(&targets, &settings, pixels, w, h));
+    }
+    let image = total.image(bootstrap.b.mean, total.mutations).iter().zip(&direct).map(|(a, d)| *a + *d).collect();
+    Ok((image, total.mutations, total.total_stats(), boot))
+}
+
+/// Relative MSE of the path tracer, BDPT and MLT after `seconds` each (all threads), against a BDPT
 /// reference rendered for `reference_seconds` with another seed (or read from `reference`).
-pub fn bench_equal_time(scene: &Scene, seconds: f64, reference_seconds: f64, reference: Option<&std::path::Path>) -> anyhow::Result<()> {
+pub fn bench_equal_time(scene: &Scene, name: &str, seconds: f64, reference_seconds: f64, reference: Option<&std::path::Path>) -> anyhow::Result<()> {
     use pathspace::film::{metrics, read_exr, write_exr};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let depth = scene.settings.max_depth;
@@ -261,14 +293,17 @@ pub fn bench_equal_time(scene: &Scene, seconds: f64, reference_seconds: f64, ref
         Some(p) if p.exists() => {
             let (rw, rh, px) = read_exr(p).map_err(anyhow::Error::msg)?;
             anyhow::ensure!((rw, rh) == (w, h), "{} is {rw}x{rh}, the scene renders {w}x{h}", p.display());
-            println!("\nequal time: reference read from {}", p.display());
+            println!("\nequal time on {name}: reference read from {}", p.display());
             px
         }
         _ => {
             let t = Instant::now();
             let (px, done, dropped) = run(&bdpt, scene.settings.seed ^ 0xbeef, reference_seconds);
-            println!("\nequal time: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)", t.elapsed().as_secs_f64());
+            println!("\nequal time on {name}: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)", t.elapsed().as_secs_f64());
             if let Some(p) = reference {
+                if let Some(dir) = p.parent() {
+                    std::fs::create_dir_all(dir)?;
+                }
                 write_exr(p, w, h, &px)?;
                 println!("  reference written to {}", p.display());
             }
@@ -276,16 +311,40 @@ pub fn bench_equal_time(scene: &Scene, seconds: f64, reference_seconds: f64, ref
         }
     };
     let mut errors = Vec::new();
-    for (name, est) in [("path tracer", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
+    for (label, est) in [("path tracer", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
         let (px, done, dropped) = run(est, scene.settings.seed, seconds);
         let m = metrics::compare(&px, &reference_image);
         println!(
-            "  {name:<12} {seconds:.0} s: {done:>5} spp, relative MSE {:.4e}, mean luminance {:.5} (reference {:.5}), {dropped} dropped",
+            "  {label:<12} {seconds:.0} s: {done:>7} spp, relative MSE {:.4e}, mean luminance {:.5} (reference {:.5}), {dropped} dropped",
             m.rel_mse, m.mean_lum_a, m.mean_lum_b
         );
         errors.push(m.rel_mse);
     }
-    println!("  relative MSE, path tracer / bdpt at equal time: x{:.2}", errors[0] / errors[1]);
+    let (px, mutations, stats, boot) = pool(rayon::current_num_threads())?.install(|| mlt_for(scene, seconds, scene.settings.seed))?;
+    let m = metrics::compare(&px, &reference_image);
+    let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };
+    println!(
+        "  {:<12} {seconds:.0} s: {:>7.1} mutations/pixel ({:.3} M/s after {boot:.2} s of depth-0 pass and bootstrap), relative MSE {:.4e}, mean luminance {:.5}",
+        "mlt",
+        mutations as f64 / (w as f64 * h as f64),
+        mutations as f64 / (seconds - boot).max(1e-3) / 1e6,
+        m.rel_mse,
+        m.mean_lum_a
+    );
+    println!(
+        "  mlt acceptance: {:.3} overall, {:.3} small steps, {:.3} large steps, {} invalid proposals",
+        rate(stats.accepted(), stats.proposed()),
+        rate(stats.small_accepted, stats.small_proposed),
+        rate(stats.large_accepted, stats.large_proposed),
+        stats.invalid
+    );
+    errors.push(m.rel_mse);
+    println!(
+        "  relative MSE at equal time: path tracer / bdpt x{:.2}, path tracer / mlt x{:.2}, bdpt / mlt x{:.2}",
+        errors[0] / errors[1],
+        errors[0] / errors[2],
+        errors[1] / errors[2]
+    );
     Ok(())
 }
 

@@ -48,7 +48,21 @@ pub fn run(a: &MergeArgs) -> Result<()> {
         total.sums.merge(sums);
         total.mutations += rec.mutations;
     }
-    let image = total.image(first.b, total.mutations);
+    let chains = total.image(first.b, total.mutations);
+    let image = match parts.iter().find(|(_, (rec, _))| rec.shard.0 == 0) {
+        Some((p, _)) => {
+            let direct_path = shard::direct_path(&p.with_extension("exr"));
+            let (dw, dh, direct) = pathspace::film::read_exr(&direct_path).map_err(anyhow::Error::msg)?;
+            if (dw, dh) != (first.width, first.height) {
+                bail!("{} is {dw}x{dh}, the shards are {}x{}", direct_path.display(), first.width, first.height);
+            }
+            crate::mlt::add_images(&chains, &direct)
+        }
+        None => {
+            eprintln!("warning: shard 0, which carries the emitters seen directly (depth 0), is missing");
+            chains
+        }
+    };
     write_exr(&a.output, first.width, first.height, &image)?;
     write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;
     eprintln!("merged {} shards ({} mutations, b = {:.6e}) into {}", parts.len(), total.mutations, first.b, a.output.display());

@@ -199,3 +199,31 @@ fn mlt_without_light_says_so_and_writes_black() {
     let (_, _, px) = pathspace::film::read_exr(&out).unwrap();
     assert!(px.iter().all(|p| *p == pathspace::color::Rgb::ZERO));
 }
+
+#[test]
+fn mlt_snapshots_appear_while_the_chains_run() {
+    let d = scratch("snap");
+    let scene = d.join("tiny.ron");
+    std::fs::write(&scene, TINY).unwrap();
+    let out = d.join("snap.exr");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", scene.to_str().unwrap(), "--integrator", "mlt", "--time", "4", "--snapshot-every", "0.2", "--chains", "16", "--bootstrap", "2000", "-o", out.to_str().unwrap(), "--quiet"])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut seen_while_running = false;
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success());
+            break;
+        }
+        if out.exists() {
+            seen_while_running = true;
+            let (_, _, px) = pathspace::film::read_exr(&out).unwrap();
+            assert!(px.iter().all(|p| p.is_finite()));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(seen_while_running, "no snapshot was written before the render ended");
+    assert!(out.with_extension("report.txt").exists());
+}

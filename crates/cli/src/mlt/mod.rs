@@ -59,6 +59,15 @@ pub struct MltArgs {
 /// Independent groups of chains for the convergence check.
 const GROUPS: usize = 8;
 
+fn direct_image(scene: &Scene, seed: u64) -> Vec<Rgb> {
+    metropolis::render::direct_image(scene, seed)
+}
+
+/// Chains' image plus the depth-0 image.
+pub fn add_images(a: &[Rgb], b: &[Rgb]) -> Vec<Rgb> {
+    a.iter().zip(b).map(|(x, y)| *x + *y).collect()
+}
+
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let (i, n) = s.split_once('/').context("--shard takes I/N, e.g. 0/4")?;
     let (i, n): (usize, usize) = (i.trim().parse().context("--shard I must be a whole number")?, n.trim().parse().context("--shard N must be a whole number")?);
@@ -128,15 +137,20 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
         TargetArg::Pt => MltTarget::Pt,
     };
     let targets = render_targets(scene, kind, job.max_depth);
+    let direct = pool.install(|| direct_image(scene, job.seed));
+    let direct_is_black = direct.iter().all(|p| *p == Rgb::ZERO);
 
     let t0 = Instant::now();
-    let bootstrap = match pool.install(|| Bootstrap::new(&targets, &settings)) {
+    let bootstrap = match if targets.is_empty() { Err(MltError::NoLight { states: 0, invalid: 0 }) } else { pool.install(|| Bootstrap::new(&targets, &settings)) } {
         Ok(b) => b,
         Err(MltError::NoLight { states, invalid }) => {
-            eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0; writing a black image");
-            let black = vec![Rgb::ZERO; pixels as usize];
-            write_exr(job.output, w, h, &black)?;
-            write_png(&job.output.with_extension("png"), w, h, &black, job.exposure)?;
+            if direct_is_black {
+                eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0, and no light is seen directly; writing a black image");
+            } else {
+                eprintln!("b = 0 for paths of depth 1 and more ({states} bootstrap paths carry nothing): the image holds only the emitters seen directly");
+            }
+            write_exr(job.output, w, h, &direct)?;
+            write_png(&job.output.with_extension("png"), w, h, &direct, job.exposure)?;
             return Ok(());
         }
         Err(e) => return Err(e.into()),
@@ -206,7 +220,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
         if let Some(every) = a.snapshot_every {
             if last_snapshot.elapsed().as_secs_f64() >= every && shard.is_none() {
                 let total = merged(&group_results, w, h);
-                let img = total.image(bootstrap.b.mean, all_mutations);
+                let img = add_images(&total.image(bootstrap.b.mean, all_mutations), &direct);
                 write_exr(job.output, w, h, &img)?;
                 write_png(&job.output.with_extension("png"), w, h, &img, job.exposure)?;
                 last_snapshot = Instant::now();
@@ -219,7 +233,8 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     let total = merged(&group_results, w, h);
     let shard_mutations = total.mutations;
     // A shard's own preview is calibrated by the mutations its chains ran; the full render by all.
-    let image = total.image(bootstrap.b.mean, if shard.is_some() { shard_mutations } else { all_mutations });
+    let chains_image = total.image(bootstrap.b.mean, if shard.is_some() { shard_mutations } else { all_mutations });
+    let image = add_images(&chains_image, &direct);
     write_exr(job.output, w, h, &image)?;
     write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
     if let Some(s) = shard {
@@ -238,8 +253,13 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
             chains: (range.start, range.end),
             mutations: shard_mutations,
             dropped: total.sums.dropped(),
+            direct_spp: metropolis::render::direct_spp(pixels),
         };
         shard::write(job.output, &record, &total.sums)?;
+        // The depth-0 image belongs to the render once: shard 0 carries it.
+        if s.0 == 0 {
+            write_exr(&shard::direct_path(job.output), w, h, &direct)?;
+        }
     }
 
     // Report.
@@ -281,6 +301,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
         }
     }
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
+    let _ = writeln!(text, "depth 0          emitters seen directly: {} samples per pixel, mean luminance {:.6e} (not in b)", metropolis::render::direct_spp(pixels), direct.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64);
     let _ = writeln!(text, "dropped splats   {}", total.sums.dropped());
     let _ = writeln!(text, "time             bootstrap {:.2} s, chains {:.2} s", bootstrap_time.as_secs_f64(), chain_time.as_secs_f64());
     let names = ["mean luminance", "top-left quadrant", "top-right quadrant", "bottom-left quadrant", "bottom-right quadrant"];

@@ -41,6 +41,8 @@ pub struct ShardRecord {
     pub mutations: u64,
     /// Splats dropped as non-finite.
     pub dropped: u64,
+    /// Samples per pixel of the depth-0 image (carried by shard 0 as `out.direct.exr`).
+    pub direct_spp: u32,
 }
 
 impl ShardRecord {
@@ -53,6 +55,7 @@ impl ShardRecord {
             && self.max_depth == o.max_depth
             && self.b.to_bits() == o.b.to_bits()
             && self.shard.1 == o.shard.1
+            && self.direct_spp == o.direct_spp
     }
 }
 
@@ -64,6 +67,11 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 /// The record and sums paths beside an image.
 pub fn paths(image: &Path) -> (PathBuf, PathBuf) {
     (image.with_extension("mlt.ron"), image.with_extension("sums"))
+}
+
+/// The depth-0 image of shard 0 beside `image`.
+pub fn direct_path(image: &Path) -> PathBuf {
+    image.with_extension("direct.exr")
 }
 
 /// Writes the record and sums beside `image`.

@@ -31,5 +31,5 @@ pub use strategies::{render_strategy_images, strategy_list, StrategyImages};
 pub use vertex::{Vertex, VertexKind};
 pub use walk::{camera_subpath, light_subpath, random_walk};
 pub use worker::{
-    evaluate_full, evaluate_strategy, strategy_count, Bdpt, PathContribution, StrategyRecord,
+    evaluate_full, evaluate_full_from, evaluate_strategy, strategy_count, Bdpt, PathContribution, StrategyRecord,
 };

@@ -73,6 +73,7 @@ impl Bdpt {
     fn sample(
         &self,
         scene: &Scene,
+        min_depth: u32,
         raster: Vec2,
         sampler: &mut dyn Sampler,
         rays: &mut RayStats,
@@ -100,7 +101,7 @@ impl Bdpt {
         for t in 1..=p.camera.len() {
             for s in 0..=p.light.len() {
                 let depth = (s + t) as i64 - 2;
-                if (s == 1 && t == 1) || depth < 0 || depth > max_depth as i64 {
+                if (s == 1 && t == 1) || depth < min_depth as i64 || depth > max_depth as i64 {
                     continue;
                 }
                 let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
@@ -149,6 +150,7 @@ impl Bdpt {
         let mut rays = RayStats::default();
         self.sample(
             scene,
+            0,
             raster,
             sampler,
             &mut rays,
@@ -190,25 +192,18 @@ fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> Vec2 {
 /// Full bidirectional evaluation of one state: the raster position, both subpaths and every
 /// strategy, MIS-weighted. The image estimate of a pixel is (pixel count) x the mean of the splats
 /// landing in it.
-pub fn evaluate_full(
-    scene: &Scene,
-    settings: &BdptSettings,
-    sampler: &mut dyn Sampler,
-) -> PathContribution {
+pub fn evaluate_full(scene: &Scene, settings: &BdptSettings, sampler: &mut dyn Sampler) -> PathContribution {
+    evaluate_full_from(scene, settings, 0, sampler)
+}
+
+/// [`evaluate_full`] restricted to paths of at least `min_depth` scattering events (Metropolis
+/// renders depth 0, the emitters seen directly, on its own).
+pub fn evaluate_full_from(scene: &Scene, settings: &BdptSettings, min_depth: u32, sampler: &mut dyn Sampler) -> PathContribution {
     let raster = sample_raster(scene, sampler);
     let mut out = PathContribution::default();
-    let bdpt = Bdpt {
-        settings: *settings,
-    };
+    let bdpt = Bdpt { settings: *settings };
     let mut splats = Vec::new();
-    bdpt.sample(
-        scene,
-        raster,
-        sampler,
-        &mut out.rays,
-        |at, v| splats.push((at.unwrap_or(raster), v)),
-        None,
-    );
+    bdpt.sample(scene, min_depth, raster, sampler, &mut out.rays, |at, v| splats.push((at.unwrap_or(raster), v)), None);
     out.splats = splats;
     out.finish()
 }

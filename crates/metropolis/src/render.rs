@@ -99,7 +99,7 @@ impl Target for RenderTarget<'_> {
 /// Samples per pixel of the depth-0 pass (one ray per sample): at least 64, and at least 2^22
 /// samples over the image, so small images get a precise depth 0 too (a second or so of rays).
 pub fn direct_spp(pixels: u64) -> u32 {
-    (((1u64 << 22) + pixels.max(1) - 1) / pixels.max(1)).clamp(64, 1 << 16) as u32
+    (1u64 << 22).div_ceil(pixels.max(1)).clamp(64, 1 << 16) as u32
 }
 
 /// The depth-0 image, emitters seen directly, from [`direct_estimator`] with seeds of its own; it

@@ -2,6 +2,8 @@
 
 mod bench;
 mod compare;
+mod interrupt;
+mod limits;
 mod merge;
 mod mlt;
 mod render;
@@ -34,7 +36,11 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(a) => render::run(&a),
+        Command::Render(a) => match render::run(&a) {
+            Ok(render::Outcome::Interrupted) => return ExitCode::from(interrupt::EXIT_INTERRUPTED),
+            Ok(render::Outcome::Complete) => Ok(()),
+            Err(e) => Err(e),
+        },
         Command::Compare(a) => compare::run(&a),
         Command::Merge(a) => merge::run(&a),
         Command::Bench(a) => bench::run(&a),

@@ -8,7 +8,8 @@ use pathspace::film::{write_exr, write_png, Film};
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{render_pass, PixelEstimator, Progress, RayStats};
-use pathspace::scene::{load_scene, Scene};
+use pathspace::scene::{load_scene_with, LoadOptions, Scene};
+use crate::interrupt::Interrupt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -60,9 +61,26 @@ pub struct RenderArgs {
     /// image of every strategy (s, t) up to depth 5, and their sum to the output.
     #[arg(long, value_name = "DIR")]
     pub strategies: Option<PathBuf>,
+    /// Let mesh paths leave the scene file's folder (absolute paths, `..` past the folder, symbolic
+    /// links pointing outside). Refused by default, so a scene file cannot read arbitrary files.
+    #[arg(long)]
+    pub allow_outside_paths: bool,
+    /// Memory the render's image buffers may take, in MiB (default: half the machine's memory, or
+    /// 8 GiB when it cannot be read). A render that would need more is refused before it starts.
+    #[arg(long, value_name = "MIB")]
+    pub max_memory_mib: Option<u64>,
     /// Metropolis settings.
     #[command(flatten)]
     pub mlt: crate::mlt::MltArgs,
+}
+
+/// How a render ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// It did all the work asked for.
+    Complete,
+    /// A signal stopped it; the image of the work completed (if any) was written.
+    Interrupted,
 }
 
 /// The PNG written beside an EXR.
@@ -134,8 +152,9 @@ pub fn render_with(
 }
 
 /// Renders and writes the images.
-pub fn run(a: &RenderArgs) -> Result<()> {
-    let scene = load_scene(&a.scene)?;
+pub fn run(a: &RenderArgs) -> Result<Outcome> {
+    let options = LoadOptions { allow_outside_paths: a.allow_outside_paths, ..LoadOptions::default() };
+    let scene = load_scene_with(&a.scene, &options)?;
     check_writable(&a.output)?;
     check_writable(&png_path(&a.output))?;
     if let Some(t) = a.time {
@@ -164,6 +183,8 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         pool = pool.num_threads(n);
     }
     let pool = pool.build().context("cannot start worker threads")?;
+    let budget = crate::limits::memory_budget(a.max_memory_mib)?;
+    crate::limits::check_film(&scene, budget)?;
     let threads = pool.current_num_threads();
 
     if let Some(dir) = &a.strategies {
@@ -177,14 +198,17 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         check_writable(&dir.join("s0_t2_weighted.exr"))?;
         let bdpt = Bdpt { settings: BdptSettings { max_depth: settings.max_depth } };
         let spp = spp.unwrap_or(settings.spp);
-        return crate::strategies::run(&scene, &bdpt, spp, settings.seed, dir, &a.output, a.exposure, &pool);
+        crate::strategies::run(&scene, &bdpt, spp, settings.seed, dir, &a.output, a.exposure, &pool)?;
+        return Ok(Outcome::Complete);
     }
 
     if a.integrator == IntegratorKind::Mlt {
         if a.spp.is_some() {
             bail!("--integrator mlt takes --mutations-per-pixel (or --time), not --spp");
         }
-        let job = crate::mlt::Job { scene: &scene, scene_path: &a.scene, max_depth: settings.max_depth, seed: settings.seed, time, output: &a.output, exposure: a.exposure, quiet: a.quiet };
+        crate::limits::check_mlt(&scene, &a.mlt, settings.max_depth, budget)?;
+        let interrupt = Interrupt::install();
+        let job = crate::mlt::Job { scene: &scene, scene_path: &a.scene, max_depth: settings.max_depth, seed: settings.seed, time, output: &a.output, exposure: a.exposure, quiet: a.quiet, interrupt: &interrupt };
         return crate::mlt::run(&job, &a.mlt, &pool);
     }
     if a.mlt.shard.is_some() || a.mlt.snapshot_every.is_some() {
@@ -208,6 +232,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     }
 
     let progress = Progress::default();
+    let interrupt = Interrupt::install();
     let pixels = w as u64 * h as u64;
     let bar = if a.quiet {
         ProgressBar::hidden()
@@ -225,6 +250,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let (film, done, rays) = std::thread::scope(|s| {
         let worker = s.spawn(|| pool.install(|| render_with(&scene, estimator.as_ref(), settings.seed, spp, time, &progress)));
         while !worker.is_finished() {
+            if interrupt.requested() {
+                progress.cancel.store(true, Ordering::Relaxed);
+            }
             let samples = progress.samples.load(Ordering::Relaxed);
             if spp.is_some() {
                 bar.set_position(samples);
@@ -238,6 +266,11 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     });
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
+    let interrupted = progress.cancel.load(Ordering::Relaxed);
+    if interrupted && done == 0 {
+        eprintln!("interrupted before the first pass finished: no sample completed, no image written");
+        return Ok(Outcome::Interrupted);
+    }
 
     let image = film.image(1.0 / done.max(1) as f64, 1.0 / done.max(1) as f64);
     write_exr(&a.output, w, h, &image)?;
@@ -246,6 +279,9 @@ pub fn run(a: &RenderArgs) -> Result<()> {
 
     let samples = pixels * done as u64;
     let total_rays = rays.extension + rays.shadow;
+    if interrupted {
+        eprintln!("interrupted: completed {done} spp (the pass under way was discarded); the image is the mean of those {done} samples per pixel");
+    }
     eprintln!("rendered {done} spp in {elapsed:.2} s on {threads} threads");
     eprintln!(
         "  {:.3} M samples/s, {:.3} M rays/s ({} extension, {} shadow)",
@@ -256,5 +292,5 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     );
     eprintln!("  dropped non-finite samples: {}", film.dropped());
     eprintln!("wrote {} and {}", a.output.display(), png.display());
-    Ok(())
+    Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
 }

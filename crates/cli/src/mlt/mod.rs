@@ -12,6 +12,8 @@ use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltError, Ml
 use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
+use crate::interrupt::Interrupt;
+use crate::render::Outcome;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -106,10 +108,13 @@ pub struct Job<'a> {
     pub exposure: f32,
     /// Progress bar hidden.
     pub quiet: bool,
+    /// Stop request (Ctrl-C, SIGTERM): honoured between rounds, so every chain has run the same
+    /// rounds and the calibration by the mutations run stays exact.
+    pub interrupt: &'a Interrupt,
 }
 
 /// Runs the Metropolis render.
-pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
+pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let scene = job.scene;
     let (w, h) = (scene.camera.width, scene.camera.height);
     let pixels = w as u64 * h as u64;
@@ -151,7 +156,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
             }
             write_exr(job.output, w, h, &direct)?;
             write_png(&job.output.with_extension("png"), w, h, &direct, job.exposure)?;
-            return Ok(());
+            return Ok(if job.interrupt.requested() { Outcome::Interrupted } else { Outcome::Complete });
         }
         Err(e) => return Err(e.into()),
     };
@@ -166,6 +171,10 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
         bootstrap.invalid
     );
 
+    if job.interrupt.requested() {
+        eprintln!("interrupted during the bootstrap: no mutation ran, no image written");
+        return Ok(Outcome::Interrupted);
+    }
     let range = shard.map_or(0..settings.chains, |s| shard_range(settings.chains, s));
     let groups: Vec<std::ops::Range<usize>> = (0..GROUPS.min(range.len().max(1)))
         .map(|g| {
@@ -195,7 +204,12 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     let mut all_mutations = 0u64; // over every chain of the render, shards included
     let mut last_snapshot = Instant::now();
     let mut r = 0u64;
+    let mut interrupted = false;
     while r < rounds {
+        if job.interrupt.requested() {
+            interrupted = true;
+            break;
+        }
         if let Some(limit) = job.time {
             if t1.elapsed() >= limit && r > 0 {
                 break;
@@ -229,6 +243,14 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     }
     bar.finish_and_clear();
     let chain_time = t1.elapsed();
+    if interrupted && r == 0 {
+        eprintln!("interrupted before the first round of mutations finished: no image written");
+        return Ok(Outcome::Interrupted);
+    }
+    if interrupted {
+        let of = if job.time.is_some() { String::new() } else { format!(" of {rounds}") };
+        eprintln!("interrupted: completed {r}{of} rounds, {all_mutations} mutations; the image is calibrated by those {all_mutations} mutations");
+    }
 
     let total = merged(&group_results, w, h);
     let shard_mutations = total.mutations;
@@ -237,7 +259,10 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     let image = add_images(&chains_image, &direct);
     write_exr(job.output, w, h, &image)?;
     write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
-    if let Some(s) = shard {
+    if interrupted && shard.is_some() {
+        eprintln!("an interrupted shard writes its own preview but not its record and sums: merged with complete shards it would be weighted wrongly; render it again");
+    }
+    if let Some(s) = shard.filter(|_| !interrupted) {
         let record = shard::ShardRecord {
             scene: job.scene_path.display().to_string(),
             scene_hash: shard::fnv1a(&std::fs::read(job.scene_path).unwrap_or_default()),
@@ -303,6 +328,9 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
     let _ = writeln!(text, "depth 0          emitters seen directly: {} samples per pixel, mean luminance {:.6e} (not in b)", metropolis::render::direct_spp(pixels), direct.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64);
     let _ = writeln!(text, "dropped splats   {}", total.sums.dropped());
+    if interrupted {
+        let _ = writeln!(text, "interrupted      after {r} rounds; calibrated by the {all_mutations} mutations run");
+    }
     let _ = writeln!(text, "time             bootstrap {:.2} s, chains {:.2} s", bootstrap_time.as_secs_f64(), chain_time.as_secs_f64());
     let names = ["mean luminance", "top-left quadrant", "top-right quadrant", "bottom-left quadrant", "bottom-right quadrant"];
     let _ = writeln!(text, "convergence      {} independent groups of chains, {} rounds", sets.len(), series.first().map_or(0, |s| s.len()));
@@ -323,7 +351,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<()> {
     pathspace::film::write_atomic(&report_path, text.as_bytes())?;
     eprint!("{text}");
     eprintln!("wrote {} and {}{}", job.output.display(), job.output.with_extension("png").display(), if shard.is_some() { " (shard: merge with `caustic merge`)" } else { "" });
-    Ok(())
+    Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
 }
 
 fn merged(groups: &[ChainsResult], w: u32, h: u32) -> ChainsResult {

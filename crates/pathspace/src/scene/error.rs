@@ -60,6 +60,30 @@ pub enum SceneError {
         /// Why.
         source: std::io::Error,
     },
+    /// A mesh path that leaves the scene's folder, refused without `allow_outside_paths`.
+    #[error("{file}: {field}: mesh path \"{path}\" {reason}; meshes must lie inside the scene's folder (caustic render --allow-outside-paths lifts this)")]
+    MeshOutside {
+        /// Scene file.
+        file: String,
+        /// The shape, e.g. `shapes[0].path`.
+        field: String,
+        /// The path as written.
+        path: String,
+        /// How it leaves the folder.
+        reason: String,
+    },
+    /// A mesh over the size limits of [`super::LoadOptions`], refused before it is parsed.
+    #[error("{file}: {field}: mesh {} is too large: {reason}", obj.display())]
+    MeshTooLarge {
+        /// Scene file.
+        file: String,
+        /// The shape.
+        field: String,
+        /// The OBJ file.
+        obj: PathBuf,
+        /// Which limit, with the numbers.
+        reason: String,
+    },
     /// An OBJ file that tobj cannot parse, or that holds unusable data.
     #[error("{file}: {field}: mesh {} is not a usable OBJ file: {reason}", obj.display())]
     MeshParse {

@@ -23,11 +23,25 @@ pub struct LoadOptions {
     /// Applied after every object's own transform, to shapes, lights and camera alike. Must be
     /// invertible and affine; a similarity (uniform scale) when the scene has spheres.
     pub world_transform: Mat4,
+    /// Let mesh paths leave the scene's folder (absolute paths, `..` past it, symbolic links out of
+    /// it). False by default: a scene file then cannot make the renderer read arbitrary files.
+    pub allow_outside_paths: bool,
+    /// Largest OBJ file, in bytes, checked before it is read. Default [`MAX_MESH_BYTES`].
+    pub max_mesh_bytes: u64,
+    /// Largest number of triangles over all meshes of the scene, counted from the OBJ's face lines
+    /// before tobj allocates them. Default [`MAX_TRIANGLES`].
+    pub max_triangles: u64,
 }
+
+/// Default largest OBJ file: 2 GiB.
+pub const MAX_MESH_BYTES: u64 = 2 << 30;
+/// Default largest triangle count of a scene: 2^26 (about 67 million; some 10 GiB of triangles, BVH
+/// and shading data).
+pub const MAX_TRIANGLES: u64 = 1 << 26;
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        Self { world_transform: Mat4::IDENTITY }
+        Self { world_transform: Mat4::IDENTITY, allow_outside_paths: false, max_mesh_bytes: MAX_MESH_BYTES, max_triangles: MAX_TRIANGLES }
     }
 }
 
@@ -97,6 +111,7 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
     let wx = Xf::new(world);
 
     let mut b = SceneBuilder::new();
+    let mut budget = mesh::Budget { max_bytes: options.max_mesh_bytes, triangles_left: options.max_triangles, max_triangles: options.max_triangles };
     let ids: HashMap<&str, u32> = d.materials.iter().map(|(k, m)| (k.as_str(), b.add_material(material(m)))).collect();
     let id = |name: &str| ids.get(name).copied().unwrap_or(0); // names were validated
 
@@ -105,9 +120,14 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
         match s {
             ShapeDesc::Mesh { path, transform: steps, material, emission, two_sided_emission, smooth_normals } => {
                 let xf = Xf::new(world * transform::compose(steps));
+                if !options.allow_outside_paths {
+                    if let Some(reason) = super::paths::escapes(base_dir, Path::new(path)) {
+                        return Err(SceneError::MeshOutside { file: file.into(), field: format!("{field}.path"), path: path.clone(), reason });
+                    }
+                }
                 let obj = base_dir.join(path);
                 let at = Origin { file, field: &field };
-                let loaded = mesh::load_obj(&obj, &xf, *smooth_normals, material.is_none(), at)?;
+                let loaded = mesh::load_obj_within(&obj, &xf, *smooth_normals, material.is_none(), at, &mut budget)?;
                 let em = emission.map(rgb);
                 match material {
                     Some(m) => {

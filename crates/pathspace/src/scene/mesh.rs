@@ -65,15 +65,55 @@ impl Origin<'_> {
     }
 }
 
-/// Loads `obj` under `xf`. With `with_mtl`, the MTL must load and every model must name one of its
-/// materials; without, the MTL is not even read.
+/// Size limits of the meshes of one scene (see [`super::LoadOptions`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Budget {
+    /// Largest OBJ file in bytes.
+    pub max_bytes: u64,
+    /// Triangles the scene's remaining meshes may still add.
+    pub triangles_left: u64,
+    /// The scene's whole triangle allowance, for messages.
+    pub max_triangles: u64,
+}
+
+impl Budget {
+    /// No limits.
+    pub const UNLIMITED: Budget = Budget { max_bytes: u64::MAX, triangles_left: u64::MAX, max_triangles: u64::MAX };
+}
+
+/// Triangles the face lines of an OBJ text make once triangulated (a face of n vertices makes n - 2).
+pub fn count_triangles(bytes: &[u8]) -> u64 {
+    bytes
+        .split(|&c| c == b'\n')
+        .map(|l| l.trim_ascii_start())
+        .filter(|l| l.len() > 1 && l[0] == b'f' && l[1].is_ascii_whitespace())
+        .map(|l| (l[1..].split(|c| c.is_ascii_whitespace()).filter(|t| !t.is_empty()).count() as u64).saturating_sub(2))
+        .sum()
+}
+
+/// Loads `obj` under `xf`, without size limits. See [`load_obj_within`].
 pub fn load_obj(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: Origin) -> Result<Obj, SceneError> {
-    let bytes = std::fs::read(obj).map_err(|source| SceneError::MeshRead {
-        file: at.file.into(),
-        field: format!("{}.path", at.field),
-        obj: obj.into(),
-        source,
-    })?;
+    let mut unlimited = Budget::UNLIMITED;
+    load_obj_within(obj, xf, smooth_normals, with_mtl, at, &mut unlimited)
+}
+
+/// Loads `obj` under `xf`, refusing a file larger than `budget.max_bytes` (checked before reading) or
+/// one whose faces would exceed the triangles left (counted before parsing). With `with_mtl`, the MTL must load and every model must name one of its
+/// materials; without, the MTL is not even read.
+pub fn load_obj_within(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: Origin, budget: &mut Budget) -> Result<Obj, SceneError> {
+    let read_err = |source| SceneError::MeshRead { file: at.file.into(), field: format!("{}.path", at.field), obj: obj.into(), source };
+    let too_large = |reason: String| SceneError::MeshTooLarge { file: at.file.into(), field: format!("{}.path", at.field), obj: obj.into(), reason };
+    let size = std::fs::metadata(obj).map_err(read_err)?.len();
+    if size > budget.max_bytes {
+        return Err(too_large(format!("the file holds {size} bytes, over the limit of {} bytes", budget.max_bytes)));
+    }
+    let bytes = std::fs::read(obj).map_err(read_err)?;
+    let faces = count_triangles(&bytes);
+    if faces > budget.triangles_left {
+        let used = budget.max_triangles - budget.triangles_left;
+        return Err(too_large(format!("its faces make {faces} triangles, over the scene's limit of {} triangles ({used} already loaded)", budget.max_triangles)));
+    }
+    budget.triangles_left -= faces;
     let dir = obj.parent().unwrap_or(Path::new("")).to_path_buf();
     let mtl_files: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };

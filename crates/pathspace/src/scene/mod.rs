@@ -6,6 +6,7 @@ pub mod desc;
 mod error;
 mod load;
 pub mod mesh;
+mod paths;
 pub mod transform;
 pub mod validate;
 #[cfg(test)]

@@ -10,6 +10,7 @@ mod direct_light;
 mod finite;
 mod furnace;
 mod glass_invisible;
+mod hostile_mesh;
 mod mis;
 mod mlt;
 mod point_caustic;

@@ -15,6 +15,7 @@ mod mis;
 mod mlt;
 mod point_caustic;
 mod scale;
+mod scene_fuzz;
 mod seam;
 mod shading_normals;
 

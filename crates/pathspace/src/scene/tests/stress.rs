@@ -20,10 +20,12 @@ fn objs(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 fn try_load(obj: &Path, own_material: bool) -> std::thread::Result<Result<crate::scene::Scene, SceneError>> {
+    // Named relative to its folder, the scene's base: absolute mesh paths are refused by default.
+    let rel = obj.file_name().unwrap().to_string_lossy().to_string();
     let shape = if own_material {
-        format!("Mesh(path: {:?}, material: \"m\", smooth_normals: true)", obj.display().to_string())
+        format!("Mesh(path: {rel:?}, material: \"m\", smooth_normals: true)")
     } else {
-        format!("Mesh(path: {:?})", obj.display().to_string())
+        format!("Mesh(path: {rel:?})")
     };
     let text = minimal(&format!("materials: {{ \"m\": Diffuse(albedo: (0.5, 0.5, 0.5)) }}, shapes: [{shape}]"));
     let base = obj.parent().unwrap().to_path_buf();

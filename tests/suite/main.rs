@@ -7,6 +7,7 @@ mod bdpt;
 mod common;
 mod determinism;
 mod direct_light;
+mod extremes;
 mod finite;
 mod furnace;
 mod glass_invisible;

@@ -23,7 +23,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Render a scene to EXR (linear) and PNG (tone-mapped preview).
+    /// Render a scene to EXR (linear) and PNG (tone-mapped preview). Ctrl-C or SIGTERM writes the
+    /// image of the work completed so far and exits with code 130.
     Render(render::RenderArgs),
     /// Compare two EXR images: relative MSE, RMSE and mean luminance.
     Compare(compare::CompareArgs),

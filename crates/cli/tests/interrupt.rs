@@ -62,6 +62,19 @@ fn interrupt(args: &[&str], signal: &str, delay: Duration) -> (Option<i32>, Stri
     (status.code(), err)
 }
 
+/// [`interrupt`], again with twice the delay (up to three times) while the render was stopped before
+/// any work completed, which a heavily loaded machine can cause.
+fn interrupt_after_work(args: &[&str], signal: &str, mut delay: Duration) -> (Option<i32>, String) {
+    for _ in 0..3 {
+        let (code, err) = interrupt(args, signal, delay);
+        if !err.contains("no image written") {
+            return (code, err);
+        }
+        delay *= 2;
+    }
+    panic!("caustic {args:?} never completed any work before {signal}");
+}
+
 /// The number after `key` in `text`.
 fn number_after(text: &str, key: &str) -> u64 {
     let at = text.find(key).unwrap_or_else(|| panic!("no {key:?} in:\n{text}")) + key.len();
@@ -81,7 +94,7 @@ fn pixel_integrator_is_calibrated(integrator: &str, signal: &str) {
     let d = scratch(&format!("{integrator}{signal}"));
     let scene = d.join("box.ron");
     let (s, cut, full) = (scene.to_str().unwrap(), d.join("cut.exr"), d.join("full.exr"));
-    let (code, err) = interrupt(&["render", s, "--integrator", integrator, "--spp", "1000000", "-o", cut.to_str().unwrap(), "--quiet", "--threads", "2"], signal, Duration::from_millis(1500));
+    let (code, err) = interrupt_after_work(&["render", s, "--integrator", integrator, "--spp", "1000000", "-o", cut.to_str().unwrap(), "--quiet", "--threads", "2"], signal, Duration::from_millis(1500));
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
     let done = number_after(&err, "interrupted: completed");
@@ -126,7 +139,7 @@ fn sigint_during_metropolis_writes_an_image_calibrated_by_the_mutations_run() {
     let common = ["--integrator", "mlt", "--chains", "64", "--bootstrap", "20000", "--quiet", "--threads", "2"];
     let mut args = vec!["render", s, "--mutations-per-pixel", "100000", "-o", cut.to_str().unwrap()];
     args.extend(common);
-    let (code, err) = interrupt(&args, "-INT", Duration::from_millis(2500));
+    let (code, err) = interrupt_after_work(&args, "-INT", Duration::from_millis(2500));
     assert_eq!(code, Some(130), "{err}");
     let rounds = number_after(&err, "interrupted: completed");
     let planned = number_after(&err, &format!("completed {rounds} of"));

@@ -109,9 +109,15 @@ pub fn check_writable(path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Samples per pass: about a million pixel samples, whole multiples of the image, never more than asked.
+/// Pixel samples a pass aims at: 2^17, a fraction of a second for BDPT at typical speed, so a time
+/// budget is kept closely and an interrupt (which discards the pass under way) loses little work.
+const PASS_SAMPLES: u64 = 1 << 17;
+
+/// Samples per pixel of a pass: about [`PASS_SAMPLES`] pixel samples, at least 1 and at most 64, never
+/// more than asked. A function of the image size alone, so an interrupted render's completed passes
+/// are exactly those of a `--spp` render of the same count.
 fn pass_size(pixels: u64, total: Option<u32>) -> u32 {
-    let p = (1_000_000 / pixels.max(1)).clamp(1, 64) as u32;
+    let p = (PASS_SAMPLES / pixels.max(1)).clamp(1, 64) as u32;
     total.map_or(p, |t| p.min(t.max(1)))
 }
 

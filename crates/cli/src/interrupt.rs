@@ -6,7 +6,8 @@
 //!
 //! Exit code: 130 (the shell's 128 + SIGINT) after SIGINT, SIGTERM or SIGHUP alike (the handler does not
 //! tell them apart), once the image of the completed work has been written. A render interrupted
-//! before any work completed writes no image (nothing would be calibrated) and also exits with 130.
+//! before any work completed writes no image (nothing would be calibrated) and also exits with 130;
+//! during a phase with nothing to save that cannot stop part-way (the Metropolis bootstrap) it ends at once.
 
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::Arc;
@@ -19,6 +20,9 @@ pub const EXIT_INTERRUPTED: u8 = 130;
 pub struct Interrupt {
     flag: Arc<AtomicBool>,
     signals: Arc<AtomicU8>,
+    /// Set while no work worth saving exists and nothing is being written (the Metropolis
+    /// bootstrap, which cannot stop part-way): a signal then ends the process at once.
+    nothing_to_save: Arc<AtomicBool>,
 }
 
 static INSTALLED: std::sync::OnceLock<Interrupt> = std::sync::OnceLock::new();
@@ -34,6 +38,10 @@ impl Interrupt {
                 let r = ctrlc::set_handler(move || {
                     let n = h.signals.fetch_add(1, Ordering::SeqCst);
                     h.flag.store(true, Ordering::SeqCst);
+                    if h.nothing_to_save.load(Ordering::SeqCst) {
+                        eprintln!("\ninterrupted before any work completed: no image written");
+                        std::process::exit(i32::from(EXIT_INTERRUPTED));
+                    }
                     if n == 0 {
                         eprintln!("\ninterrupted: finishing the current step and writing the image of the work done so far (press Ctrl-C again to abort without writing)");
                     } else {
@@ -47,6 +55,12 @@ impl Interrupt {
                 i
             })
             .clone()
+    }
+
+    /// Marks a phase with nothing to save and no file being written, during which a signal ends the
+    /// process at once instead of waiting for the phase to finish.
+    pub fn set_nothing_to_save(&self, yes: bool) {
+        self.nothing_to_save.store(yes, Ordering::SeqCst);
     }
 
     /// True once a stop was asked for.

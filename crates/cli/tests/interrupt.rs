@@ -155,3 +155,16 @@ fn sigint_during_metropolis_writes_an_image_calibrated_by_the_mutations_run() {
     assert!((m1 - m2).abs() <= tol, "interrupted after {rounds} of {planned} rounds: mean luminance {m1} vs uninterrupted {m2} (tolerance {tol})");
     assert!(read(&cut).iter().all(|p| p.is_finite()));
 }
+
+#[test]
+fn sigint_during_a_long_metropolis_bootstrap_ends_at_once_without_an_image() {
+    // 10^7 bootstrap samples x 5 depths take tens of seconds; the bootstrap cannot stop part-way, and
+    // with nothing to save the signal ends the process (within the 20 s `interrupt` allows).
+    let d = scratch("bootstrap");
+    let (cut, scene) = (d.join("cut.exr"), d.join("box.ron"));
+    let args = ["render", scene.to_str().unwrap(), "--integrator", "mlt", "--bootstrap", "10000000", "--chains", "64", "--quiet", "-o", cut.to_str().unwrap()];
+    let (code, err) = interrupt(&args, "-INT", Duration::from_millis(1000));
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted before any work completed: no image written"), "{err}");
+    assert!(!cut.exists());
+}

@@ -141,6 +141,13 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         TargetArg::Bdpt => MltTarget::Bdpt,
         TargetArg::Pt => MltTarget::Pt,
     };
+    // Until the first round of chains has run there is nothing to save: a signal during the depth-0
+    // image, the bootstrap or the chains' start (none of which can stop part-way) ends the process.
+    job.interrupt.set_nothing_to_save(true);
+    if job.interrupt.requested() {
+        eprintln!("interrupted before any work completed: no image written");
+        return Ok(Outcome::Interrupted);
+    }
     let targets = render_targets(scene, kind, job.max_depth);
     let direct = pool.install(|| direct_image(scene, job.seed));
     let direct_is_black = direct.iter().all(|p| *p == Rgb::ZERO);
@@ -154,6 +161,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             } else {
                 eprintln!("b = 0 for paths of depth 1 and more ({states} bootstrap paths carry nothing): the image holds only the emitters seen directly");
             }
+            job.interrupt.set_nothing_to_save(false);
             write_exr(job.output, w, h, &direct)?;
             write_png(&job.output.with_extension("png"), w, h, &direct, job.exposure)?;
             return Ok(if job.interrupt.requested() { Outcome::Interrupted } else { Outcome::Complete });
@@ -186,6 +194,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         .collect();
     let t1 = Instant::now();
     let mut sets: Vec<ChainSet> = pool.install(|| groups.iter().map(|r| ChainSet::start(&targets, &bootstrap, &settings, r.clone())).collect::<Result<_, _>>())?;
+    job.interrupt.set_nothing_to_save(false);
 
     // The round schedule depends on the total only; with a time budget, rounds of one mutation per
     // pixel run until the time is spent.

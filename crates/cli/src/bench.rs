@@ -7,7 +7,10 @@
 //! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters
 //! some (not all) of the noise of a shared machine.
 
+mod plot;
+pub mod refs;
 mod scenes;
+pub mod trade;
 
 use anyhow::Context;
 use glam::{Vec2, Vec3};

@@ -29,6 +29,8 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Measure BVH build and traversal, and integrator throughput.
     Bench(bench::BenchArgs),
+    /// Speed versus accuracy: references, and error against time for PT, BDPT and MLT.
+    Trade(bench::trade::TradeArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => compare::run(&a),
         Command::Merge(a) => merge::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Trade(a) => bench::trade::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

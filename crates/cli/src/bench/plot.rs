@@ -86,7 +86,7 @@ mod tests {
         let svg = std::fs::read_to_string(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
-        assert_eq!(svg.matches("<polyline").count() >= 2, true, "no lines in the plot");
+        assert!(svg.matches("<polyline").count() >= 2, "no lines in the plot");
         assert!(svg.contains("relative MSE"));
         assert!(error_vs_time(&path, "s", &[], &["pt".into()]).is_err());
     }

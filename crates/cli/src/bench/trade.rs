@@ -9,10 +9,10 @@ use anyhow::Context;
 use pathspace::film::metrics;
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{PixelEstimator, Progress};
+use pathspace::integrators::{render_pass, PixelEstimator, Progress};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Options of `caustic trade`.
 #[derive(clap::Args, Debug, Clone)]
@@ -205,8 +205,16 @@ fn render_for(scene: &pathspace::scene::Scene, integrator: &str, seconds: f64, s
             return Ok((img, mutations as f64 / (w as f64 * h as f64)));
         }
     };
-    let (film, done, _) = crate::render::render_with(scene, est, seed, None, Some(Duration::from_secs_f64(seconds)), &Progress::default());
-    let s = 1.0 / done.max(1) as f64;
+    // Passes of one sample per pixel, so a budget ends within one pass of its time (the renderer's
+    // own passes are sized for throughput and can run ten times a short budget).
+    let mut film = pathspace::film::Film::new(w, h);
+    let start = Instant::now();
+    let mut done = 0u32;
+    while done == 0 || start.elapsed().as_secs_f64() < seconds {
+        render_pass(scene, est, seed, done, 1, &mut film, &Progress::default()).context("render cancelled")?;
+        done += 1;
+    }
+    let s = 1.0 / done as f64;
     Ok((film.image(s, s), done as f64))
 }
 

@@ -61,7 +61,10 @@ fn assert_mean_luminance_close(what: &str, a: &PixelStats, b: &PixelStats, rel: 
     assert!(se < 0.25 * rel * mb, "{what}: too noisy to check {rel} (se {se})");
     assert!((ma - mb).abs() < rel * mb, "{what}: mean luminance {ma} vs {mb}");
     let z = (ma - mb) / se;
-    assert!(z.abs() < crate::common::normal_quantile_upper(ALPHA / 2.0), "{what}: means differ significantly (z = {z:.2})");
+    assert!(
+        z.abs() < crate::common::normal_quantile_upper(ALPHA / 2.0),
+        "{what}: means differ significantly (z = {z:.2})"
+    );
 }
 
 #[test]
@@ -77,7 +80,13 @@ fn bdpt_and_the_path_tracer_agree_on_mean_luminance() {
     // The image mean needs many samples but no resolution: 4 x 4 pixels.
     let scenes = [
         ("diffuse box", CornellExtras::default()),
-        ("rough conductor", CornellExtras { sphere: Some(Material::rough_conductor(0.3, Rgb::new(0.9, 0.7, 0.5))), ..CornellExtras::default() }),
+        (
+            "rough conductor",
+            CornellExtras {
+                sphere: Some(Material::rough_conductor(0.3, Rgb::new(0.9, 0.7, 0.5))),
+                ..CornellExtras::default()
+            },
+        ),
         ("rough glass", CornellExtras { sphere: Some(Material::rough_glass(0.2, 1.5)), ..CornellExtras::default() }),
     ];
     for (name, extras) in scenes {
@@ -114,7 +123,12 @@ fn each_strategy_alone_matches_the_path_tracer_of_its_depth() {
             let a = batch_stats(&scene, &est, 16, 40, 100 + s as u64);
             // Unweighted strategies are noisy where they are poor; 4 x 4 blocks keep the normal
             // approximation.
-            assert_agree(&format!("strategy ({s}, {t}) alone vs pt depth {depth}"), &a.blocks(4), &reference.blocks(4), ALPHA);
+            assert_agree(
+                &format!("strategy ({s}, {t}) alone vs pt depth {depth}"),
+                &a.blocks(4),
+                &reference.blocks(4),
+                ALPHA,
+            );
         }
     }
 }
@@ -134,7 +148,15 @@ fn strategy_images_sum_to_the_bidirectional_image() {
     use pathspace::film::Film;
     use pathspace::integrators::bdpt::{render_strategy_images, strategy_list};
     use pathspace::integrators::{render_pass, Progress};
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(pathspace::materials::Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() }, 12, 12);
+    let scene = cornell(
+        Mat4::IDENTITY,
+        CornellExtras {
+            sphere: Some(Material::Glass(pathspace::materials::Glass { ior: 1.5, tint: Rgb::ONE })),
+            ..CornellExtras::default()
+        },
+        12,
+        12,
+    );
     let b = bdpt(4);
     let images = render_strategy_images(&scene, &b, 5, 4, 9, &Progress::default()).unwrap();
     assert_eq!(images.len(), strategy_list(4).len());

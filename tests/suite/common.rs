@@ -51,14 +51,36 @@ pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
     let t = |m: Mat4| world * m;
     use std::f32::consts::FRAC_PI_2;
     // Floor (faces +y), ceiling (faces -y), back (faces +z), left red (faces +x), right green (faces -x).
-    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0)) * Mat4::from_rotation_x(-FRAC_PI_2))), white, black, false);
-    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2))), white, black, false);
+    b.add_triangles(
+        rect(t(Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0)) * Mat4::from_rotation_x(-FRAC_PI_2))),
+        white,
+        black,
+        false,
+    );
+    b.add_triangles(
+        rect(t(Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2))),
+        white,
+        black,
+        false,
+    );
     b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0)))), white, black, false);
-    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0)) * Mat4::from_rotation_y(FRAC_PI_2))), red, black, false);
-    b.add_triangles(rect(t(Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0)) * Mat4::from_rotation_y(-FRAC_PI_2))), green, black, false);
+    b.add_triangles(
+        rect(t(Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0)) * Mat4::from_rotation_y(FRAC_PI_2))),
+        red,
+        black,
+        false,
+    );
+    b.add_triangles(
+        rect(t(Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0)) * Mat4::from_rotation_y(-FRAC_PI_2))),
+        green,
+        black,
+        false,
+    );
     // Light: a 0.5 x 0.5 square just below the ceiling, facing down.
     let half = if extras.light_half_size > 0.0 { extras.light_half_size } else { 0.25 };
-    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0)) * Mat4::from_rotation_x(FRAC_PI_2) * Mat4::from_scale(Vec3::new(half, half, 1.0));
+    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0))
+        * Mat4::from_rotation_x(FRAC_PI_2)
+        * Mat4::from_scale(Vec3::new(half, half, 1.0));
     b.add_triangles(rect(t(light_m)), white, Rgb::new(17.0, 12.0, 4.0), false);
     if let Some(m) = extras.sphere {
         let mat = b.add_material(m);
@@ -108,7 +130,16 @@ pub fn batch_stats(scene: &Scene, est: &dyn PixelEstimator, spp: u32, batches: u
     let (mut s1, mut s2) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
     for b in 0..batches {
         let mut film = Film::new(w, h);
-        render_pass(scene, est, seed.wrapping_mul(1_000_003).wrapping_add(b as u64), 0, spp, &mut film, &Progress::default()).unwrap();
+        render_pass(
+            scene,
+            est,
+            seed.wrapping_mul(1_000_003).wrapping_add(b as u64),
+            0,
+            spp,
+            &mut film,
+            &Progress::default(),
+        )
+        .unwrap();
         assert_eq!(film.dropped(), 0, "non-finite samples were dropped");
         let img = film.image(1.0 / spp as f64, 1.0 / spp as f64);
         for (i, v) in img.iter().enumerate() {
@@ -119,7 +150,8 @@ pub fn batch_stats(scene: &Scene, est: &dyn PixelEstimator, spp: u32, batches: u
     }
     let bf = batches as f64;
     let mean: Vec<DVec3> = s1.iter().map(|v| *v / bf).collect();
-    let var = s2.iter().zip(&mean).map(|(q, m)| ((*q / bf - *m * *m) * bf / (bf - 1.0)).max(DVec3::ZERO) / bf).collect();
+    let var =
+        s2.iter().zip(&mean).map(|(q, m)| ((*q / bf - *m * *m) * bf / (bf - 1.0)).max(DVec3::ZERO) / bf).collect();
     PixelStats { width: w, height: h, mean, var, batches: Some(batches) }
 }
 
@@ -176,21 +208,44 @@ impl PixelStats {
 #[allow(clippy::excessive_precision)] // the published coefficients, as printed
 pub fn normal_quantile_upper(alpha: f64) -> f64 {
     let p = 1.0 - alpha;
-    let a = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02, 1.383577518672690e+02, -3.066479806614716e+01, 2.506628274631000e+00];
-    let b = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01, -1.328068155288572e+01];
-    let c = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00, -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00];
+    let a = [
+        -3.969683028665376e+01,
+        2.209460984245205e+02,
+        -2.759285104469687e+02,
+        1.383577518672690e+02,
+        -3.066479806614716e+01,
+        2.506628274631000e+00,
+    ];
+    let b = [
+        -5.447609879822406e+01,
+        1.615858368580409e+02,
+        -1.556989798598866e+02,
+        6.680131188771972e+01,
+        -1.328068155288572e+01,
+    ];
+    let c = [
+        -7.784894002430293e-03,
+        -3.223964580411365e-01,
+        -2.400758277161838e+00,
+        -2.549732539343734e+00,
+        4.374664141464968e+00,
+        2.938163982698783e+00,
+    ];
     let d = [7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00];
     let plow = 0.02425;
     if p > 1.0 - plow {
         let q = (-2.0 * (1.0 - p).ln()).sqrt();
-        -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
+        -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5])
+            / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
     } else if p >= plow {
         let q = p - 0.5;
         let r = q * q;
-        (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q / (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0)
+        (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q
+            / (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0)
     } else {
         let q = (-2.0 * p.ln()).sqrt();
-        (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
+        (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5])
+            / ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0)
     }
 }
 
@@ -208,7 +263,12 @@ pub fn chi2_between(a: &PixelStats, b: &PixelStats, c: usize) -> (f64, usize) {
                 chi2 += d * d / v;
                 dof += 1;
             } else {
-                assert!(d.abs() < 1e-9, "pixel {i} channel {c}: zero variance but means {} vs {}", a.mean[i][c], b.mean[i][c]);
+                assert!(
+                    d.abs() < 1e-9,
+                    "pixel {i} channel {c}: zero variance but means {} vs {}",
+                    a.mean[i][c],
+                    b.mean[i][c]
+                );
             }
         }
     }
@@ -227,7 +287,12 @@ pub fn chi2_against(a: &PixelStats, c: usize, exact: impl Fn(usize) -> DVec3) ->
                 chi2 += d * d / a.var[i][c];
                 dof += 1;
             } else {
-                assert!(d.abs() <= 1e-6 * e[c].abs().max(1e-6), "pixel {i} channel {c}: {} vs exact {}", a.mean[i][c], e[c]);
+                assert!(
+                    d.abs() <= 1e-6 * e[c].abs().max(1e-6),
+                    "pixel {i} channel {c}: {} vs exact {}",
+                    a.mean[i][c],
+                    e[c]
+                );
             }
         }
     }

@@ -9,7 +9,12 @@ use pathspace::integrators::{render_pass, Progress};
 use pathspace::materials::{Glass, Material};
 
 fn render(threads: usize, seed: u64) -> Film {
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() }, 24, 24);
+    let scene = cornell(
+        Mat4::IDENTITY,
+        CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() },
+        24,
+        24,
+    );
     let pt = PathTracer { settings: PtSettings::default() };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let mut film = Film::new(24, 24);

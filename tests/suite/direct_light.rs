@@ -29,7 +29,11 @@ fn plane_under_point_light_matches_irradiance_per_pixel() {
                 // Deterministic: the only light is a delta light, sampled with certainty, and nothing
                 // else is reflected; the tolerance is float rounding only.
                 for c in 0..3 {
-                    assert!((l[c] - exact).abs() <= 1e-5 * exact, "pixel ({x}, {y}) depth {depth}: {} vs {exact}", l[c]);
+                    assert!(
+                        (l[c] - exact).abs() <= 1e-5 * exact,
+                        "pixel ({x}, {y}) depth {depth}: {} vs {exact}",
+                        l[c]
+                    );
                 }
                 checked += 1;
             }

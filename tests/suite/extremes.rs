@@ -54,7 +54,10 @@ fn radiance_is_linear_from_1e_minus_6_to_1e12() {
                 for c in 0..3 {
                     let (want, got) = (a[c] as f64 * k, b[c] as f64);
                     // f32 rounding of the emission and of every product along the path: a few ulps.
-                    assert!((got - want).abs() <= 1e-5 * want.abs() + 1e-30, "{name}, scale {k:e}: pixel {i} channel {c}: {got:e} vs {want:e}");
+                    assert!(
+                        (got - want).abs() <= 1e-5 * want.abs() + 1e-30,
+                        "{name}, scale {k:e}: pixel {i} channel {c}: {got:e} vs {want:e}"
+                    );
                 }
             }
         }
@@ -95,7 +98,10 @@ fn check_mirrors(name: &str, est: &dyn PixelEstimator, r: f32, depth: u32, spp: 
     let z = normal_quantile_upper(ALPHA / 2.0);
     println!("{name}, r = {r}, depth {depth}: mean {m:.4} +- {se:.4}, geometric series {want:.4}");
     assert!(m.is_finite() && se.is_finite());
-    assert!((m - want).abs() <= z * se + 1e-4 * want, "{name}, r = {r}, depth {depth}: mean {m} +- {se}, expected {want}");
+    assert!(
+        (m - want).abs() <= z * se + 1e-4 * want,
+        "{name}, r = {r}, depth {depth}: mean {m} +- {se}, expected {want}"
+    );
 }
 
 #[test]

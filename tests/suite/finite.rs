@@ -51,23 +51,59 @@ fn check(name: &str, text: &str) {
 #[test]
 fn a_light_of_almost_no_area_touching_a_wall() {
     // Area 4e-12, lying against the back wall: connections graze the wall and nearly coincide.
-    check("tiny-light.ron", &scene("position: (0, 1, 3), look_at: (0, 0.5, 0)", r#"Rect(transform: [Scale(1e-6), Translate((0, 1, -1))], material: "white", emission: (1e10, 1e10, 1e10), two_sided_emission: true),"#));
-    check("tiny-sphere-light.ron", &scene("position: (0, 1, 3), look_at: (0, 0.5, 0)", r#"Sphere(center: (0, 1e-7, 0.5), radius: 1e-7, material: "white", emission: (1e12, 1e12, 1e12)),"#));
+    check(
+        "tiny-light.ron",
+        &scene(
+            "position: (0, 1, 3), look_at: (0, 0.5, 0)",
+            r#"Rect(transform: [Scale(1e-6), Translate((0, 1, -1))], material: "white", emission: (1e10, 1e10, 1e10), two_sided_emission: true),"#,
+        ),
+    );
+    check(
+        "tiny-sphere-light.ron",
+        &scene(
+            "position: (0, 1, 3), look_at: (0, 0.5, 0)",
+            r#"Sphere(center: (0, 1e-7, 0.5), radius: 1e-7, material: "white", emission: (1e12, 1e12, 1e12)),"#,
+        ),
+    );
 }
 
 #[test]
 fn grazing_light_and_camera() {
     // A light standing perpendicular on the floor, and a camera whose view skims along the floor.
-    check("grazing.ron", &scene("position: (0, 1e-4, 3), look_at: (0, 1e-4, 0)", r#"Rect(transform: [Scale(0.3), Translate((0, 0.3, 0.5))], material: "white", emission: (5, 5, 5), two_sided_emission: true),"#));
+    check(
+        "grazing.ron",
+        &scene(
+            "position: (0, 1e-4, 3), look_at: (0, 1e-4, 0)",
+            r#"Rect(transform: [Scale(0.3), Translate((0, 0.3, 0.5))], material: "white", emission: (5, 5, 5), two_sided_emission: true),"#,
+        ),
+    );
 }
 
 #[test]
 fn camera_inside_glass() {
-    check("inside-glass.ron", &scene("position: (0.4, 0.3, 0), look_at: (0, 0.3, -1)", r#"Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.9, 0))], material: "white", emission: (5, 5, 5)),"#));
-    check("inside-rough-glass.ron", &scene("position: (-0.4, 0.3, 0), look_at: (0, 0.3, -1)", r#"Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.9, 0))], material: "white", emission: (5, 5, 5)),"#));
+    check(
+        "inside-glass.ron",
+        &scene(
+            "position: (0.4, 0.3, 0), look_at: (0, 0.3, -1)",
+            r#"Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.9, 0))], material: "white", emission: (5, 5, 5)),"#,
+        ),
+    );
+    check(
+        "inside-rough-glass.ron",
+        &scene(
+            "position: (-0.4, 0.3, 0), look_at: (0, 0.3, -1)",
+            r#"Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.9, 0))], material: "white", emission: (5, 5, 5)),"#,
+        ),
+    );
 }
 
 #[test]
 fn facing_mirrors() {
-    check("mirrors.ron", &scene("position: (0, 0.5, 0.8), look_at: (0, 0.5, -1)", r#"Rect(transform: [Translate((0, 1, 0.9)), RotateY(180)], material: "mirror"), Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.5, 0))], material: "white", emission: (5, 5, 5)),"#));
+    check(
+        "mirrors.ron",
+        &scene(
+            "position: (0, 0.5, 0.8), look_at: (0, 0.5, -1)",
+            r#"Rect(transform: [Translate((0, 1, 0.9)), RotateY(180)], material: "mirror"), Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.5, 0))], material: "white", emission: (5, 5, 5)),"#,
+        ),
+    );
 }

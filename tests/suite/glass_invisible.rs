@@ -12,7 +12,12 @@ fn glass_of_index_one_is_invisible() {
     // Crossing the sphere's surface counts as a bounce, so only Russian roulette may end paths here:
     // a depth limit would cut the paths through the sphere shorter than the ones beside it.
     let pt = PathTracer { settings: PtSettings { max_depth: u32::MAX, rr_depth: 3, ..PtSettings::default() } };
-    let with = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.0, tint: Rgb::ONE })), ..CornellExtras::default() }, 16, 16);
+    let with = cornell(
+        Mat4::IDENTITY,
+        CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.0, tint: Rgb::ONE })), ..CornellExtras::default() },
+        16,
+        16,
+    );
     let without = cornell(Mat4::IDENTITY, CornellExtras::default(), 16, 16);
     // Paths that reach the light through the sphere (its shadow rays are blocked) are rare and
     // bright, so per-pixel means are skewed; 4 x 4 blocks of pixels are compared instead.
@@ -25,7 +30,12 @@ fn glass_of_index_one_is_invisible() {
 fn glass_of_index_one_and_a_half_is_not_invisible() {
     // The same comparison must detect a real glass sphere, or the test above proves nothing.
     let pt = PathTracer { settings: PtSettings { max_depth: 8, rr_depth: 3, ..PtSettings::default() } };
-    let with = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() }, 16, 16);
+    let with = cornell(
+        Mat4::IDENTITY,
+        CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE })), ..CornellExtras::default() },
+        16,
+        16,
+    );
     let without = cornell(Mat4::IDENTITY, CornellExtras::default(), 16, 16);
     let a = pixel_stats(&with, &pt, 300, 1);
     let b = pixel_stats(&without, &pt, 300, 2);

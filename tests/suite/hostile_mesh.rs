@@ -46,7 +46,10 @@ fn too_large_meshes_are_refused_with_the_file_named() {
 
     let e = load_scene_with(&path, &LoadOptions { max_triangles: 99, ..LoadOptions::default() }).unwrap_err();
     let m = e.to_string();
-    assert!(matches!(e, SceneError::MeshTooLarge { .. }) && m.contains("grid.obj") && m.contains("100 triangles"), "{m}");
+    assert!(
+        matches!(e, SceneError::MeshTooLarge { .. }) && m.contains("grid.obj") && m.contains("100 triangles"),
+        "{m}"
+    );
 
     // The allowance is for the whole scene: two meshes of 100 triangles against 150.
     std::fs::write(&path, scene(&["grid.obj", "grid.obj"])).unwrap();
@@ -59,6 +62,9 @@ fn too_large_meshes_are_refused_with_the_file_named() {
 #[test]
 fn triangle_count_of_face_lines() {
     use pathspace::scene::mesh::count_triangles;
-    assert_eq!(count_triangles(b"f 1 2 3\nf 1 2 3 4\n  f 1/1 2/2 3/3 4/4 5/5\nfo 1 2 3\n# f 1 2 3\nf\tl 2 3\n"), 1 + 2 + 3 + 1);
+    assert_eq!(
+        count_triangles(b"f 1 2 3\nf 1 2 3 4\n  f 1/1 2/2 3/3 4/4 5/5\nfo 1 2 3\n# f 1 2 3\nf\tl 2 3\n"),
+        1 + 2 + 3 + 1
+    );
     assert_eq!(count_triangles(b"f 1 2\n"), 0);
 }

@@ -138,7 +138,8 @@ fn weights_of_all_strategies_of_a_path_sum_to_one() {
         } else {
             full.extend_from_slice(&lig[..s]);
         }
-        let cams: Vec<Vertex> = if t == 1 { vec![sampled_lens(&scene, &lig[s - 1], replay)] } else { cam[..t].to_vec() };
+        let cams: Vec<Vertex> =
+            if t == 1 { vec![sampled_lens(&scene, &lig[s - 1], replay)] } else { cam[..t].to_vec() };
         full.extend(cams.iter().rev());
         assert_eq!(full.len(), depth + 2);
 
@@ -151,7 +152,13 @@ fn weights_of_all_strategies_of_a_path_sum_to_one() {
             }
             let (l2, c2) = resplit(&scene, &full, s2);
             let t2 = full.len() - s2;
-            let sampled = if s2 == 1 { Some(l2[0]) } else if t2 == 1 { Some(c2[0]) } else { None };
+            let sampled = if s2 == 1 {
+                Some(l2[0])
+            } else if t2 == 1 {
+                Some(c2[0])
+            } else {
+                None
+            };
             let w = mis_weight(&scene, &l2, &c2, sampled.as_ref(), s2, t2) as f64;
             assert!(w.is_finite() && (0.0..=1.0 + 1e-5).contains(&w), "weight {w} of ({s2}, {t2})");
             if s2 == s {
@@ -161,21 +168,34 @@ fn weights_of_all_strategies_of_a_path_sum_to_one() {
             sum += w;
         }
         let own = own.expect("the generating strategy is valid");
-        assert!((own - c.weight as f64).abs() <= 2e-3 * own.max(1e-3), "depth {depth} ({s}, {t}): weight in the walk {} vs rebuilt {own}", c.weight);
+        assert!(
+            (own - c.weight as f64).abs() <= 2e-3 * own.max(1e-3),
+            "depth {depth} ({s}, {t}): weight in the walk {} vs rebuilt {own}",
+            c.weight
+        );
         let kinds: Vec<String> = full
             .iter()
             .map(|v| match v.hit() {
-                Some(h) => format!("{:?}", std::mem::discriminant(scene.material(h))).chars().filter(|c| c.is_ascii_digit()).collect(),
+                Some(h) => format!("{:?}", std::mem::discriminant(scene.material(h)))
+                    .chars()
+                    .filter(|c| c.is_ascii_digit())
+                    .collect(),
                 None => "E".into(),
             })
             .collect();
-        assert!((sum - 1.0).abs() < 2e-3, "depth {depth} ({s}, {t}): weights sum to {sum}:{detail}; vertices {kinds:?}, light {}", full[0].light_index(&scene).unwrap());
+        assert!(
+            (sum - 1.0).abs() < 2e-3,
+            "depth {depth} ({s}, {t}): weights sum to {sum}:{detail}; vertices {kinds:?}, light {}",
+            full[0].light_index(&scene).unwrap()
+        );
         paths += 1;
         per_depth[depth] += 1;
         if full.iter().any(|v| v.hit().is_some_and(|h| scene.material(h).is_delta())) {
             with_delta += 1;
         }
-        if full[0].is_delta_light(&scene) || full[0].light_index(&scene).is_some_and(|l| scene.lights[l as usize].is_delta()) {
+        if full[0].is_delta_light(&scene)
+            || full[0].light_index(&scene).is_some_and(|l| scene.lights[l as usize].is_delta())
+        {
             with_delta_light += 1;
         }
     }

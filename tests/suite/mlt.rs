@@ -2,7 +2,9 @@
 //! with mutations, and agreement with a long BDPT reference on the caustic box, within a tolerance
 //! estimated from independent renders.
 
-use crate::common::{assert_agree, batch_stats, cornell, mean_luminance, normal_quantile_upper, pixel_stats, CornellExtras, PixelStats};
+use crate::common::{
+    assert_agree, batch_stats, cornell, mean_luminance, normal_quantile_upper, pixel_stats, CornellExtras, PixelStats,
+};
 use crate::ALPHA;
 use glam::{DVec3, Mat4};
 use metropolis::{render_targets, Bootstrap, ChainSet, MltSettings, MltTarget};
@@ -38,7 +40,12 @@ fn image_mean_luminance(img: &[Rgb]) -> f64 {
 fn mlt_brightness_matches_the_path_tracer_within_one_percent() {
     // A large light keeps the bootstrap's estimate of b (the image's brightness) precise.
     let scene = cornell(Mat4::IDENTITY, CornellExtras { light_half_size: 0.6, ..CornellExtras::default() }, 16, 16);
-    let pt = pixel_stats(&scene, &PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } }, 20_000, 1);
+    let pt = pixel_stats(
+        &scene,
+        &PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } },
+        20_000,
+        1,
+    );
     let (pt_mean, pt_se) = mean_luminance(&pt);
     for kind in [MltTarget::Multiplexed, MltTarget::Bdpt, MltTarget::Pt] {
         let (img, b, b_se) = mlt(&scene, kind, 16, 100_000, 2);
@@ -49,20 +56,36 @@ fn mlt_brightness_matches_the_path_tracer_within_one_percent() {
         let d_mean = image_mean_luminance(&direct);
         assert!((m - d_mean - b).abs() <= 1e-4 * b, "{kind:?}: image mean {m} vs b {b} + direct {d_mean}");
         // The depth-0 pass's standard error, from an independent run of the same size.
-        let (_, direct_se) = mean_luminance(&pixel_stats(&scene, &metropolis::direct_estimator(), metropolis::render::direct_spp(256), 77));
+        let (_, direct_se) = mean_luminance(&pixel_stats(
+            &scene,
+            &metropolis::direct_estimator(),
+            metropolis::render::direct_spp(256),
+            77,
+        ));
         let se = (b_se * b_se + pt_se * pt_se + direct_se * direct_se).sqrt();
         let z = (m - pt_mean) / se;
-        println!("{kind:?}: mlt {m:.5} (b se {b_se:.1e}) vs pt {pt_mean:.5} (se {pt_se:.1e}): {:.3}%, z {z:.2}", 100.0 * (m / pt_mean - 1.0));
+        println!(
+            "{kind:?}: mlt {m:.5} (b se {b_se:.1e}) vs pt {pt_mean:.5} (se {pt_se:.1e}): {:.3}%, z {z:.2}",
+            100.0 * (m / pt_mean - 1.0)
+        );
         assert!(se < 0.25 * 0.01 * pt_mean, "too noisy to check 1%: se {se}");
         assert!((m - pt_mean).abs() < 0.01 * pt_mean, "{kind:?}: brightness off by more than 1%");
-        assert!(z.abs() < normal_quantile_upper(ALPHA / 2.0), "{kind:?}: brightness differs significantly (z = {z:.2})");
+        assert!(
+            z.abs() < normal_quantile_upper(ALPHA / 2.0),
+            "{kind:?}: brightness differs significantly (z = {z:.2})"
+        );
     }
 }
 
 #[test]
 fn mlt_error_falls_as_mutations_grow() {
     let scene = cornell(Mat4::IDENTITY, CornellExtras::default(), 16, 16);
-    let reference = pixel_stats(&scene, &PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } }, 20_000, 3);
+    let reference = pixel_stats(
+        &scene,
+        &PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } },
+        20_000,
+        3,
+    );
     let refimg: Vec<Rgb> = reference.mean.iter().map(|v| v.as_vec3()).collect();
     let mut errors = Vec::new();
     for mpp in [4, 16, 64, 256] {
@@ -82,11 +105,14 @@ fn mlt_matches_bdpt_on_the_caustic_box() {
     let reference = batch_stats(&scene, &Bdpt { settings: BdptSettings { max_depth: DEPTH } }, 64, 40, 5);
     // Independent renders (each with its own bootstrap and chains) give the tolerance.
     let runs = 16u32;
-    let images: Vec<Vec<Rgb>> = (0..runs).map(|k| mlt(&scene, MltTarget::Multiplexed, 64, 40_000, 100 + k as u64).0).collect();
+    let images: Vec<Vec<Rgb>> =
+        (0..runs).map(|k| mlt(&scene, MltTarget::Multiplexed, 64, 40_000, 100 + k as u64).0).collect();
     let n = images[0].len();
     let rf = runs as f64;
     let mean: Vec<DVec3> = (0..n).map(|i| images.iter().map(|im| im[i].as_dvec3()).sum::<DVec3>() / rf).collect();
-    let var = (0..n).map(|i| images.iter().map(|im| (im[i].as_dvec3() - mean[i]).powf(2.0)).sum::<DVec3>() / (rf - 1.0) / rf).collect();
+    let var = (0..n)
+        .map(|i| images.iter().map(|im| (im[i].as_dvec3() - mean[i]).powf(2.0)).sum::<DVec3>() / (rf - 1.0) / rf)
+        .collect();
     let mlt_stats = PixelStats { width: 16, height: 16, mean, var, batches: Some(runs) };
     assert_agree("mlt vs bdpt, caustic box", &mlt_stats.blocks(2), &reference.blocks(2), ALPHA);
 }

@@ -32,7 +32,8 @@ fn shadow_mask(scene: &Scene) -> Vec<bool> {
                 let ray = scene.camera.generate_ray(Vec2::new(x + dx, y + dy), Vec2::ZERO);
                 let Some(hit) = scene.intersect(&ray) else { return false };
                 let on_floor = scene.shapes[hit.shape as usize].light.is_none() && hit.ng.y > 0.99;
-                let shadow = spawn_ray_between(hit.p, hit.p_error, hit.ng, light.position, glam::Vec3::ZERO, glam::Vec3::ZERO);
+                let shadow =
+                    spawn_ray_between(hit.p, hit.p_error, hit.ng, light.position, glam::Vec3::ZERO, glam::Vec3::ZERO);
                 on_floor && scene.occluded(&shadow)
             })
         })
@@ -68,9 +69,14 @@ fn the_path_tracer_misses_the_caustic_and_bdpt_finds_it() {
     let (pt_mean, pt_se) = masked(&pixel_stats(&scene, &pt, 512, 2), &mask);
     let bd = Bdpt { settings: BdptSettings { max_depth: 8 } };
     let (bd_mean, bd_se) = masked(&batch_stats(&scene, &bd, 8, 40, 3), &mask);
-    println!("caustic region: pt {pt_mean:.4} (se {pt_se:.1e}), bdpt {bd_mean:.4} (se {bd_se:.1e}) over {count} pixels");
+    println!(
+        "caustic region: pt {pt_mean:.4} (se {pt_se:.1e}), bdpt {bd_mean:.4} (se {bd_se:.1e}) over {count} pixels"
+    );
     assert!(bd_mean > 10.0 * bd_se, "BDPT must render the caustic: {bd_mean} (se {bd_se})");
-    assert!(bd_mean > 5.0 * (pt_mean + 3.0 * pt_se), "the caustic must dominate the region: bdpt {bd_mean}, pt {pt_mean}");
+    assert!(
+        bd_mean > 5.0 * (pt_mean + 3.0 * pt_se),
+        "the caustic must dominate the region: bdpt {bd_mean}, pt {pt_mean}"
+    );
 }
 
 #[test]

@@ -12,8 +12,20 @@ fn check(material: Material, world: Mat4, what: &str) {
     let pt = PathTracer { settings: PtSettings { max_depth: 8, rr_depth: 3, ..PtSettings::default() } };
     // Caustic paths (light found only by BSDF sampling through the sphere) make per-pixel means
     // skewed; 2 x 2 blocks gather enough of them for the normal approximation.
-    let reference = pixel_stats(&cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(material), ..CornellExtras::default() }, 32, 32), &pt, 1000, 1).blocks(2);
-    let scaled = pixel_stats(&cornell(world, CornellExtras { sphere: Some(material), ..CornellExtras::default() }, 32, 32), &pt, 1000, 2).blocks(2);
+    let reference = pixel_stats(
+        &cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(material), ..CornellExtras::default() }, 32, 32),
+        &pt,
+        1000,
+        1,
+    )
+    .blocks(2);
+    let scaled = pixel_stats(
+        &cornell(world, CornellExtras { sphere: Some(material), ..CornellExtras::default() }, 32, 32),
+        &pt,
+        1000,
+        2,
+    )
+    .blocks(2);
     assert_agree(what, &scaled, &reference, ALPHA);
 }
 

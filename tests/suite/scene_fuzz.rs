@@ -18,21 +18,80 @@ fn scenes_dir() -> PathBuf {
 }
 
 fn corpus() -> Vec<String> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(scenes_dir()).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "ron")).collect();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
     files.sort();
     assert!(!files.is_empty(), "no scenes/*.ron to fuzz from");
     files.iter().map(|p| std::fs::read_to_string(p).unwrap()).collect()
 }
 
 const TOKENS: &[&str] = &[
-    "(", ")", "[", "]", "{", "}", ",", ":", "\"", "'", "NaN", "inf", "-inf", "1e308", "-1e308", "1e39", "1e-320", "-0", "0", "-1",
-    "4294967295", "4294967296", "18446744073709551616", "Some(", "None", "true", "r#\"", "//", "/*", "\\u{0}", "é", "\u{feff}",
-    "Mesh(path: \"../../etc/passwd\", material: \"x\"),", "Mesh(path: \"/etc/passwd\"),", "resolution: (1000000000, 1000000000),",
-    "resolution: (16384, 16384),", "Sphere(center: (0, 0, 0), radius: 1e30, material: \"glass\"),", "Scale(0)", "Matrix(((0,0,0,0),(0,0,0,0),(0,0,0,0),(0,0,0,1)))",
-    "max_depth: 4294967295,", "spp: 0,", "Point(position: (0, 0, 0), intensity: (NaN, 1, 1)),",
+    "(",
+    ")",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    ":",
+    "\"",
+    "'",
+    "NaN",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "1e39",
+    "1e-320",
+    "-0",
+    "0",
+    "-1",
+    "4294967295",
+    "4294967296",
+    "18446744073709551616",
+    "Some(",
+    "None",
+    "true",
+    "r#\"",
+    "//",
+    "/*",
+    "\\u{0}",
+    "é",
+    "\u{feff}",
+    "Mesh(path: \"../../etc/passwd\", material: \"x\"),",
+    "Mesh(path: \"/etc/passwd\"),",
+    "resolution: (1000000000, 1000000000),",
+    "resolution: (16384, 16384),",
+    "Sphere(center: (0, 0, 0), radius: 1e30, material: \"glass\"),",
+    "Scale(0)",
+    "Matrix(((0,0,0,0),(0,0,0,0),(0,0,0,0),(0,0,0,1)))",
+    "max_depth: 4294967295,",
+    "spp: 0,",
+    "Point(position: (0, 0, 0), intensity: (NaN, 1, 1)),",
 ];
 
-const NUMBERS: &[&str] = &["NaN", "inf", "-inf", "1e308", "-1e308", "3.5e38", "1e-320", "-1", "-0.0", "0", "1e9", "1000000000", "4294967295", "65536", "-4294967296", "2.5", "1e-30"];
+const NUMBERS: &[&str] = &[
+    "NaN",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "3.5e38",
+    "1e-320",
+    "-1",
+    "-0.0",
+    "0",
+    "1e9",
+    "1000000000",
+    "4294967295",
+    "65536",
+    "-4294967296",
+    "2.5",
+    "1e-30",
+];
 
 #[derive(Clone, Debug)]
 enum Edit {
@@ -61,7 +120,9 @@ fn numbers(s: &[u8]) -> Vec<(usize, usize)> {
     while i < s.len() {
         let starts = s[i].is_ascii_digit() && (i == 0 || !(s[i - 1].is_ascii_alphanumeric() || s[i - 1] == b'_'));
         if starts {
-            let j = (i..s.len()).find(|&j| !(s[j].is_ascii_digit() || matches!(s[j], b'.' | b'e' | b'E'))).unwrap_or(s.len());
+            let j = (i..s.len())
+                .find(|&j| !(s[j].is_ascii_digit() || matches!(s[j], b'.' | b'e' | b'E')))
+                .unwrap_or(s.len());
             out.push((i, j));
             i = j;
         } else {
@@ -122,9 +183,7 @@ fn mutated_scene_files_never_panic_and_stay_within_limits() {
     let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]));
     let strategy = (0..corpus.len(), prop::collection::vec(edit(), 1..4));
     let accepted = AtomicUsize::new(0);
-    runner
-        .run(&strategy, |(i, edits)| check(&apply(&corpus[i], &edits), &accepted))
-        .unwrap();
+    runner.run(&strategy, |(i, edits)| check(&apply(&corpus[i], &edits), &accepted)).unwrap();
     // Enough inputs get past the parser for the validator and builder to be exercised too.
     let accepted = accepted.into_inner();
     assert!(accepted >= CASES as usize / 10, "only {accepted} of {CASES} mutated files parsed");
@@ -134,7 +193,10 @@ fn mutated_scene_files_never_panic_and_stay_within_limits() {
 fn random_bytes_and_token_soup_never_panic() {
     let config = Config { cases: CASES, failure_persistence: None, ..Config::default() };
     let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]));
-    let soup = prop::collection::vec(prop_oneof![any::<u8>().prop_map(|b| vec![b]), (0..TOKENS.len()).prop_map(|t| TOKENS[t].as_bytes().to_vec())], 0..200);
+    let soup = prop::collection::vec(
+        prop_oneof![any::<u8>().prop_map(|b| vec![b]), (0..TOKENS.len()).prop_map(|t| TOKENS[t].as_bytes().to_vec())],
+        0..200,
+    );
     runner.run(&soup, |parts| check(&parts.concat(), &AtomicUsize::new(0))).unwrap();
 }
 

@@ -16,7 +16,12 @@ use rayon::prelude::*;
 const DEPTH: u32 = 4;
 
 /// Per-pixel statistics of `batches` images, each from `per_batch` evaluations of `eval`.
-fn seam_stats(scene: &Scene, per_batch: u64, batches: u32, eval: impl Fn(&mut IndependentSampler) -> PathContribution + Sync) -> PixelStats {
+fn seam_stats(
+    scene: &Scene,
+    per_batch: u64,
+    batches: u32,
+    eval: impl Fn(&mut IndependentSampler) -> PathContribution + Sync,
+) -> PixelStats {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let npix = (w * h) as f64;
     let images: Vec<Vec<DVec3>> = (0..batches)
@@ -44,7 +49,15 @@ fn seam_stats(scene: &Scene, per_batch: u64, batches: u32, eval: impl Fn(&mut In
 }
 
 fn scene() -> Scene {
-    cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(Material::Glass(Glass { ior: 1.5, tint: pathspace::color::Rgb::ONE })), ..CornellExtras::default() }, 8, 8)
+    cornell(
+        Mat4::IDENTITY,
+        CornellExtras {
+            sphere: Some(Material::Glass(Glass { ior: 1.5, tint: pathspace::color::Rgb::ONE })),
+            ..CornellExtras::default()
+        },
+        8,
+        8,
+    )
 }
 
 fn reference(scene: &Scene) -> PixelStats {

@@ -223,7 +223,8 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     let depth = scene.settings.max_depth;
     let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
     let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
-    let integrators: [(&str, &dyn PixelEstimator, u32); 2] = [("path tracer", &pt, spp), ("bdpt", &bdpt, spp.div_ceil(4).max(1))];
+    let integrators: [(&str, &dyn PixelEstimator, u32); 2] =
+        [("path tracer", &pt, spp), ("bdpt", &bdpt, spp.div_ceil(4).max(1))];
     for (name, est, spp) in integrators {
         println!("\n{name}: {w}x{h}, {spp} spp, max depth {depth}, {} primitives", scene.geometry.primitives().len());
         let mut rates = [0.0f64; 2];
@@ -257,7 +258,11 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
 
 /// Metropolis (multiplexed, default settings) for `seconds` after its bootstrap: the calibrated image,
 /// the mutations run, the acceptance rates and the bootstrap time.
-pub fn mlt_for(scene: &Scene, seconds: f64, seed: u64) -> anyhow::Result<(Vec<pathspace::color::Rgb>, u64, metropolis::ChainStats, f64)> {
+pub fn mlt_for(
+    scene: &Scene,
+    seconds: f64,
+    seed: u64,
+) -> anyhow::Result<(Vec<pathspace::color::Rgb>, u64, metropolis::ChainStats, f64)> {
     use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltSettings, MltTarget};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let pixels = w as u64 * h as u64;
@@ -280,7 +285,13 @@ pub fn mlt_for(scene: &Scene, seconds: f64, seed: u64) -> anyhow::Result<(Vec<pa
 
 /// Relative MSE of the path tracer, BDPT and MLT after `seconds` each (all threads), against a BDPT
 /// reference rendered for `reference_seconds` with another seed (or read from `reference`).
-pub fn bench_equal_time(scene: &Scene, name: &str, seconds: f64, reference_seconds: f64, reference: Option<&std::path::Path>) -> anyhow::Result<()> {
+pub fn bench_equal_time(
+    scene: &Scene,
+    name: &str,
+    seconds: f64,
+    reference_seconds: f64,
+    reference: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
     use pathspace::film::{metrics, read_exr, write_exr};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let depth = scene.settings.max_depth;
@@ -288,7 +299,8 @@ pub fn bench_equal_time(scene: &Scene, name: &str, seconds: f64, reference_secon
     let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
     let run = |est: &dyn PixelEstimator, seed: u64, secs: f64| {
         let progress = Progress::default();
-        let (film, done, _) = crate::render::render_with(scene, est, seed, None, Some(Duration::from_secs_f64(secs)), &progress);
+        let (film, done, _) =
+            crate::render::render_with(scene, est, seed, None, Some(Duration::from_secs_f64(secs)), &progress);
         let s = 1.0 / done.max(1) as f64;
         (film.image(s, s), done, film.dropped())
     };
@@ -302,7 +314,10 @@ pub fn bench_equal_time(scene: &Scene, name: &str, seconds: f64, reference_secon
         _ => {
             let t = Instant::now();
             let (px, done, dropped) = run(&bdpt, scene.settings.seed ^ 0xbeef, reference_seconds);
-            println!("\nequal time on {name}: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)", t.elapsed().as_secs_f64());
+            println!(
+                "\nequal time on {name}: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)",
+                t.elapsed().as_secs_f64()
+            );
             if let Some(p) = reference {
                 if let Some(dir) = p.parent() {
                     std::fs::create_dir_all(dir)?;
@@ -323,7 +338,8 @@ pub fn bench_equal_time(scene: &Scene, name: &str, seconds: f64, reference_secon
         );
         errors.push(m.rel_mse);
     }
-    let (px, mutations, stats, boot) = pool(rayon::current_num_threads())?.install(|| mlt_for(scene, seconds, scene.settings.seed))?;
+    let (px, mutations, stats, boot) =
+        pool(rayon::current_num_threads())?.install(|| mlt_for(scene, seconds, scene.settings.seed))?;
     let m = metrics::compare(&px, &reference_image);
     let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };
     println!(
@@ -365,18 +381,24 @@ mod stock {
 
     pub fn compare(tris: &[[Vec3; 3]], rays: &[Ray], repeats: u32) -> anyhow::Result<()> {
         let tris: Vec<OTri> = tris.iter().map(|p| OTri { v0: p[0].into(), v1: p[1].into(), v2: p[2].into() }).collect();
-        let mut params = if tris.len() <= 1 << 20 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
+        let mut params =
+            if tris.len() <= 1 << 20 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
         params.max_prims_per_leaf = 3;
         let rays: Vec<ORay> = rays.iter().map(|r| ORay::new_inf(r.origin.into(), r.dir.into())).collect();
 
         let t = Instant::now();
         let cw = obvhs::cwbvh::builder::build_cwbvh_from_tris(&tris, params, &mut Duration::default());
         let cw_build = t.elapsed();
-        let cw_tris: Vec<RtTriangle> = cw.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        let cw_tris: Vec<RtTriangle> =
+            cw.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
         println!("  obvhs stock CWBVH build (rayon pool of the caller): {:.1} ms", cw_build.as_secs_f64() * 1e3);
         report_rates("obvhs stock CWBVH closest hit", rays.len(), repeats, || {
             rays.par_chunks(1024)
-                .map(|c| c.iter().filter(|r| cw.ray_traverse(**r, &mut RayHit::none(), |r, i| cw_tris[i].intersect(r))).count())
+                .map(|c| {
+                    c.iter()
+                        .filter(|r| cw.ray_traverse(**r, &mut RayHit::none(), |r, i| cw_tris[i].intersect(r)))
+                        .count()
+                })
                 .sum()
         })?;
 
@@ -385,11 +407,16 @@ mod stock {
         let t = Instant::now();
         let b2 = obvhs::bvh2::builder::build_bvh2_from_tris(&tris, p2, &mut Duration::default());
         let b2_build = t.elapsed();
-        let b2_tris: Vec<RtTriangle> = b2.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
+        let b2_tris: Vec<RtTriangle> =
+            b2.primitive_indices.iter().map(|&i| RtTriangle::from(&tris[i as usize])).collect();
         println!("  obvhs stock BVH2 build: {:.1} ms", b2_build.as_secs_f64() * 1e3);
         report_rates("obvhs stock BVH2 closest hit", rays.len(), repeats, || {
             rays.par_chunks(1024)
-                .map(|c| c.iter().filter(|r| b2.ray_traverse(**r, &mut RayHit::none(), |r, i| b2_tris[i].intersect(r))).count())
+                .map(|c| {
+                    c.iter()
+                        .filter(|r| b2.ray_traverse(**r, &mut RayHit::none(), |r, i| b2_tris[i].intersect(r)))
+                        .count()
+                })
                 .sum()
         })?;
         Ok(())

@@ -73,7 +73,8 @@ pub fn check_mlt(scene: &Scene, a: &crate::mlt::MltArgs, max_depth: u32, budget:
     let image = pixels(scene).saturating_mul(MLT_BYTES_PER_PIXEL);
     let chains = (a.chains as u64).saturating_mul(chain_bytes(max_depth));
     let targets = if a.mlt_target == crate::mlt::TargetArg::Multiplexed { max_depth as u64 } else { 1 };
-    let bootstrap = (a.bootstrap as u64).saturating_mul(targets).saturating_mul(8).saturating_add(targets.saturating_mul(64));
+    let bootstrap =
+        (a.bootstrap as u64).saturating_mul(targets).saturating_mul(8).saturating_add(targets.saturating_mul(64));
     let need = image.saturating_add(chains).saturating_add(bootstrap);
     if need > budget {
         bail!(

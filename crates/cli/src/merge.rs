@@ -33,7 +33,11 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     let mut seen = vec![false; first.shard.1];
     for (p, (rec, _)) in &parts {
         if !first.same_render(rec) {
-            bail!("{} and {} are shards of different renders (scene, size, seed, settings or shard count differ)", first_path.display(), p.display());
+            bail!(
+                "{} and {} are shards of different renders (scene, size, seed, settings or shard count differ)",
+                first_path.display(),
+                p.display()
+            );
         }
         if std::mem::replace(&mut seen[rec.shard.0], true) {
             bail!("shard {}/{} is given twice ({})", rec.shard.0, rec.shard.1, p.display());
@@ -41,7 +45,10 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     }
     let missing: Vec<usize> = seen.iter().enumerate().filter(|(_, s)| !**s).map(|(i, _)| i).collect();
     if !missing.is_empty() {
-        eprintln!("warning: shards {missing:?} of {} are missing; the image is calibrated for the mutations present", first.shard.1);
+        eprintln!(
+            "warning: shards {missing:?} of {} are missing; the image is calibrated for the mutations present",
+            first.shard.1
+        );
     }
     let mut total = ChainsResult::new(first.width, first.height);
     for (_, (rec, sums)) in &parts {
@@ -65,6 +72,12 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     };
     write_exr(&a.output, first.width, first.height, &image)?;
     write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;
-    eprintln!("merged {} shards ({} mutations, b = {:.6e}) into {}", parts.len(), total.mutations, first.b, a.output.display());
+    eprintln!(
+        "merged {} shards ({} mutations, b = {:.6e}) into {}",
+        parts.len(),
+        total.mutations,
+        first.b,
+        a.output.display()
+    );
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `caustic render`: load a scene, render it on threads to a sample count or a time budget, and write
 //! the EXR and the PNG preview.
 
+use crate::interrupt::Interrupt;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -9,7 +10,6 @@ use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{render_pass, PixelEstimator, Progress, RayStats};
 use pathspace::scene::{load_scene_with, LoadOptions, Scene};
-use crate::interrupt::Interrupt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -95,7 +95,8 @@ pub fn check_writable(path: &Path) -> Result<()> {
         _ => PathBuf::from("."),
     };
     if !dir.exists() {
-        std::fs::create_dir_all(&dir).with_context(|| format!("cannot write {}: cannot create folder {}", path.display(), dir.display()))?;
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot write {}: cannot create folder {}", path.display(), dir.display()))?;
     }
     if !dir.is_dir() {
         bail!("cannot write {}: {} is not a folder", path.display(), dir.display());
@@ -214,7 +215,17 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         }
         crate::limits::check_mlt(&scene, &a.mlt, settings.max_depth, budget)?;
         let interrupt = Interrupt::install();
-        let job = crate::mlt::Job { scene: &scene, scene_path: &a.scene, max_depth: settings.max_depth, seed: settings.seed, time, output: &a.output, exposure: a.exposure, quiet: a.quiet, interrupt: &interrupt };
+        let job = crate::mlt::Job {
+            scene: &scene,
+            scene_path: &a.scene,
+            max_depth: settings.max_depth,
+            seed: settings.seed,
+            time,
+            output: &a.output,
+            exposure: a.exposure,
+            quiet: a.quiet,
+            interrupt: &interrupt,
+        };
         return crate::mlt::run(&job, &a.mlt, &pool);
     }
     if a.mlt.shard.is_some() || a.mlt.snapshot_every.is_some() {
@@ -222,7 +233,9 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     }
 
     let estimator: Box<dyn PixelEstimator> = match a.integrator {
-        IntegratorKind::Pt => Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } }),
+        IntegratorKind::Pt => {
+            Box::new(PathTracer { settings: PtSettings { max_depth: settings.max_depth, ..PtSettings::default() } })
+        }
         IntegratorKind::Bdpt => Box::new(Bdpt { settings: BdptSettings { max_depth: settings.max_depth } }),
         IntegratorKind::Mlt => unreachable!("handled above"),
     };
@@ -231,7 +244,13 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     let bvh = scene.geometry.bvh_stats();
     eprintln!(
         "{}: {}x{}, {} primitives, BVH built in {:.1} ms, {} lights, {} degenerate triangles dropped",
-        a.scene.display(), w, h, bvh.primitives, bvh.build_time.as_secs_f64() * 1e3, scene.lights.len(), scene.dropped_triangles
+        a.scene.display(),
+        w,
+        h,
+        bvh.primitives,
+        bvh.build_time.as_secs_f64() * 1e3,
+        scene.lights.len(),
+        scene.dropped_triangles
     );
     if scene.lights.is_empty() {
         eprintln!("warning: the scene has no light; the image will be black");
@@ -254,7 +273,8 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     );
     let start = Instant::now();
     let (film, done, rays) = std::thread::scope(|s| {
-        let worker = s.spawn(|| pool.install(|| render_with(&scene, estimator.as_ref(), settings.seed, spp, time, &progress)));
+        let worker =
+            s.spawn(|| pool.install(|| render_with(&scene, estimator.as_ref(), settings.seed, spp, time, &progress)));
         while !worker.is_finished() {
             if interrupt.requested() {
                 progress.cancel.store(true, Ordering::Relaxed);

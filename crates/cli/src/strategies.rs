@@ -13,7 +13,16 @@ use std::time::Instant;
 const MAX_DEBUG_DEPTH: u32 = 5;
 
 /// Renders the strategy images and writes them, with their sum to `output`.
-pub fn run(scene: &Scene, bdpt: &Bdpt, spp: u32, seed: u64, dir: &Path, output: &Path, exposure: f32, pool: &rayon::ThreadPool) -> Result<()> {
+pub fn run(
+    scene: &Scene,
+    bdpt: &Bdpt,
+    spp: u32,
+    seed: u64,
+    dir: &Path,
+    output: &Path,
+    exposure: f32,
+    pool: &rayon::ThreadPool,
+) -> Result<()> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let start = Instant::now();
     let progress = Progress::default();

@@ -55,7 +55,17 @@ fn time_budget_renders_at_least_one_pass() {
     let scene = d.join("tiny.ron");
     std::fs::write(&scene, TINY).unwrap();
     let out = d.join("t.exr");
-    let o = caustic(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--time", "0.3", "--threads", "1", "--quiet"]);
+    let o = caustic(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--time",
+        "0.3",
+        "--threads",
+        "1",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.exists());
 }
@@ -110,13 +120,37 @@ fn strategies_mode_writes_every_strategy() {
     let d = scratch("strategies");
     let scene = repo().join("scenes/point-caustic.ron");
     let dir = d.join("st");
-    let o = caustic(&["render", scene.to_str().unwrap(), "--integrator", "bdpt", "--strategies", dir.to_str().unwrap(), "--spp", "1", "-o", d.join("sum.exr").to_str().unwrap(), "--quiet"]);
+    let o = caustic(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "bdpt",
+        "--strategies",
+        dir.to_str().unwrap(),
+        "--spp",
+        "1",
+        "-o",
+        d.join("sum.exr").to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     // Depth 0: (0, 2); depth d >= 1: d + 2 strategies; up to depth 5: 1 + 3 + 4 + 5 + 6 + 7 = 26.
-    let exrs = std::fs::read_dir(&dir).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "exr")).count();
+    let exrs = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "exr"))
+        .count();
     assert_eq!(exrs, 26 * 2);
     assert!(dir.join("s4_t1_weighted.exr").exists() && dir.join("s0_t2_unweighted.png").exists());
-    let o = caustic(&["render", scene.to_str().unwrap(), "--strategies", dir.to_str().unwrap(), "--spp", "1", "-o", d.join("x.exr").to_str().unwrap()]);
+    let o = caustic(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--strategies",
+        dir.to_str().unwrap(),
+        "--spp",
+        "1",
+        "-o",
+        d.join("x.exr").to_str().unwrap(),
+    ]);
     assert!(!o.status.success() && stderr(&o).contains("--integrator bdpt"), "{}", stderr(&o));
 }
 
@@ -129,13 +163,28 @@ fn the_readme_scene_example_loads() {
     // The example's mesh path is relative to scenes/, where it is meant to live.
     let path = repo().join("scenes").join(format!(".readme-example-{}.ron", std::process::id()));
     std::fs::write(&path, &readme[start..end]).unwrap();
-    let o = caustic(&["render", path.to_str().unwrap(), "--spp", "1", "-o", d.join("r.exr").to_str().unwrap(), "--quiet"]);
+    let o =
+        caustic(&["render", path.to_str().unwrap(), "--spp", "1", "-o", d.join("r.exr").to_str().unwrap(), "--quiet"]);
     let _ = std::fs::remove_file(&path);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
 fn mlt_args<'a>(scene: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut a = vec!["render", scene, "--integrator", "mlt", "-o", out, "--mutations-per-pixel", "16", "--chains", "24", "--bootstrap", "2000", "--quiet"];
+    let mut a = vec![
+        "render",
+        scene,
+        "--integrator",
+        "mlt",
+        "-o",
+        out,
+        "--mutations-per-pixel",
+        "16",
+        "--chains",
+        "24",
+        "--bootstrap",
+        "2000",
+        "--quiet",
+    ];
     a.extend_from_slice(extra);
     a
 }
@@ -183,7 +232,13 @@ fn mlt_shards_merge_to_the_single_run_and_threads_do_not_matter() {
     let other = d.join("other.exr");
     let o = caustic(&mlt_args(s, other.to_str().unwrap(), &["--shard", "1/3", "--seed", "9"]));
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = caustic(&["merge", parts[0].to_str().unwrap(), other.to_str().unwrap(), "-o", d.join("bad.exr").to_str().unwrap()]);
+    let o = caustic(&[
+        "merge",
+        parts[0].to_str().unwrap(),
+        other.to_str().unwrap(),
+        "-o",
+        d.join("bad.exr").to_str().unwrap(),
+    ]);
     assert!(!o.status.success() && stderr(&o).contains("different renders"), "{}", stderr(&o));
 }
 
@@ -207,7 +262,23 @@ fn mlt_snapshots_appear_while_the_chains_run() {
     std::fs::write(&scene, TINY).unwrap();
     let out = d.join("snap.exr");
     let mut child = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .args(["render", scene.to_str().unwrap(), "--integrator", "mlt", "--time", "4", "--snapshot-every", "0.2", "--chains", "16", "--bootstrap", "2000", "-o", out.to_str().unwrap(), "--quiet"])
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "--integrator",
+            "mlt",
+            "--time",
+            "4",
+            "--snapshot-every",
+            "0.2",
+            "--chains",
+            "16",
+            "--bootstrap",
+            "2000",
+            "-o",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();

@@ -44,7 +44,12 @@ fn mesh_paths_outside_the_scene_folder_are_refused_unless_allowed() {
     std::fs::write(inner.join("meshes/inside.obj"), TRIANGLE).unwrap();
     let out = d.join("o.exr");
     let outside = d.join("outside.obj");
-    let cases = [("../outside.obj", "climbs out"), ("meshes/../../outside.obj", "climbs out"), (outside.to_str().unwrap(), "absolute"), ("../../../../../../../../etc/passwd", "climbs out")];
+    let cases = [
+        ("../outside.obj", "climbs out"),
+        ("meshes/../../outside.obj", "climbs out"),
+        (outside.to_str().unwrap(), "absolute"),
+        ("../../../../../../../../etc/passwd", "climbs out"),
+    ];
     for (i, (path, why)) in cases.iter().enumerate() {
         let scene = inner.join(format!("s{i}.ron"));
         std::fs::write(&scene, scene_with_mesh(path, (8, 8))).unwrap();
@@ -58,7 +63,16 @@ fn mesh_paths_outside_the_scene_folder_are_refused_unless_allowed() {
     for path in ["../outside.obj", outside.to_str().unwrap()] {
         let scene = inner.join("allowed.ron");
         std::fs::write(&scene, scene_with_mesh(path, (8, 8))).unwrap();
-        let o = caustic(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "1", "--quiet", "--allow-outside-paths"]);
+        let o = caustic(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--spp",
+            "1",
+            "--quiet",
+            "--allow-outside-paths",
+        ]);
         assert!(o.status.success(), "{path}: {}", stderr(&o));
     }
     // Inside, through `..` that stays inside: fine without the flag.
@@ -78,7 +92,8 @@ fn a_symbolic_link_out_of_the_scene_folder_is_refused() {
     std::os::unix::fs::symlink(d.join("outside.obj"), inner.join("link.obj")).unwrap();
     let scene = inner.join("s.ron");
     std::fs::write(&scene, scene_with_mesh("link.obj", (8, 8))).unwrap();
-    let o = caustic(&["render", scene.to_str().unwrap(), "-o", d.join("o.exr").to_str().unwrap(), "--spp", "1", "--quiet"]);
+    let o =
+        caustic(&["render", scene.to_str().unwrap(), "-o", d.join("o.exr").to_str().unwrap(), "--spp", "1", "--quiet"]);
     let e = stderr(&o);
     assert!(!o.status.success() && e.contains("symbolic link"), "{e}");
 }
@@ -98,11 +113,31 @@ fn renders_over_the_memory_budget_are_refused_before_they_start() {
     // Metropolis: a billion chains exceed any machine's default budget.
     let small = d.join("small.ron");
     std::fs::write(&small, scene_with_mesh("m.obj", (8, 8))).unwrap();
-    let o = caustic(&["render", small.to_str().unwrap(), "-o", out.to_str().unwrap(), "--integrator", "mlt", "--chains", "1000000000", "--quiet"]);
+    let o = caustic(&[
+        "render",
+        small.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--integrator",
+        "mlt",
+        "--chains",
+        "1000000000",
+        "--quiet",
+    ]);
     let e = stderr(&o);
     assert!(!o.status.success() && e.contains("1000000000 chains") && e.contains("memory budget"), "{e}");
     // Unlimited depth with the multiplexed target would make one target per depth: refused.
-    let o = caustic(&["render", small.to_str().unwrap(), "-o", out.to_str().unwrap(), "--integrator", "mlt", "--max-depth", "4294967295", "--quiet"]);
+    let o = caustic(&[
+        "render",
+        small.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--integrator",
+        "mlt",
+        "--max-depth",
+        "4294967295",
+        "--quiet",
+    ]);
     let e = stderr(&o);
     assert!(!o.status.success() && e.contains("bootstrap samples x 4294967295 targets"), "{e}");
     assert!(!out.exists());

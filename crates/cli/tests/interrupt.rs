@@ -41,7 +41,12 @@ fn run(args: &[&str]) -> Output {
 
 /// Starts a render, sends `signal` after `delay`, and waits (at most 20 s) for it to end.
 fn interrupt(args: &[&str], signal: &str, delay: Duration) -> (Option<i32>, String) {
-    let mut child: Child = Command::new(env!("CARGO_BIN_EXE_caustic")).args(args).stderr(Stdio::piped()).stdout(Stdio::null()).spawn().expect("spawn caustic");
+    let mut child: Child = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(args)
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("spawn caustic");
     std::thread::sleep(delay);
     let pid = child.id().to_string();
     let k = Command::new("kill").args([signal, &pid]).status().expect("run kill");
@@ -78,7 +83,13 @@ fn interrupt_after_work(args: &[&str], signal: &str, mut delay: Duration) -> (Op
 /// The number after `key` in `text`.
 fn number_after(text: &str, key: &str) -> u64 {
     let at = text.find(key).unwrap_or_else(|| panic!("no {key:?} in:\n{text}")) + key.len();
-    text[at..].trim_start().split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap_or_else(|_| panic!("no number after {key:?} in:\n{text}"))
+    text[at..]
+        .trim_start()
+        .split(|c: char| !c.is_ascii_digit())
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap_or_else(|_| panic!("no number after {key:?} in:\n{text}"))
 }
 
 fn read(p: &Path) -> Vec<glam::Vec3> {
@@ -94,17 +105,50 @@ fn pixel_integrator_is_calibrated(integrator: &str, signal: &str) {
     let d = scratch(&format!("{integrator}{signal}"));
     let scene = d.join("box.ron");
     let (s, cut, full) = (scene.to_str().unwrap(), d.join("cut.exr"), d.join("full.exr"));
-    let (code, err) = interrupt_after_work(&["render", s, "--integrator", integrator, "--spp", "1000000", "-o", cut.to_str().unwrap(), "--quiet", "--threads", "2"], signal, Duration::from_millis(1500));
+    let (code, err) = interrupt_after_work(
+        &[
+            "render",
+            s,
+            "--integrator",
+            integrator,
+            "--spp",
+            "1000000",
+            "-o",
+            cut.to_str().unwrap(),
+            "--quiet",
+            "--threads",
+            "2",
+        ],
+        signal,
+        Duration::from_millis(1500),
+    );
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
     let done = number_after(&err, "interrupted: completed");
     assert!(done > 0, "{err}");
     let a = read(&cut);
     assert!(a.iter().all(|p| p.is_finite()), "non-finite pixels");
-    let o = run(&["render", s, "--integrator", integrator, "--spp", &done.to_string(), "-o", full.to_str().unwrap(), "--quiet", "--threads", "1"]);
+    let o = run(&[
+        "render",
+        s,
+        "--integrator",
+        integrator,
+        "--spp",
+        &done.to_string(),
+        "-o",
+        full.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let b = read(&full);
-    assert!(a == b, "{integrator}: the interrupted image is not the {done}-spp image (mean luminance {} vs {})", mean_luminance(&a), mean_luminance(&b));
+    assert!(
+        a == b,
+        "{integrator}: the interrupted image is not the {done}-spp image (mean luminance {} vs {})",
+        mean_luminance(&a),
+        mean_luminance(&b)
+    );
 }
 
 #[test]
@@ -152,7 +196,10 @@ fn sigint_during_metropolis_writes_an_image_calibrated_by_the_mutations_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let ((m1, e1), (m2, e2)) = (mlt_mean(&cut), mlt_mean(&full));
     let tol = 6.0 * (e1 * e1 + e2 * e2).sqrt();
-    assert!((m1 - m2).abs() <= tol, "interrupted after {rounds} of {planned} rounds: mean luminance {m1} vs uninterrupted {m2} (tolerance {tol})");
+    assert!(
+        (m1 - m2).abs() <= tol,
+        "interrupted after {rounds} of {planned} rounds: mean luminance {m1} vs uninterrupted {m2} (tolerance {tol})"
+    );
     assert!(read(&cut).iter().all(|p| p.is_finite()));
 }
 
@@ -162,7 +209,19 @@ fn sigint_during_a_long_metropolis_bootstrap_ends_at_once_without_an_image() {
     // with nothing to save the signal ends the process (within the 20 s `interrupt` allows).
     let d = scratch("bootstrap");
     let (cut, scene) = (d.join("cut.exr"), d.join("box.ron"));
-    let args = ["render", scene.to_str().unwrap(), "--integrator", "mlt", "--bootstrap", "10000000", "--chains", "64", "--quiet", "-o", cut.to_str().unwrap()];
+    let args = [
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "mlt",
+        "--bootstrap",
+        "10000000",
+        "--chains",
+        "64",
+        "--quiet",
+        "-o",
+        cut.to_str().unwrap(),
+    ];
     let (code, err) = interrupt(&args, "-INT", Duration::from_millis(1000));
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("interrupted before any work completed: no image written"), "{err}");

@@ -14,9 +14,14 @@ fn a_scene_without_light_renders_black_and_says_why() {
     std::fs::create_dir_all(&d).unwrap();
     let scene = d.join("dark.ron");
     std::fs::write(&scene, DARK).unwrap();
-    for (integrator, message) in [("pt", "the scene has no light; the image will be black"), ("bdpt", "the scene has no light; the image will be black"), ("mlt", "no light reaches the camera")] {
+    for (integrator, message) in [
+        ("pt", "the scene has no light; the image will be black"),
+        ("bdpt", "the scene has no light; the image will be black"),
+        ("mlt", "no light reaches the camera"),
+    ] {
         let out = d.join(format!("{integrator}.exr"));
-        let mut args = vec!["render", scene.to_str().unwrap(), "--integrator", integrator, "-o", out.to_str().unwrap(), "--quiet"];
+        let mut args =
+            vec!["render", scene.to_str().unwrap(), "--integrator", integrator, "-o", out.to_str().unwrap(), "--quiet"];
         if integrator != "mlt" {
             args.extend(["--spp", "2"]);
         }

@@ -20,7 +20,8 @@ fn shipped_scenes() -> Vec<std::path::PathBuf> {
 
 #[test]
 fn the_suite_scenes_are_shipped() {
-    let names: Vec<String> = shipped_scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        shipped_scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
     for want in ["pool", "door", "ring", "glossy-caustics", "cornell-caustics", "point-caustic"] {
         assert!(names.iter().any(|n| n == want), "scenes/{want}.ron missing; found {names:?}");
     }
@@ -36,7 +37,8 @@ fn every_scene_renders_one_spp_without_dropped_samples() {
         let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
         for (label, est) in [("pt", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
             let mut film = Film::new(w, h);
-            render_pass(&scene, est, scene.settings.seed, 0, 1, &mut film, &Progress::default()).expect("not cancelled");
+            render_pass(&scene, est, scene.settings.seed, 0, 1, &mut film, &Progress::default())
+                .expect("not cancelled");
             assert_eq!(film.dropped(), 0, "{} ({label}): dropped non-finite samples", path.display());
             let image = film.image(1.0, 1.0);
             assert_eq!(image.len(), (w * h) as usize);

@@ -60,10 +60,8 @@ impl Bootstrap {
             return Err(MltError::TargetCount { expected: 1, found: 0 });
         }
         let (n, d) = (settings.bootstrap, targets.len());
-        let raw: Vec<f32> = (0..n * d)
-            .into_par_iter()
-            .map(|index| evaluate_state(targets, settings.seed, index).f)
-            .collect();
+        let raw: Vec<f32> =
+            (0..n * d).into_par_iter().map(|index| evaluate_state(targets, settings.seed, index).f).collect();
         let invalid = raw.iter().filter(|&&f| !(f.is_finite() && f >= 0.0)).count() as u64;
         let values: Vec<f32> = raw.iter().map(|&f| if f.is_finite() && f >= 0.0 { f } else { 0.0 }).collect();
         let mut per = vec![Running::default(); d];

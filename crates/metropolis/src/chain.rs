@@ -113,16 +113,7 @@ impl Chain {
         let (rng, (i, d)) = Self::choose_start(bootstrap, settings, index);
         let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
         sample.reseed(key(settings.seed, Domain::ChainMutations, index as u64));
-        Ok(Self {
-            index,
-            target: d,
-            start: (i, d),
-            sample,
-            current,
-            rng,
-            steps: 0,
-            stats: ChainStats::default(),
-        })
+        Ok(Self { index, target: d, start: (i, d), sample, current, rng, steps: 0, stats: ChainStats::default() })
     }
 
     /// The chain's index.
@@ -156,12 +147,7 @@ impl Chain {
     }
 
     /// One mutation on `target` (the chain's own, `targets[self.target()]`); splats go to `splat`.
-    pub fn step<T: Target + ?Sized>(
-        &mut self,
-        target: &T,
-        settings: &MltSettings,
-        splat: &mut impl FnMut(Vec2, Rgb),
-    ) {
+    pub fn step<T: Target + ?Sized>(&mut self, target: &T, settings: &MltSettings, splat: &mut impl FnMut(Vec2, Rgb)) {
         self.steps += 1;
         let large = uniform_f64(&mut self.rng) < settings.large_step_prob as f64;
         if large {

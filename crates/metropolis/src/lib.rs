@@ -38,7 +38,10 @@ pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleState};
 pub use render::{direct_estimator, render_targets, MltTarget, RenderTarget};
-pub use run::{calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet, ChainsResult};
+pub use run::{
+    calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,
+    ChainsResult,
+};
 pub use settings::MltSettings;
 pub use splat_sums::{SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};

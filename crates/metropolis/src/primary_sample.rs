@@ -140,11 +140,8 @@ impl PrimarySample {
             uniform_f64(&mut self.rng)
         } else {
             let last_large = self.state.last_large_step;
-            let (base, since) = if c.modified < last_large {
-                (uniform_f64(&mut self.rng), last_large)
-            } else {
-                (c.value, c.modified)
-            };
+            let (base, since) =
+                if c.modified < last_large { (uniform_f64(&mut self.rng), last_large) } else { (c.value, c.modified) };
             small_step(base, self.sigma, (iteration - since) as u64, &mut self.rng)
         };
         self.state.coords[index] = Coordinate { value, modified: iteration };

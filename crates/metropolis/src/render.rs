@@ -75,7 +75,9 @@ pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<Ren
     match kind {
         MltTarget::Multiplexed => (1..=max_depth).map(|d| make(Kind::Strategy(d))).collect(),
         MltTarget::Bdpt => vec![make(Kind::Full(BdptSettings { max_depth }))],
-        MltTarget::Pt => vec![make(Kind::Unidirectional(PtSettings { max_depth, min_depth: 1, ..PtSettings::default() }))],
+        MltTarget::Pt => {
+            vec![make(Kind::Unidirectional(PtSettings { max_depth, min_depth: 1, ..PtSettings::default() }))]
+        }
     }
 }
 
@@ -108,7 +110,15 @@ pub fn direct_image(scene: &Scene, seed: u64) -> Vec<pathspace::color::Rgb> {
     let mut film = pathspace::film::Film::new(scene.camera.width, scene.camera.height);
     let progress = pathspace::integrators::Progress::default();
     let spp = direct_spp(scene.camera.width as u64 * scene.camera.height as u64);
-    let _ = pathspace::integrators::render_pass(scene, &direct_estimator(), seed ^ 0xd1ec_7000, 0, spp, &mut film, &progress);
+    let _ = pathspace::integrators::render_pass(
+        scene,
+        &direct_estimator(),
+        seed ^ 0xd1ec_7000,
+        0,
+        spp,
+        &mut film,
+        &progress,
+    );
     let s = 1.0 / spp as f64;
     film.image(s, s)
 }

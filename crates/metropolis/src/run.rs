@@ -108,7 +108,15 @@ pub fn target_weights(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<f32>
         .per_target
         .iter()
         .zip(&counts)
-        .map(|(e, &c)| if c > 0 && bootstrap.b.mean > 0.0 { ((e.mean / bootstrap.b.mean) / (c as f64 / n)) as f32 } else { 0.0 })
+        .map(
+            |(e, &c)| {
+                if c > 0 && bootstrap.b.mean > 0.0 {
+                    ((e.mean / bootstrap.b.mean) / (c as f64 / n)) as f32
+                } else {
+                    0.0
+                }
+            },
+        )
         .collect()
 }
 

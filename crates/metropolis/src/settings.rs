@@ -45,14 +45,7 @@ pub struct MltSettings {
 
 impl Default for MltSettings {
     fn default() -> Self {
-        Self {
-            mutations_per_pixel: 100,
-            chains: 1000,
-            bootstrap: 100_000,
-            large_step_prob: 0.3,
-            sigma: 0.01,
-            seed: 0,
-        }
+        Self { mutations_per_pixel: 100, chains: 1000, bootstrap: 100_000, large_step_prob: 0.3, sigma: 0.01, seed: 0 }
     }
 }
 

@@ -35,23 +35,14 @@ pub struct SplatSums {
 impl Clone for SplatSums {
     fn clone(&self) -> Self {
         let words = self.words.iter().map(|w| AtomicU64::new(w.load(Ordering::Relaxed))).collect();
-        Self {
-            width: self.width,
-            height: self.height,
-            words,
-            dropped: AtomicU64::new(self.dropped()),
-        }
+        Self { width: self.width, height: self.height, words, dropped: AtomicU64::new(self.dropped()) }
     }
 }
 
 impl PartialEq for SplatSums {
     fn eq(&self, other: &Self) -> bool {
         (self.width, self.height, self.dropped()) == (other.width, other.height, other.dropped())
-            && self
-                .words
-                .iter()
-                .zip(&other.words)
-                .all(|(a, b)| a.load(Ordering::Relaxed) == b.load(Ordering::Relaxed))
+            && self.words.iter().zip(&other.words).all(|(a, b)| a.load(Ordering::Relaxed) == b.load(Ordering::Relaxed))
     }
 }
 
@@ -59,12 +50,7 @@ impl SplatSums {
     /// Zero sums over a `width` x `height` image.
     pub fn new(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize * 6;
-        Self {
-            width,
-            height,
-            words: (0..n).map(|_| AtomicU64::new(0)).collect(),
-            dropped: AtomicU64::new(0),
-        }
+        Self { width, height, words: (0..n).map(|_| AtomicU64::new(0)).collect(), dropped: AtomicU64::new(0) }
     }
 
     /// Width in pixels.

@@ -83,10 +83,8 @@ impl Camera {
         let x = c.x / -c.z / (self.tan_half_fov * self.aspect());
         let y = c.y / -c.z / self.tan_half_fov;
         let raster = Vec2::new((x + 1.0) * 0.5 * self.width as f32, (1.0 - y) * 0.5 * self.height as f32);
-        let inside = raster.x >= 0.0
-            && raster.y >= 0.0
-            && raster.x < self.width as f32
-            && raster.y < self.height as f32;
+        let inside =
+            raster.x >= 0.0 && raster.y >= 0.0 && raster.x < self.width as f32 && raster.y < self.height as f32;
         inside.then_some(raster)
     }
 
@@ -129,7 +127,10 @@ impl Camera {
         if cos <= 0.0 {
             return (crate::measure::PdfArea(0.0), crate::measure::PdfSolidAngle(0.0));
         }
-        (crate::measure::PdfArea(1.0 / self.lens_area()), crate::measure::PdfSolidAngle(1.0 / (self.image_plane_area() * cos * cos * cos)))
+        (
+            crate::measure::PdfArea(1.0 / self.lens_area()),
+            crate::measure::PdfSolidAngle(1.0 / (self.image_plane_area() * cos * cos * cos)),
+        )
     }
 
     /// Samples a lens point seen from `p_ref` (light tracing's connection to the camera): returns the
@@ -173,7 +174,15 @@ mod tests {
     #[test]
     fn raster_round_trip() {
         let rot = Camera::look_at_rotation(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
-        let cam = Camera { position: Vec3::new(0.0, 1.0, 3.0), rotation: rot, tan_half_fov: 0.4, width: 64, height: 48, lens_radius: 0.0, focus_distance: 1.0 };
+        let cam = Camera {
+            position: Vec3::new(0.0, 1.0, 3.0),
+            rotation: rot,
+            tan_half_fov: 0.4,
+            width: 64,
+            height: 48,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
         for raster in [Vec2::new(0.5, 0.5), Vec2::new(32.0, 24.0), Vec2::new(63.2, 10.7)] {
             let r = cam.generate_ray(raster, Vec2::ZERO);
             let back = cam.raster_from_direction(r.dir).unwrap();
@@ -187,7 +196,15 @@ mod tests {
     #[test]
     fn thin_lens_focuses_on_the_focus_plane() {
         let rot = Camera::look_at_rotation(Vec3::ZERO, -Vec3::Z, Vec3::Y).unwrap();
-        let cam = Camera { position: Vec3::ZERO, rotation: rot, tan_half_fov: 0.5, width: 32, height: 32, lens_radius: 0.2, focus_distance: 4.0 };
+        let cam = Camera {
+            position: Vec3::ZERO,
+            rotation: rot,
+            tan_half_fov: 0.5,
+            width: 32,
+            height: 32,
+            lens_radius: 0.2,
+            focus_distance: 4.0,
+        };
         let raster = Vec2::new(7.3, 20.1);
         let pinhole = Camera { lens_radius: 0.0, ..cam }.generate_ray(raster, Vec2::ZERO);
         let target = pinhole.at(4.0 / -pinhole.dir.z);
@@ -205,14 +222,23 @@ mod tests {
     fn importance_is_normalised() {
         use crate::sampling::{IndependentSampler, Sampler};
         let rot = Camera::look_at_rotation(Vec3::ZERO, Vec3::new(0.3, -0.2, -1.0), Vec3::Y).unwrap();
-        let cam = Camera { position: Vec3::ZERO, rotation: rot, tan_half_fov: 0.6, width: 40, height: 30, lens_radius: 0.0, focus_distance: 1.0 };
+        let cam = Camera {
+            position: Vec3::ZERO,
+            rotation: rot,
+            tan_half_fov: 0.6,
+            width: 40,
+            height: 30,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
         let mut s = IndependentSampler::new(8);
         let n = 400_000;
         let (mut s1, mut s2, mut p1, mut p2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let forward = -rot.z_axis;
         for _ in 0..n {
             let w = warp::sample_uniform_sphere(s.next_2d());
-            let v = cam.importance(Vec3::ZERO, w).map_or(0.0, |(we, _)| (we * w.dot(forward)) as f64) / warp::pdf_uniform_sphere() as f64;
+            let v = cam.importance(Vec3::ZERO, w).map_or(0.0, |(we, _)| (we * w.dot(forward)) as f64)
+                / warp::pdf_uniform_sphere() as f64;
             s1 += v;
             s2 += v * v;
             if cam.importance(Vec3::ZERO, w).is_some() {

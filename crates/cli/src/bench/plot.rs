@@ -51,7 +51,10 @@ pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Stri
             .label(integ.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled()))).map_err(err)?;
-        let singles = pos.iter().filter(|r| r.integrator == *integ).map(|r| Circle::new((r.seconds, r.rel_mse), 2, c.mix(0.35).filled()));
+        let singles = pos
+            .iter()
+            .filter(|r| r.integrator == *integ)
+            .map(|r| Circle::new((r.seconds, r.rel_mse), 2, c.mix(0.35).filled()));
         chart.draw_series(singles).map_err(err)?;
     }
     chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.8)).draw().map_err(err)?;

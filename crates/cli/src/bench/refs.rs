@@ -50,7 +50,10 @@ pub fn combine_batches(batches: &[(Vec<Rgb>, u32)]) -> anyhow::Result<(Vec<Rgb>,
     for (i, m) in mean.iter_mut().enumerate() {
         for c in 0..3 {
             let mu: f64 = batches.iter().map(|(b, s)| b[i][c] as f64 * *s as f64 / total).sum();
-            let var: f64 = batches.iter().map(|(b, s)| (*s as f64 / total).powi(2) * (b[i][c] as f64 - mu).powi(2)).sum::<f64>() * k / (k - 1.0);
+            let var: f64 =
+                batches.iter().map(|(b, s)| (*s as f64 / total).powi(2) * (b[i][c] as f64 - mu).powi(2)).sum::<f64>()
+                    * k
+                    / (k - 1.0);
             m[c] = mu as f32;
             rel += var / (mu * mu + 0.01);
         }
@@ -83,7 +86,14 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         let mut dropped = 0;
         for k in 0..a.batches {
             let seed = 0x5eed_0000 + k as u64;
-            let (film, done, _) = crate::render::render_with(&scene, est, seed, None, Some(Duration::from_secs_f64(per_batch)), &Progress::default());
+            let (film, done, _) = crate::render::render_with(
+                &scene,
+                est,
+                seed,
+                None,
+                Some(Duration::from_secs_f64(per_batch)),
+                &Progress::default(),
+            );
             let s = 1.0 / done.max(1) as f64;
             dropped += film.dropped();
             batches.push((film.image(s, s), done));
@@ -109,7 +119,10 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         writeln!(t, "# relative MSE of the mean against the converged image, estimated from the batches' spread")?;
         writeln!(t, "estimated_rel_mse = {err:.4e}")?;
         std::fs::write(exr.with_extension("txt"), &t)?;
-        println!("{name}: {total} spp in {wall:.1} s, estimated relative MSE {err:.3e}, {dropped} dropped -> {}", exr.display());
+        println!(
+            "{name}: {total} spp in {wall:.1} s, estimated relative MSE {err:.3e}, {dropped} dropped -> {}",
+            exr.display()
+        );
     }
     Ok(())
 }

@@ -19,7 +19,10 @@ fn cornell_walls() -> Vec<Tri> {
     t.extend(quad(Vec3::ZERO, Vec3::X, Vec3::Y)); // back
     t.extend(quad(Vec3::ZERO, Vec3::Y, Vec3::Z)); // left
     t.extend(quad(Vec3::X, Vec3::Z, Vec3::Y)); // right
-    for (lo, size) in [(Vec3::new(0.15, 0.0, 0.25), Vec3::new(0.3, 0.6, 0.3)), (Vec3::new(0.6, 0.0, 0.55), Vec3::new(0.25, 0.3, 0.25))] {
+    for (lo, size) in [
+        (Vec3::new(0.15, 0.0, 0.25), Vec3::new(0.3, 0.6, 0.3)),
+        (Vec3::new(0.6, 0.0, 0.55), Vec3::new(0.25, 0.3, 0.25)),
+    ] {
         let (x, y, z) = (Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z);
         for (o, u, v) in [(lo, x, z), (lo + y, z, x), (lo, y, x), (lo + z, x, y), (lo, z, y), (lo + x, y, z)] {
             t.extend(quad(o, u, v));
@@ -61,7 +64,9 @@ pub fn cornell_20k() -> Vec<Tri> {
 /// A sphere of radius 1 with sum-of-sines displacement, 4 rings² - 4 rings triangles
 /// (rings = 500: 998,000 triangles).
 pub fn displaced_sphere(rings: u32) -> Vec<Tri> {
-    let bump = |d: Vec3| 0.08 * ((9.0 * d.x).sin() * (7.0 * d.y).sin() * (11.0 * d.z).sin()) + 0.02 * (40.0 * d.x + 33.0 * d.y).sin();
+    let bump = |d: Vec3| {
+        0.08 * ((9.0 * d.x).sin() * (7.0 * d.y).sin() * (11.0 * d.z).sin()) + 0.02 * (40.0 * d.x + 33.0 * d.y).sin()
+    };
     uv_sphere(Vec3::ZERO, 1.0, rings, 2 * rings, bump)
 }
 

@@ -118,7 +118,8 @@ impl Row {
 }
 
 /// The CSV header.
-pub const CSV_HEADER: &str = "scene,integrator,budget_s,seed,seconds,work_per_pixel,work_unit,rel_mse,mean_lum,ref_mean_lum,lum_rel_error";
+pub const CSV_HEADER: &str =
+    "scene,integrator,budget_s,seed,seconds,work_per_pixel,work_unit,rel_mse,mean_lum,ref_mean_lum,lum_rel_error";
 
 /// The rows as CSV text, header first.
 pub fn csv(rows: &[Row]) -> String {
@@ -129,7 +130,16 @@ pub fn csv(rows: &[Row]) -> String {
         let _ = writeln!(
             s,
             "{},{},{},{},{:.4},{:.3},{unit},{:.6e},{:.6e},{:.6e},{:.6e}",
-            r.scene, r.integrator, r.budget, r.seed, r.seconds, r.work_per_pixel, r.rel_mse, r.mean_lum, r.ref_mean_lum, r.lum_error()
+            r.scene,
+            r.integrator,
+            r.budget,
+            r.seed,
+            r.seconds,
+            r.work_per_pixel,
+            r.rel_mse,
+            r.mean_lum,
+            r.ref_mean_lum,
+            r.lum_error()
         );
     }
     s
@@ -192,7 +202,12 @@ pub fn time_to_error(points: &[(f64, f64)], target: f64) -> Option<Reach> {
 }
 
 /// Renders one scene with one integrator for `seconds`: the image and the work per pixel.
-fn render_for(scene: &pathspace::scene::Scene, integrator: &str, seconds: f64, seed: u64) -> anyhow::Result<(Vec<pathspace::color::Rgb>, f64)> {
+fn render_for(
+    scene: &pathspace::scene::Scene,
+    integrator: &str,
+    seconds: f64,
+    seed: u64,
+) -> anyhow::Result<(Vec<pathspace::color::Rgb>, f64)> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let depth = scene.settings.max_depth;
     let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
@@ -268,7 +283,14 @@ pub fn summary_table(sums: &[Summary]) -> String {
         let _ = writeln!(
             s,
             "| {} | {:.3e} (at {} s) | {} | {} | {} | {} | {} |",
-            m.scene, m.target, m.pt_budget, fmt(&pt), fmt(&bd), fmt(&ml), ratio(bd), ratio(ml)
+            m.scene,
+            m.target,
+            m.pt_budget,
+            fmt(&pt),
+            fmt(&bd),
+            fmt(&ml),
+            ratio(bd),
+            ratio(ml)
         );
     }
     s
@@ -436,7 +458,11 @@ mod tests {
         let errs: Vec<f64> = [1.0f32, 2.0, 4.0]
             .iter()
             .map(|b| {
-                let img: Vec<_> = reference.iter().enumerate().map(|(i, p)| *p + if i % 2 == 0 { 1.0 } else { -1.0 } / b.sqrt()).collect();
+                let img: Vec<_> = reference
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| *p + if i % 2 == 0 { 1.0 } else { -1.0 } / b.sqrt())
+                    .collect();
                 metrics::compare(&img, &reference).rel_mse
             })
             .collect();

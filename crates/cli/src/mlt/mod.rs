@@ -5,6 +5,8 @@
 pub mod report;
 pub mod shard;
 
+use crate::interrupt::Interrupt;
+use crate::render::Outcome;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::ProgressBar;
@@ -12,8 +14,6 @@ use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltError, Ml
 use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
-use crate::interrupt::Interrupt;
-use crate::render::Outcome;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -72,7 +72,10 @@ pub fn add_images(a: &[Rgb], b: &[Rgb]) -> Vec<Rgb> {
 
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let (i, n) = s.split_once('/').context("--shard takes I/N, e.g. 0/4")?;
-    let (i, n): (usize, usize) = (i.trim().parse().context("--shard I must be a whole number")?, n.trim().parse().context("--shard N must be a whole number")?);
+    let (i, n): (usize, usize) = (
+        i.trim().parse().context("--shard I must be a whole number")?,
+        n.trim().parse().context("--shard N must be a whole number")?,
+    );
     if n == 0 || i >= n {
         bail!("--shard {i}/{n}: need 0 <= I < N");
     }
@@ -153,7 +156,11 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     let direct_is_black = direct.iter().all(|p| *p == Rgb::ZERO);
 
     let t0 = Instant::now();
-    let bootstrap = match if targets.is_empty() { Err(MltError::NoLight { states: 0, invalid: 0 }) } else { pool.install(|| Bootstrap::new(&targets, &settings)) } {
+    let bootstrap = match if targets.is_empty() {
+        Err(MltError::NoLight { states: 0, invalid: 0 })
+    } else {
+        pool.install(|| Bootstrap::new(&targets, &settings))
+    } {
         Ok(b) => b,
         Err(MltError::NoLight { states, invalid }) => {
             if direct_is_black {
@@ -193,7 +200,9 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         .filter(|r| !r.is_empty())
         .collect();
     let t1 = Instant::now();
-    let mut sets: Vec<ChainSet> = pool.install(|| groups.iter().map(|r| ChainSet::start(&targets, &bootstrap, &settings, r.clone())).collect::<Result<_, _>>())?;
+    let mut sets: Vec<ChainSet> = pool.install(|| {
+        groups.iter().map(|r| ChainSet::start(&targets, &bootstrap, &settings, r.clone())).collect::<Result<_, _>>()
+    })?;
     job.interrupt.set_nothing_to_save(false);
 
     // The round schedule depends on the total only; with a time budget, rounds of one mutation per
@@ -207,7 +216,11 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             total_planned / rounds + u64::from(r < total_planned % rounds)
         }
     };
-    let bar = if job.quiet { ProgressBar::hidden() } else { ProgressBar::new(job.time.map_or(total_planned, |t| (t.as_secs_f64() * 10.0) as u64)) };
+    let bar = if job.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(job.time.map_or(total_planned, |t| (t.as_secs_f64() * 10.0) as u64))
+    };
     let mut group_results: Vec<ChainsResult> = groups.iter().map(|_| ChainsResult::new(w, h)).collect();
     let mut series: Vec<Vec<[f64; 5]>> = groups.iter().map(|_| Vec::new()).collect();
     let mut all_mutations = 0u64; // over every chain of the render, shards included
@@ -304,20 +317,44 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     let st = total.total_stats();
     let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };
     let _ = writeln!(text, "scene            {}", job.scene_path.display());
-    let _ = writeln!(text, "target           {kind:?}, max depth {}, {} chains ({}..{}), seed {}", job.max_depth, settings.chains, range.start, range.end, settings.seed);
-    let _ = writeln!(text, "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)", bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid);
+    let _ = writeln!(
+        text,
+        "target           {kind:?}, max depth {}, {} chains ({}..{}), seed {}",
+        job.max_depth, settings.chains, range.start, range.end, settings.seed
+    );
+    let _ = writeln!(
+        text,
+        "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
+        bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
+    );
     for (d, e) in bootstrap.per_target.iter().enumerate() {
         if targets.len() > 1 {
             let _ = writeln!(text, "  b[depth {d:>2}]    {:.6e} +- {:.2e}", e.mean, e.std_error);
         }
     }
-    let _ = writeln!(text, "mutations        {} ({:.1} per pixel), {:.3} M/s", total.mutations, total.mutations as f64 / pixels as f64, total.mutations as f64 / chain_time.as_secs_f64() / 1e6);
-    let _ = writeln!(text, "acceptance       {:.4} overall, {:.4} small steps, {:.4} large steps", rate(st.accepted(), st.proposed()), rate(st.small_accepted, st.small_proposed), rate(st.large_accepted, st.large_proposed));
+    let _ = writeln!(
+        text,
+        "mutations        {} ({:.1} per pixel), {:.3} M/s",
+        total.mutations,
+        total.mutations as f64 / pixels as f64,
+        total.mutations as f64 / chain_time.as_secs_f64() / 1e6
+    );
+    let _ = writeln!(
+        text,
+        "acceptance       {:.4} overall, {:.4} small steps, {:.4} large steps",
+        rate(st.accepted(), st.proposed()),
+        rate(st.small_accepted, st.small_proposed),
+        rate(st.large_accepted, st.large_proposed)
+    );
     if targets.len() > 1 {
         let counts = metropolis::chains_per_target(&bootstrap, &settings);
         let weights = metropolis::target_weights(&bootstrap, &settings);
         let _ = writeln!(text, "chains per depth {counts:?}");
-        let _ = writeln!(text, "depth weights    {:?} ((b_d / b) / (chain share); they calibrate each depth by its own b_d)", weights.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>());
+        let _ = writeln!(
+            text,
+            "depth weights    {:?} ((b_d / b) / (chain share); they calibrate each depth by its own b_d)",
+            weights.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>()
+        );
         let lost = metropolis::lost_share(&bootstrap, &settings);
         if lost > 0.0 {
             let _ = writeln!(text, "warning          depths without any chain carry {:.3e} of b, which is missing from the image; use more chains", lost);
@@ -330,19 +367,40 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         }
         for (d, s) in per.iter().enumerate() {
             if s.proposed() > 0 {
-                let _ = writeln!(text, "  depth {d:>2}       acceptance {:.4} over {} proposals", rate(s.accepted(), s.proposed()), s.proposed());
+                let _ = writeln!(
+                    text,
+                    "  depth {d:>2}       acceptance {:.4} over {} proposals",
+                    rate(s.accepted(), s.proposed()),
+                    s.proposed()
+                );
             }
         }
     }
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
-    let _ = writeln!(text, "depth 0          emitters seen directly: {} samples per pixel, mean luminance {:.6e} (not in b)", metropolis::render::direct_spp(pixels), direct.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64);
+    let _ = writeln!(
+        text,
+        "depth 0          emitters seen directly: {} samples per pixel, mean luminance {:.6e} (not in b)",
+        metropolis::render::direct_spp(pixels),
+        direct.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64
+    );
     let _ = writeln!(text, "dropped splats   {}", total.sums.dropped());
     if interrupted {
         let _ = writeln!(text, "interrupted      after {r} rounds; calibrated by the {all_mutations} mutations run");
     }
-    let _ = writeln!(text, "time             bootstrap {:.2} s, chains {:.2} s", bootstrap_time.as_secs_f64(), chain_time.as_secs_f64());
-    let names = ["mean luminance", "top-left quadrant", "top-right quadrant", "bottom-left quadrant", "bottom-right quadrant"];
-    let _ = writeln!(text, "convergence      {} independent groups of chains, {} rounds", sets.len(), series.first().map_or(0, |s| s.len()));
+    let _ = writeln!(
+        text,
+        "time             bootstrap {:.2} s, chains {:.2} s",
+        bootstrap_time.as_secs_f64(),
+        chain_time.as_secs_f64()
+    );
+    let names =
+        ["mean luminance", "top-left quadrant", "top-right quadrant", "bottom-left quadrant", "bottom-right quadrant"];
+    let _ = writeln!(
+        text,
+        "convergence      {} independent groups of chains, {} rounds",
+        sets.len(),
+        series.first().map_or(0, |s| s.len())
+    );
     for (k, name) in names.iter().enumerate() {
         let per_group: Vec<Vec<f64>> = series.iter().map(|s| s.iter().map(|v| v[k]).collect()).collect();
         match report::r_hat(&per_group) {
@@ -355,11 +413,20 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         }
     }
     let mean_err = error.iter().map(|e| pathspace::color::luminance(*e) as f64).sum::<f64>() / pixels as f64;
-    let _ = writeln!(text, "error image      {} (mean luminance of the per-pixel standard error: {mean_err:.4e})", job.output.with_extension("error.exr").display());
+    let _ = writeln!(
+        text,
+        "error image      {} (mean luminance of the per-pixel standard error: {mean_err:.4e})",
+        job.output.with_extension("error.exr").display()
+    );
     let report_path = job.output.with_extension("report.txt");
     pathspace::film::write_atomic(&report_path, text.as_bytes())?;
     eprint!("{text}");
-    eprintln!("wrote {} and {}{}", job.output.display(), job.output.with_extension("png").display(), if shard.is_some() { " (shard: merge with `caustic merge`)" } else { "" });
+    eprintln!(
+        "wrote {} and {}{}",
+        job.output.display(),
+        job.output.with_extension("png").display(),
+        if shard.is_some() { " (shard: merge with `caustic merge`)" } else { "" }
+    );
     Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
 }
 

@@ -77,7 +77,8 @@ pub fn direct_path(image: &Path) -> PathBuf {
 /// Writes the record and sums beside `image`.
 pub fn write(image: &Path, record: &ShardRecord, sums: &SplatSums) -> Result<()> {
     let (rec, bin) = paths(image);
-    let text = ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
+    let text =
+        ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
     pathspace::film::write_atomic(&rec, text.as_bytes())?;
     let mut bytes = Vec::with_capacity(sums.width() as usize * sums.height() as usize * 48);
     for v in sums.fixed_values() {
@@ -97,9 +98,18 @@ pub fn read(path: &Path) -> Result<(ShardRecord, SplatSums)> {
     let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
     let n = record.width as usize * record.height as usize * 3;
     if bytes.len() != n * 16 {
-        bail!("{} holds {} bytes, expected {} for a {}x{} image", bin.display(), bytes.len(), n * 16, record.width, record.height);
+        bail!(
+            "{} holds {} bytes, expected {} for a {}x{} image",
+            bin.display(),
+            bytes.len(),
+            n * 16,
+            record.width,
+            record.height
+        );
     }
-    let values: Vec<i128> = bytes.chunks_exact(16).map(|c| i128::from_le_bytes(c.try_into().expect("16 bytes"))).collect();
-    let sums = SplatSums::from_fixed(record.width, record.height, &values, record.dropped).context("shard sums of the wrong size")?;
+    let values: Vec<i128> =
+        bytes.chunks_exact(16).map(|c| i128::from_le_bytes(c.try_into().expect("16 bytes"))).collect();
+    let sums = SplatSums::from_fixed(record.width, record.height, &values, record.dropped)
+        .context("shard sums of the wrong size")?;
     Ok((record, sums))
 }

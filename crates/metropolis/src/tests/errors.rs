@@ -54,8 +54,5 @@ fn a_non_reproducible_target_fails_the_bootstrap_check() {
     let boot = Bootstrap::new(&targets, &s).unwrap();
     let err = ChainSet::start(&targets, &boot, &s, 0..2).unwrap_err();
     assert!(matches!(err, MltError::BootstrapMismatch { .. }), "{err}");
-    assert!(matches!(
-        ChainSet::start(&targets, &boot, &s, 1..3),
-        Err(MltError::ChainRange { .. })
-    ));
+    assert!(matches!(ChainSet::start(&targets, &boot, &s, 1..3), Err(MltError::ChainRange { .. })));
 }

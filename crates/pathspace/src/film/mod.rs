@@ -93,11 +93,7 @@ impl Film {
 
     /// The image: sample sums times `sample_scale` plus splat sums times `splat_scale`, per pixel.
     pub fn image(&self, sample_scale: f64, splat_scale: f64) -> Vec<Rgb> {
-        self.samples
-            .iter()
-            .zip(&self.splats)
-            .map(|(s, p)| (*s * sample_scale + *p * splat_scale).as_vec3())
-            .collect()
+        self.samples.iter().zip(&self.splats).map(|(s, p)| (*s * sample_scale + *p * splat_scale).as_vec3()).collect()
     }
 
     /// Raw f64 sample sums (row-major).

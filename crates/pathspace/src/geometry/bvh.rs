@@ -36,10 +36,22 @@ pub struct BvhStats {
 macro_rules! with_stack {
     ($depth:expr, |$stack:ident| $f:expr) => {
         match $depth {
-            0..16 => { let $stack = StackStack::<UVec2, 16>::default(); $f }
-            16..32 => { let $stack = StackStack::<UVec2, 32>::default(); $f }
-            32..64 => { let $stack = StackStack::<UVec2, 64>::default(); $f }
-            d => { let $stack = HeapStack::<UVec2>::new_with_capacity(d + 1); $f }
+            0..16 => {
+                let $stack = StackStack::<UVec2, 16>::default();
+                $f
+            }
+            16..32 => {
+                let $stack = StackStack::<UVec2, 32>::default();
+                $f
+            }
+            32..64 => {
+                let $stack = StackStack::<UVec2, 64>::default();
+                $f
+            }
+            d => {
+                let $stack = HeapStack::<UVec2>::new_with_capacity(d + 1);
+                $f
+            }
         }
     };
 }
@@ -94,7 +106,11 @@ impl Bvh {
                 params.sort_precision,
                 params.search_depth_threshold,
             );
-            obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(&mut bvh2, params.reinsertion_batch_ratio, None);
+            obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
+                &mut bvh2,
+                params.reinsertion_batch_ratio,
+                None,
+            );
             obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf, true, false)
         };
         let mut tris = Vec::with_capacity(cwbvh.primitive_indices.len());
@@ -156,7 +172,13 @@ impl Bvh {
                 t
             }
         };
-        let hit = with_stack!(self.stats.depth, |stack| traversal::closest(&self.cwbvh, stack, &box_ray, ray.t_max, hit_prim));
+        let hit = with_stack!(self.stats.depth, |stack| traversal::closest(
+            &self.cwbvh,
+            stack,
+            &box_ray,
+            ray.t_max,
+            hit_prim
+        ));
         hit.map(|(slot, t)| (self.ids[slot] & !SPHERE, t, bary))
     }
 

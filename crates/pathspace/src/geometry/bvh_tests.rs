@@ -56,7 +56,12 @@ fn tiny_box_hits_closer_than_1e_minus_4() {
     let side = 1e-4f32;
     let mut prims = closed_box(Vec3::ZERO, Vec3::splat(side), 0);
     prims.push(Primitive::Sphere(Sphere { center: Vec3::new(0.7, 0.5, 0.5) * side, radius: 0.1 * side, shape: 1 }));
-    prims.push(tri(Vec3::new(0.2, 0.2, 0.3) * side, Vec3::new(0.4, 0.3, 0.3) * side, Vec3::new(0.3, 0.5, 0.6) * side, 2));
+    prims.push(tri(
+        Vec3::new(0.2, 0.2, 0.3) * side,
+        Vec3::new(0.4, 0.3, 0.3) * side,
+        Vec3::new(0.3, 0.5, 0.6) * side,
+        2,
+    ));
     let g = Geometry::new(prims);
     let mut s = IndependentSampler::new(7);
     let centre = Vec3::splat(0.5 * side);
@@ -79,9 +84,14 @@ fn shadow_ray_blocked_near_its_start() {
     for scale in [1e-4f32, 1.0, 1e3, 1e6] {
         let blocker = quad(Vec3::new(-1.0, -1.0, 5e-5) * scale, Vec3::X * 2.0 * scale, Vec3::Y * 2.0 * scale, 0);
         let mut prims = blocker.to_vec();
-        prims.push(Primitive::Sphere(Sphere { center: Vec3::new(3.0, 0.0, 0.5) * scale, radius: 0.1 * scale, shape: 1 }));
+        prims.push(Primitive::Sphere(Sphere {
+            center: Vec3::new(3.0, 0.0, 0.5) * scale,
+            radius: 0.1 * scale,
+            shape: 1,
+        }));
         let g = Geometry::new(prims);
-        let ray = Ray { origin: Vec3::new(0.1, 0.2, 0.0) * scale, dir: Vec3::new(0.0, 0.0, 1.0) * scale, t_max: 1.0 - 1e-4 };
+        let ray =
+            Ray { origin: Vec3::new(0.1, 0.2, 0.0) * scale, dir: Vec3::new(0.0, 0.0, 1.0) * scale, t_max: 1.0 - 1e-4 };
         assert!(g.occluded(&ray), "scale {scale}: blocker at t = 5e-5 missed");
         let hit = g.intersect(&ray).expect("blocker hit");
         assert!((hit.t - 5e-5).abs() < 1e-9, "scale {scale}: t = {}", hit.t);
@@ -109,12 +119,14 @@ fn empty_and_single_primitive_scenes() {
     let empty = Geometry::new(Vec::new());
     let ray = Ray::new(Vec3::ZERO, Vec3::Z);
     assert!(empty.intersect(&ray).is_none() && !empty.occluded(&ray));
-    let one = Geometry::new(vec![tri(Vec3::new(-1.0, -1.0, 1.0), Vec3::new(1.0, -1.0, 1.0), Vec3::new(0.0, 1.0, 1.0), 0)]);
+    let one =
+        Geometry::new(vec![tri(Vec3::new(-1.0, -1.0, 1.0), Vec3::new(1.0, -1.0, 1.0), Vec3::new(0.0, 1.0, 1.0), 0)]);
     let hit = one.intersect(&ray).expect("hit");
     assert_eq!((hit.prim, hit.t), (0, 1.0));
     assert!(one.occluded(&ray));
     assert_eq!(one.bvh_stats().primitives, 1);
-    let sphere = Geometry::new(vec![Primitive::Sphere(Sphere { center: Vec3::new(0.0, 0.0, 3.0), radius: 1.0, shape: 0 })]);
+    let sphere =
+        Geometry::new(vec![Primitive::Sphere(Sphere { center: Vec3::new(0.0, 0.0, 3.0), radius: 1.0, shape: 0 })]);
     assert_eq!(sphere.intersect(&ray).map(|h| h.t), Some(2.0));
 }
 

@@ -40,14 +40,7 @@ impl SurfaceHit {
 
 /// Shadow ray between two points, each offset off its own surface towards the other. A point with no
 /// surface (a point light) passes a zero error and any normal.
-pub fn spawn_ray_between(
-    from: Vec3,
-    from_error: Vec3,
-    from_n: Vec3,
-    to: Vec3,
-    to_error: Vec3,
-    to_n: Vec3,
-) -> Ray {
+pub fn spawn_ray_between(from: Vec3, from_error: Vec3, from_n: Vec3, to: Vec3, to_error: Vec3, to_n: Vec3) -> Ray {
     let o = offset_ray_origin(from, from_error, from_n, to - from);
     let target = offset_ray_origin(to, to_error, to_n, o - to);
     Ray { origin: o, dir: target - o, t_max: 1.0 - SHADOW_EPSILON }

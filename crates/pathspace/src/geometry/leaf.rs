@@ -46,5 +46,4 @@ impl LeafTriangle {
             None
         }
     }
-
 }

@@ -9,9 +9,9 @@ mod hit;
 mod leaf;
 mod offset;
 mod ray;
-mod sphere;
 #[cfg(test)]
 mod spawn_tests;
+mod sphere;
 #[cfg(test)]
 mod test_scenes;
 mod traversal;

@@ -6,13 +6,8 @@ use super::{spawn_ray_between, Geometry, Primitive, Ray, Sphere, SurfaceHit};
 use crate::sampling::{IndependentSampler, Sampler};
 use glam::Vec3;
 
-const PLACES: [(f32, Vec3); 5] = [
-    (1e-4, Vec3::ZERO),
-    (1.0, Vec3::ZERO),
-    (1e5, Vec3::ZERO),
-    (1e6, Vec3::ZERO),
-    (1.0, Vec3::new(1e5, 1e5, -1e5)),
-];
+const PLACES: [(f32, Vec3); 5] =
+    [(1e-4, Vec3::ZERO), (1.0, Vec3::ZERO), (1e5, Vec3::ZERO), (1e6, Vec3::ZERO), (1.0, Vec3::new(1e5, 1e5, -1e5))];
 
 /// A direction in the hemisphere around `n`.
 fn towards(s: &mut IndependentSampler, n: Vec3) -> Vec3 {
@@ -46,7 +41,9 @@ fn convex_surface_is_left_cleanly(g: &Geometry, center: Vec3, radius: f32, seed:
         assert!(!g.occluded(&seg), "segment to outside point blocked: {hit:?} {seg:?} {:?}", g.intersect(&seg));
         // Chords are tested only where they clearly run inside: further from the surface than the points'
         // error bounds (at 1e5 from the origin, f32 cannot tell a short chord of a unit sphere from its arc).
-        if let Some(p) = prev.filter(|p| (p.p - hit.p).dot(out) < -8.0 * (hit.p_error.max_element() + p.p_error.max_element())) {
+        if let Some(p) =
+            prev.filter(|p| (p.p - hit.p).dot(out) < -8.0 * (hit.p_error.max_element() + p.p_error.max_element()))
+        {
             let seg = spawn_ray_between(hit.p, hit.p_error, hit.ng, p.p, p.p_error, p.ng);
             assert!(!g.occluded(&seg), "chord between two surface points blocked: {seg:?}");
         }
@@ -94,8 +91,11 @@ fn thin_double_sided_walls_are_not_tunnelled() {
             let mut s = IndependentSampler::new(200 + i as u64);
             for _ in 0..2000 {
                 let side = if s.next_1d() < 0.5 { 1.0 } else { -1.0 };
-                let eye = offset + Vec3::new(0.0, 0.0, side * scale) + 0.5 * scale * (point_in(&mut s, Vec3::ZERO, Vec3::ONE) - 0.5);
-                let aim = offset + 0.5 * scale * (point_in(&mut s, Vec3::ZERO, Vec3::ONE) - 0.5) * Vec3::new(1.0, 1.0, 0.0);
+                let eye = offset
+                    + Vec3::new(0.0, 0.0, side * scale)
+                    + 0.5 * scale * (point_in(&mut s, Vec3::ZERO, Vec3::ONE) - 0.5);
+                let aim =
+                    offset + 0.5 * scale * (point_in(&mut s, Vec3::ZERO, Vec3::ONE) - 0.5) * Vec3::new(1.0, 1.0, 0.0);
                 let hit = g.intersect(&Ray::new(eye, aim - eye)).expect("missed the wall");
                 let expected_shape = if side > 0.0 { 0 } else { 1 };
                 if thickness > 0.0 {
@@ -103,16 +103,28 @@ fn thin_double_sided_walls_are_not_tunnelled() {
                 }
                 let facing = Vec3::Z * side;
                 let back = hit.spawn_ray(towards(&mut s, facing));
-                assert!(g.intersect(&back).is_none(), "reflected ray re-hit the wall at scale {scale}, thickness {thickness}");
+                assert!(
+                    g.intersect(&back).is_none(),
+                    "reflected ray re-hit the wall at scale {scale}, thickness {thickness}"
+                );
                 let through = hit.spawn_ray(towards(&mut s, -facing));
                 if let Some(h2) = g.intersect(&through) {
                     assert!(thickness > 0.0, "transmitted ray re-hit a zero-thickness wall");
                     assert_ne!(h2.shape, hit.shape, "transmitted ray re-hit the face it left at t = {}", h2.t);
                 } else {
                     // Only a ray leaving through the wall's rim may miss the far face.
-                    assert!(thickness == 0.0 || (through.at(2.0 * thickness / through.dir.z.abs().max(1e-30)) - offset).abs().max_element() > 0.9 * scale);
+                    assert!(
+                        thickness == 0.0
+                            || (through.at(2.0 * thickness / through.dir.z.abs().max(1e-30)) - offset)
+                                .abs()
+                                .max_element()
+                                > 0.9 * scale
+                    );
                 }
-                assert!(!g.occluded(&hit.spawn_ray_to(hit.p + facing * scale, Vec3::ZERO, Vec3::Z)), "shadow ray blocked by its own wall");
+                assert!(
+                    !g.occluded(&hit.spawn_ray_to(hit.p + facing * scale, Vec3::ZERO, Vec3::Z)),
+                    "shadow ray blocked by its own wall"
+                );
             }
         }
     }
@@ -126,7 +138,11 @@ fn rays_never_leave_a_closed_box() {
         let (lo, hi) = (offset - Vec3::splat(scale), offset + Vec3::splat(scale));
         let mut prims = closed_box(lo, hi, 0);
         prims.extend(tessellated_sphere(offset + Vec3::splat(0.4 * scale), 0.3 * scale, 12, 24, 1));
-        prims.push(Primitive::Sphere(Sphere { center: offset - Vec3::splat(0.4 * scale), radius: 0.3 * scale, shape: 2 }));
+        prims.push(Primitive::Sphere(Sphere {
+            center: offset - Vec3::splat(0.4 * scale),
+            radius: 0.3 * scale,
+            shape: 2,
+        }));
         let g = Geometry::new(prims);
         let mut s = IndependentSampler::new(300 + i as u64);
         let slack = Vec3::splat(1e-5 * scale) + 1e-6 * offset.abs();
@@ -135,7 +151,11 @@ fn rays_never_leave_a_closed_box() {
             let mut ray = Ray::new(offset, direction(&mut s));
             for _ in 0..50 {
                 let hit = g.intersect(&ray).unwrap_or_else(|| panic!("ray escaped the box at scale {scale}: {ray:?}"));
-                assert!(hit.p.cmpge(lo - slack).all() && hit.p.cmple(hi + slack).all(), "hit outside the box: {:?}", hit.p);
+                assert!(
+                    hit.p.cmpge(lo - slack).all() && hit.p.cmple(hi + slack).all(),
+                    "hit outside the box: {:?}",
+                    hit.p
+                );
                 // Leave on the side the ray came from (reflection).
                 let n = if hit.ng.dot(ray.dir) < 0.0 { hit.ng } else { -hit.ng };
                 ray = hit.spawn_ray(towards(&mut s, n));
@@ -152,6 +172,9 @@ fn rays_never_leave_a_closed_box() {
                 }
             }
         }
-        assert!(edge_escapes <= 100, "{edge_escapes} of 10000 rays escaped through edges at scale {scale}, offset {offset}");
+        assert!(
+            edge_escapes <= 100,
+            "{edge_escapes} of 10000 rays escaped through edges at scale {scale}, offset {offset}"
+        );
     }
 }

@@ -68,7 +68,8 @@ impl Sphere {
     pub fn surface_hit(&self, ray: &Ray, t: f32, prim: u32) -> SurfaceHit {
         let local = (ray.at(t) - self.center).as_dvec3();
         let len = local.length();
-        let local = if len > 0.0 { local * (self.radius as f64 / len) } else { glam::DVec3::new(0.0, 0.0, self.radius as f64) };
+        let local =
+            if len > 0.0 { local * (self.radius as f64 / len) } else { glam::DVec3::new(0.0, 0.0, self.radius as f64) };
         let p = (self.center.as_dvec3() + local).as_vec3();
         let p_error = gamma(5) * local.as_vec3().abs() + gamma(2) * (self.center.abs() + p.abs());
         let n = local.normalize().as_vec3();

@@ -96,7 +96,8 @@ pub(crate) fn intersect_node(node: &CwBvhNode, ray: &BoxRay, t_max: f32) -> u32 
     let adj_inv = node.compute_extent() * ray.inv_dir;
     let adj_origin = (Vec3A::from(node.p) - ray.origin) * ray.inv_dir;
     let (child_bits8, bit_index8) = node.get_child_and_index_bits(ray.oct_inv4);
-    let axis = |lo: &[u8; 8], hi: &[u8; 8], neg: bool| if neg { (quads(hi), quads(lo)) } else { (quads(lo), quads(hi)) };
+    let axis =
+        |lo: &[u8; 8], hi: &[u8; 8], neg: bool| if neg { (quads(hi), quads(lo)) } else { (quads(lo), quads(hi)) };
     let (near_x, far_x) = axis(&node.child_min_x, &node.child_max_x, ray.negative[0]);
     let (near_y, far_y) = axis(&node.child_min_y, &node.child_max_y, ray.negative[1]);
     let (near_z, far_z) = axis(&node.child_min_z, &node.child_max_z, ray.negative[2]);

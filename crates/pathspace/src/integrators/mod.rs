@@ -48,14 +48,7 @@ pub struct SampleOutput {
 /// One Monte Carlo estimator of pixel values; the unit of work of the orchestrator.
 pub trait PixelEstimator: Sync {
     /// Adds one sample of pixel (x, y) to `out`, drawing every random number from `sampler`.
-    fn estimate(
-        &self,
-        scene: &Scene,
-        x: u32,
-        y: u32,
-        sampler: &mut dyn Sampler,
-        out: &mut SampleOutput,
-    );
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput);
 }
 
 /// Power heuristic (beta = 2) weight of a strategy with density `a` against one with density `b`.

@@ -46,7 +46,12 @@ pub fn render_pass(
 ) -> Option<RayStats> {
     let w = film.width;
     let results = run_bands(w, film.height, count, progress, |y0, y1| {
-        let mut band = Band { sums: vec![DVec3::ZERO; ((y1 - y0) * w) as usize], splats: Vec::new(), dropped: 0, rays: RayStats::default() };
+        let mut band = Band {
+            sums: vec![DVec3::ZERO; ((y1 - y0) * w) as usize],
+            splats: Vec::new(),
+            dropped: 0,
+            rays: RayStats::default(),
+        };
         let mut out = SampleOutput::default();
         for y in y0..y1 {
             for x in 0..w {
@@ -85,7 +90,13 @@ pub fn render_pass(
 /// Runs `work` on every band of `BAND_ROWS` rows of an image `height` rows tall, in parallel, and
 /// returns the results in band order. `samples` per pixel are reported to `progress` as bands finish.
 /// None when the render was cancelled.
-pub fn run_bands<T: Send>(width: u32, height: u32, samples: u32, progress: &Progress, work: impl Fn(u32, u32) -> T + Sync) -> Option<Vec<T>> {
+pub fn run_bands<T: Send>(
+    width: u32,
+    height: u32,
+    samples: u32,
+    progress: &Progress,
+    work: impl Fn(u32, u32) -> T + Sync,
+) -> Option<Vec<T>> {
     let bands: Vec<u32> = (0..height.div_ceil(BAND_ROWS)).collect();
     let results: Vec<Option<T>> = bands
         .par_iter()

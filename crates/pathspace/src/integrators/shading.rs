@@ -38,14 +38,7 @@ impl<'a> ShadingPoint<'a> {
     /// Prepares to scatter at `hit`, with `wo` pointing away from the surface.
     pub fn new(hit: SurfaceHit, wo: Vec3, material: &'a Material, mode: TransportMode) -> Self {
         let frame = Frame::from_normal(hit.ns);
-        Self {
-            hit,
-            frame,
-            wo,
-            wo_local: frame.to_local(wo),
-            material,
-            mode,
-        }
+        Self { hit, frame, wo, wo_local: frame.to_local(wo), material, mode }
     }
 
     /// True when `wo` lies on a consistent side of the surface.

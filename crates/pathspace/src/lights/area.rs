@@ -69,14 +69,16 @@ impl AreaLight {
                 let b = warp::sample_uniform_triangle(u);
                 let b0 = 1.0 - b.x - b.y;
                 let p = b0 * t.p[0] + b.x * t.p[1] + b.y * t.p[2];
-                let err = crate::geometry::gamma(6) * ((b0 * t.p[0]).abs() + (b.x * t.p[1]).abs() + (b.y * t.p[2]).abs());
+                let err =
+                    crate::geometry::gamma(6) * ((b0 * t.p[0]).abs() + (b.x * t.p[1]).abs() + (b.y * t.p[2]).abs());
                 Some((p, err, t.geometric_normal()))
             }
             Primitive::Sphere(s) => {
                 let n = warp::sample_uniform_sphere(u);
                 let local = n * s.radius;
                 let p = s.center + local;
-                let err = crate::geometry::gamma(5) * local.abs() + crate::geometry::gamma(2) * (s.center.abs() + p.abs());
+                let err =
+                    crate::geometry::gamma(5) * local.abs() + crate::geometry::gamma(2) * (s.center.abs() + p.abs());
                 Some((p, err, n))
             }
         }

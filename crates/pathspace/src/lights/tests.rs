@@ -37,7 +37,13 @@ fn emitted_rays_carry_the_power() {
         Light::Area(AreaLight::new(0, Rgb::new(1.0, 2.0, 3.0), true, vec![0, 1], &g)),
         Light::Area(AreaLight::new(1, Rgb::splat(0.7), false, vec![2], &g)),
         Light::Point(PointLight { position: Vec3::ONE, intensity: Rgb::splat(3.0) }),
-        Light::Spot(SpotLight { position: Vec3::ZERO, direction: Vec3::Y, cos_end: 0.8, cos_start: 0.9, intensity: Rgb::splat(5.0) }),
+        Light::Spot(SpotLight {
+            position: Vec3::ZERO,
+            direction: Vec3::Y,
+            cos_end: 0.8,
+            cos_start: 0.9,
+            intensity: Rgb::splat(5.0),
+        }),
     ];
     for (k, light) in lights.iter().enumerate() {
         let (m, se) = mc(200_000, k as u64, |s| {

@@ -26,12 +26,6 @@ impl Mirror {
             return None;
         }
         let wi = Vec3::new(-wo.x, -wo.y, wo.z);
-        Some(BsdfSample {
-            wi,
-            f: self.reflectance / wi.z.abs(),
-            pdf: PdfSolidAngle(1.0),
-            delta: true,
-            eta: 1.0,
-        })
+        Some(BsdfSample { wi, f: self.reflectance / wi.z.abs(), pdf: PdfSolidAngle(1.0), delta: true, eta: 1.0 })
     }
 }

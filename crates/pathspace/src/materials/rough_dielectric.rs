@@ -152,11 +152,7 @@ impl RoughGlass {
         }
         let fr = fresnel_dielectric(od, eta);
         let reflect = uc < fr;
-        let (wi_up, etap) = if reflect {
-            (2.0 * od * wm - wo_up, 1.0)
-        } else {
-            (refract(wo_up, wm, eta)?, eta)
-        };
+        let (wi_up, etap) = if reflect { (2.0 * od * wm - wo_up, 1.0) } else { (refract(wo_up, wm, eta)?, eta) };
         // A reflection that ends below the surface, or a refraction that ends above it, is lost (its
         // mass is missing from `pdf` too); keeping it would count it under the other lobe's density.
         if reflect != (wi_up.z > 0.0) || wi_up.z == 0.0 {

@@ -11,10 +11,8 @@ pub struct Distribution1d {
 impl Distribution1d {
     /// Builds from non-negative weights. Negative or non-finite weights count as zero.
     pub fn new(weights: &[f32]) -> Self {
-        let weights: Vec<f64> = weights
-            .iter()
-            .map(|&w| if w.is_finite() && w > 0.0 { w as f64 } else { 0.0 })
-            .collect();
+        let weights: Vec<f64> =
+            weights.iter().map(|&w| if w.is_finite() && w > 0.0 { w as f64 } else { 0.0 }).collect();
         let mut cdf = Vec::with_capacity(weights.len());
         let mut acc = 0.0;
         for &w in &weights {
@@ -46,10 +44,7 @@ impl Distribution1d {
             return None;
         }
         let target = u as f64 * self.total;
-        let i = self
-            .cdf
-            .partition_point(|&c| c <= target)
-            .min(self.cdf.len() - 1);
+        let i = self.cdf.partition_point(|&c| c <= target).min(self.cdf.len() - 1);
         // Skip zero-weight entries that the search can land on at their boundary.
         let i = (i..self.weights.len()).find(|&j| self.weights[j] > 0.0).unwrap_or(i);
         let lo = if i == 0 { 0.0 } else { self.cdf[i - 1] };

@@ -13,11 +13,8 @@ pub fn sample_concentric_disk(u: Vec2) -> Vec2 {
     if o.x == 0.0 && o.y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
-        (o.x, FRAC_PI_4 * (o.y / o.x))
-    } else {
-        (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y))
-    };
+    let (r, theta) =
+        if o.x.abs() > o.y.abs() { (o.x, FRAC_PI_4 * (o.y / o.x)) } else { (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y)) };
     r * Vec2::new(theta.cos(), theta.sin())
 }
 
@@ -188,8 +185,7 @@ mod tests {
     fn pdfs_integrate_to_one() {
         let mut s = IndependentSampler::new(11);
         let n = 400_000;
-        let pdfs: [&dyn Fn(Vec3) -> f32; 2] =
-            [&pdf_cosine_hemisphere, &|w| pdf_uniform_cone(w, 0.6)];
+        let pdfs: [&dyn Fn(Vec3) -> f32; 2] = [&pdf_cosine_hemisphere, &|w| pdf_uniform_cone(w, 0.6)];
         for pdf in pdfs {
             let (mut sum, mut sum2) = (0.0f64, 0.0f64);
             for _ in 0..n {

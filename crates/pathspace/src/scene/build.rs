@@ -83,7 +83,14 @@ impl SceneBuilder {
     }
 
     /// Adds an analytic sphere shape. Returns the shape.
-    pub fn add_sphere(&mut self, center: Vec3, radius: f32, material: u32, emission: Rgb, two_sided_emission: bool) -> u32 {
+    pub fn add_sphere(
+        &mut self,
+        center: Vec3,
+        radius: f32,
+        material: u32,
+        emission: Rgb,
+        two_sided_emission: bool,
+    ) -> u32 {
         let shape = self.new_shape(material, emission, two_sided_emission);
         self.push_prim(shape, Primitive::Sphere(Sphere { center, radius, shape }));
         shape
@@ -141,7 +148,15 @@ mod tests {
         b.add_triangles([([sq[0], sq[1], sq[2]], None), ([sq[0], sq[2], sq[3]], None)], m, Rgb::splat(2.0), false);
         b.add_triangles([([sq[0], sq[1], sq[1]], None)], m, Rgb::ZERO, false);
         b.add_light(Light::Point(PointLight { position: Vec3::Z, intensity: Rgb::ONE }));
-        let cam = Camera { position: Vec3::Z, rotation: Mat3::IDENTITY, tan_half_fov: 1.0, width: 1, height: 1, lens_radius: 0.0, focus_distance: 1.0 };
+        let cam = Camera {
+            position: Vec3::Z,
+            rotation: Mat3::IDENTITY,
+            tan_half_fov: 1.0,
+            width: 1,
+            height: 1,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
         let scene = b.build(cam, RenderSettings::default());
         assert_eq!(scene.dropped_triangles, 1);
         assert_eq!(scene.lights.len(), 2);

@@ -139,7 +139,9 @@ pub fn describe_tobj(e: &tobj::LoadError) -> String {
         E::TexcoordParseError => "a `vt` line has a malformed number",
         E::ColorParseError => "a vertex colour or MTL colour has the wrong number of components",
         E::FaceParseError => "an `f` line cannot be parsed",
-        E::FaceVertexOutOfBounds => "a face refers to a vertex that does not exist (zero, negative past the start, or past the end)",
+        E::FaceVertexOutOfBounds => {
+            "a face refers to a vertex that does not exist (zero, negative past the start, or past the end)"
+        }
         E::FaceTexCoordOutOfBounds => "a face refers to a texture coordinate that does not exist",
         E::FaceNormalOutOfBounds => "a face refers to a normal that does not exist",
         E::FaceColorOutOfBounds => "a face refers to vertex colours that only some vertices have",

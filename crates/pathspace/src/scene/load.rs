@@ -41,7 +41,12 @@ pub const MAX_TRIANGLES: u64 = 1 << 26;
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        Self { world_transform: Mat4::IDENTITY, allow_outside_paths: false, max_mesh_bytes: MAX_MESH_BYTES, max_triangles: MAX_TRIANGLES }
+        Self {
+            world_transform: Mat4::IDENTITY,
+            allow_outside_paths: false,
+            max_mesh_bytes: MAX_MESH_BYTES,
+            max_triangles: MAX_TRIANGLES,
+        }
     }
 }
 
@@ -65,7 +70,12 @@ pub fn load_scene_str(text: &str, base_dir: &Path, name_for_errors: &str) -> Res
 }
 
 /// [`load_scene_str`] with options.
-pub fn load_scene_str_with(text: &str, base_dir: &Path, name_for_errors: &str, options: &LoadOptions) -> Result<Scene, SceneError> {
+pub fn load_scene_str_with(
+    text: &str,
+    base_dir: &Path,
+    name_for_errors: &str,
+    options: &LoadOptions,
+) -> Result<Scene, SceneError> {
     let desc = parse_scene_str(text, name_for_errors)?;
     build_scene(&desc, base_dir, name_for_errors, options)
 }
@@ -105,13 +115,21 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
     let has_spheres = d.shapes.iter().any(|s| matches!(s, ShapeDesc::Sphere { .. }));
     let scale = transform::uniform_scale(&world);
     if has_spheres && scale.is_none() {
-        return Err(SceneError::invalid(file, "LoadOptions.world_transform", "must be a similarity (uniform scale) for a scene with spheres"));
+        return Err(SceneError::invalid(
+            file,
+            "LoadOptions.world_transform",
+            "must be a similarity (uniform scale) for a scene with spheres",
+        ));
     }
     let scale = scale.unwrap_or_else(|| transform::linear(&world).determinant().abs().cbrt());
     let wx = Xf::new(world);
 
     let mut b = SceneBuilder::new();
-    let mut budget = mesh::Budget { max_bytes: options.max_mesh_bytes, triangles_left: options.max_triangles, max_triangles: options.max_triangles };
+    let mut budget = mesh::Budget {
+        max_bytes: options.max_mesh_bytes,
+        triangles_left: options.max_triangles,
+        max_triangles: options.max_triangles,
+    };
     let ids: HashMap<&str, u32> = d.materials.iter().map(|(k, m)| (k.as_str(), b.add_material(material(m)))).collect();
     let id = |name: &str| ids.get(name).copied().unwrap_or(0); // names were validated
 
@@ -122,7 +140,12 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
                 let xf = Xf::new(world * transform::compose(steps));
                 if !options.allow_outside_paths {
                     if let Some(reason) = super::paths::escapes(base_dir, Path::new(path)) {
-                        return Err(SceneError::MeshOutside { file: file.into(), field: format!("{field}.path"), path: path.clone(), reason });
+                        return Err(SceneError::MeshOutside {
+                            file: file.into(),
+                            field: format!("{field}.path"),
+                            path: path.clone(),
+                            reason,
+                        });
                     }
                 }
                 let obj = base_dir.join(path);
@@ -212,14 +235,20 @@ fn camera(c: &CameraDesc, world: &DMat4) -> Result<Camera, String> {
         }
         (None, Some(p), Some(l)) => {
             let v = DVec3::from(l) - DVec3::from(p);
-            (DVec3::from(p), v.normalize(), DVec3::from(c.up.unwrap_or([0.0, 1.0, 0.0])), c.focus_distance.unwrap_or(v.length()))
+            (
+                DVec3::from(p),
+                v.normalize(),
+                DVec3::from(c.up.unwrap_or([0.0, 1.0, 0.0])),
+                c.focus_distance.unwrap_or(v.length()),
+            )
         }
         _ => return Err("needs position and look_at, or to_world".into()),
     };
     let local = frame(fwd, up).ok_or("orientation is degenerate (up parallel to the view direction)")?;
     let wp = world.transform_point3(pos);
     let wfwd = world.transform_vector3(fwd);
-    let rot = frame(wfwd, world.transform_vector3(local.y_axis)).ok_or("orientation is degenerate after the world transform")?;
+    let rot = frame(wfwd, world.transform_vector3(local.y_axis))
+        .ok_or("orientation is degenerate after the world transform")?;
     let focus_distance = (world.transform_point3(pos + fwd * focus) - wp).length();
     let lens_radius = world.transform_vector3(local.x_axis * c.aperture_radius).length();
     let tan_half_fov = (c.fov.to_radians() * 0.5).tan();
@@ -232,7 +261,11 @@ fn camera(c: &CameraDesc, world: &DMat4) -> Result<Camera, String> {
         lens_radius: lens_radius as f32,
         focus_distance: focus_distance as f32,
     };
-    let ok = cam.position.is_finite() && cam.rotation.is_finite() && cam.focus_distance.is_finite() && cam.focus_distance > 0.0 && cam.lens_radius.is_finite();
+    let ok = cam.position.is_finite()
+        && cam.rotation.is_finite()
+        && cam.focus_distance.is_finite()
+        && cam.focus_distance > 0.0
+        && cam.lens_radius.is_finite();
     if !ok {
         return Err("is not finite after the world transform".into());
     }

@@ -100,9 +100,26 @@ pub fn load_obj(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: O
 /// Loads `obj` under `xf`, refusing a file larger than `budget.max_bytes` (checked before reading) or
 /// one whose faces would exceed the triangles left (counted before parsing). With `with_mtl`, the MTL must load and every model must name one of its
 /// materials; without, the MTL is not even read.
-pub fn load_obj_within(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool, at: Origin, budget: &mut Budget) -> Result<Obj, SceneError> {
-    let read_err = |source| SceneError::MeshRead { file: at.file.into(), field: format!("{}.path", at.field), obj: obj.into(), source };
-    let too_large = |reason: String| SceneError::MeshTooLarge { file: at.file.into(), field: format!("{}.path", at.field), obj: obj.into(), reason };
+pub fn load_obj_within(
+    obj: &Path,
+    xf: &Xf,
+    smooth_normals: bool,
+    with_mtl: bool,
+    at: Origin,
+    budget: &mut Budget,
+) -> Result<Obj, SceneError> {
+    let read_err = |source| SceneError::MeshRead {
+        file: at.file.into(),
+        field: format!("{}.path", at.field),
+        obj: obj.into(),
+        source,
+    };
+    let too_large = |reason: String| SceneError::MeshTooLarge {
+        file: at.file.into(),
+        field: format!("{}.path", at.field),
+        obj: obj.into(),
+        reason,
+    };
     let size = std::fs::metadata(obj).map_err(read_err)?.len();
     if size > budget.max_bytes {
         return Err(too_large(format!("the file holds {size} bytes, over the limit of {} bytes", budget.max_bytes)));
@@ -111,7 +128,10 @@ pub fn load_obj_within(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool
     let faces = count_triangles(&bytes);
     if faces > budget.triangles_left {
         let used = budget.max_triangles - budget.triangles_left;
-        return Err(too_large(format!("its faces make {faces} triangles, over the scene's limit of {} triangles ({used} already loaded)", budget.max_triangles)));
+        return Err(too_large(format!(
+            "its faces make {faces} triangles, over the scene's limit of {} triangles ({used} already loaded)",
+            budget.max_triangles
+        )));
     }
     budget.triangles_left -= faces;
     let dir = obj.parent().unwrap_or(Path::new("")).to_path_buf();
@@ -137,9 +157,18 @@ pub fn load_obj_within(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool
     };
     let materials = if with_mtl {
         let mats = mtl.map_err(|e| {
-            at.mtl(obj, format!("MTL file {} failed to load: {}; give the shape a `material` to do without it", mtl_names(), describe_tobj(&e)))
+            at.mtl(
+                obj,
+                format!(
+                    "MTL file {} failed to load: {}; give the shape a `material` to do without it",
+                    mtl_names(),
+                    describe_tobj(&e)
+                ),
+            )
         })?;
-        mats.iter().map(|m| map_mtl(m).map_err(|r| at.mtl(obj, format!("{} (in {})", r, mtl_names())))).collect::<Result<_, _>>()?
+        mats.iter()
+            .map(|m| map_mtl(m).map_err(|r| at.mtl(obj, format!("{} (in {})", r, mtl_names()))))
+            .collect::<Result<_, _>>()?
     } else {
         Vec::new()
     };
@@ -149,17 +178,34 @@ pub fn load_obj_within(obj: &Path, xf: &Xf, smooth_normals: bool, with_mtl: bool
         let material = if with_mtl {
             match m.material_id {
                 Some(id) if id < materials.len() => Some(id),
-                Some(id) => return Err(at.mtl(obj, format!("model \"{}\" uses material #{id}, which the MTL ({}) does not define", model.name, mtl_names()))),
+                Some(id) => {
+                    return Err(at.mtl(
+                        obj,
+                        format!(
+                            "model \"{}\" uses material #{id}, which the MTL ({}) does not define",
+                            model.name,
+                            mtl_names()
+                        ),
+                    ))
+                }
                 None if m.indices.is_empty() => None,
                 None => {
-                    let why = if materials.is_empty() { format!("no materials were loaded ({})", mtl_names()) } else { "no `usemtl`".into() };
-                    return Err(at.mtl(obj, format!("model \"{}\" has no material ({why}); give the shape a `material`", model.name)));
+                    let why = if materials.is_empty() {
+                        format!("no materials were loaded ({})", mtl_names())
+                    } else {
+                        "no `usemtl`".into()
+                    };
+                    return Err(at.mtl(
+                        obj,
+                        format!("model \"{}\" has no material ({why}); give the shape a `material`", model.name),
+                    ));
                 }
             }
         } else {
             None
         };
-        let triangles = model_triangles(m, xf, smooth_normals).map_err(|r| at.parse(obj, format!("model \"{}\": {r}", model.name)))?;
+        let triangles = model_triangles(m, xf, smooth_normals)
+            .map_err(|r| at.parse(obj, format!("model \"{}\": {r}", model.name)))?;
         parts.push(Part { name: model.name.clone(), triangles, material });
     }
     Ok(Obj { parts, materials })
@@ -181,7 +227,8 @@ fn model_triangles(m: &tobj::Mesh, xf: &Xf, smooth: bool) -> Result<Vec<Tri>, St
         }
         let mut p = [Vec3::ZERO; 3];
         for (k, &i) in idx.iter().enumerate() {
-            let v = vertex(&m.positions, i).ok_or_else(|| format!("face index {i} is out of range ({nverts} vertices)"))?;
+            let v =
+                vertex(&m.positions, i).ok_or_else(|| format!("face index {i} is out of range ({nverts} vertices)"))?;
             p[k] = xf.point(v).as_vec3();
         }
         let n = if has_normals {

@@ -7,15 +7,17 @@ mod error;
 mod load;
 pub mod mesh;
 mod paths;
-pub mod transform;
-pub mod validate;
 #[cfg(test)]
 mod tests;
+pub mod transform;
+pub mod validate;
 
 pub use build::SceneBuilder;
 pub use desc::SceneDesc;
 pub use error::SceneError;
-pub use load::{build_scene, load_scene, load_scene_str, load_scene_str_with, load_scene_with, parse_scene_str, LoadOptions};
+pub use load::{
+    build_scene, load_scene, load_scene_str, load_scene_str_with, load_scene_with, parse_scene_str, LoadOptions,
+};
 
 use crate::camera::Camera;
 use crate::color::Rgb;

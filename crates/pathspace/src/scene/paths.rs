@@ -22,10 +22,14 @@ pub fn escapes(base: &Path, rel: &Path) -> Option<String> {
         }
     }
     // Symbolic links: compare resolved locations when both exist (a missing file is reported later).
-    let (Ok(root), Ok(full)) = (std::fs::canonicalize(if base.as_os_str().is_empty() { Path::new(".") } else { base }), std::fs::canonicalize(base.join(rel))) else {
+    let (Ok(root), Ok(full)) = (
+        std::fs::canonicalize(if base.as_os_str().is_empty() { Path::new(".") } else { base }),
+        std::fs::canonicalize(base.join(rel)),
+    ) else {
         return None;
     };
-    (!full.starts_with(&root)).then(|| format!("resolves (through a symbolic link) to {}, outside the scene's folder", full.display()))
+    (!full.starts_with(&root))
+        .then(|| format!("resolves (through a symbolic link) to {}, outside the scene's folder", full.display()))
 }
 
 #[cfg(test)]

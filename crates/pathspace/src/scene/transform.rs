@@ -43,7 +43,10 @@ pub fn problem(m: &DMat4) -> Option<String> {
     }
     let last = m.row(3);
     if last != DVec4::new(0.0, 0.0, 0.0, 1.0) {
-        return Some(format!("must be affine (last row (0, 0, 0, 1)), got ({}, {}, {}, {})", last.x, last.y, last.z, last.w));
+        return Some(format!(
+            "must be affine (last row (0, 0, 0, 1)), got ({}, {}, {}, {})",
+            last.x, last.y, last.z, last.w
+        ));
     }
     let l = linear(m);
     let norms = l.x_axis.length() * l.y_axis.length() * l.z_axis.length();

@@ -164,7 +164,8 @@ impl Check<'_> {
                 }
                 (Some(material.as_str()), Some(*emission), None)
             }
-            ShapeDesc::Rect { transform, material, emission, .. } | ShapeDesc::Cuboid { transform, material, emission, .. } => {
+            ShapeDesc::Rect { transform, material, emission, .. }
+            | ShapeDesc::Cuboid { transform, material, emission, .. } => {
                 (Some(material.as_str()), Some(*emission), Some(transform))
             }
         };
@@ -219,11 +220,14 @@ impl Check<'_> {
                     return self.err("camera.to_world", p);
                 }
                 if c.aperture_radius > 0.0 && c.focus_distance.is_none() {
-                    return self.err("camera.focus_distance", "is required with to_world and aperture_radius > 0".into());
+                    return self
+                        .err("camera.focus_distance", "is required with to_world and aperture_radius > 0".into());
                 }
                 Ok(())
             }
-            (Some(_), _, _) => self.err("camera.to_world", "replaces position and look_at: give one or the other".into()),
+            (Some(_), _, _) => {
+                self.err("camera.to_world", "replaces position and look_at: give one or the other".into())
+            }
             (None, Some(p), Some(l)) => {
                 self.v3("camera.position", p)?;
                 self.v3("camera.look_at", l)?;
@@ -231,7 +235,8 @@ impl Check<'_> {
                 self.v3("camera.up", up)?;
                 let view = DVec3::from(l) - DVec3::from(p);
                 if view.length_squared() == 0.0 || !view.is_finite() {
-                    return self.err("camera.look_at", format!("must differ from camera.position, both are {}", fmt_v3(p)));
+                    return self
+                        .err("camera.look_at", format!("must differ from camera.position, both are {}", fmt_v3(p)));
                 }
                 let u = DVec3::from(up);
                 if u.length_squared() == 0.0 {
@@ -257,7 +262,10 @@ impl Check<'_> {
                 self.v3(&format!("{field}.position"), *position)?;
                 self.emission(&format!("{field}.intensity"), *intensity)?;
                 let axis = match (direction, look_at) {
-                    (Some(_), Some(_)) => return self.err(&format!("{field}.look_at"), "replaces direction: give one or the other".into()),
+                    (Some(_), Some(_)) => {
+                        return self
+                            .err(&format!("{field}.look_at"), "replaces direction: give one or the other".into())
+                    }
                     (Some(d), None) => {
                         self.v3(&format!("{field}.direction"), *d)?;
                         DVec3::from(*d)
@@ -269,7 +277,8 @@ impl Check<'_> {
                     (None, None) => DVec3::NEG_Y,
                 };
                 if axis.length_squared() == 0.0 {
-                    return self.err(&format!("{field}.direction"), "must not be zero (or look_at equals position)".into());
+                    return self
+                        .err(&format!("{field}.direction"), "must not be zero (or look_at equals position)".into());
                 }
                 let cf = format!("{field}.cone_angle");
                 self.num(&cf, *cone_angle)?;
@@ -280,7 +289,8 @@ impl Check<'_> {
                     let ff = format!("{field}.falloff_start");
                     self.num(&ff, *f)?;
                     if !(*f >= 0.0 && f <= cone_angle) {
-                        return self.err(&ff, format!("must be in [0, cone_angle = {cone_angle:?}] degrees, got {f:?}"));
+                        return self
+                            .err(&ff, format!("must be in [0, cone_angle = {cone_angle:?}] degrees, got {f:?}"));
                     }
                 }
                 Ok(())

@@ -80,19 +80,8 @@ pub fn connect(
         if ls.li == Rgb::ZERO || !(ls.pdf.0 > 0.0) {
             return None;
         }
-        let ng = if light_ref.is_delta() {
-            glam::Vec3::ZERO
-        } else {
-            ls.n
-        };
-        let mut v = Vertex::light(
-            li as u32,
-            ls.p,
-            ls.p_error,
-            ng,
-            ls.li / (pmf * ls.pdf.0),
-            PdfArea(0.0),
-        );
+        let ng = if light_ref.is_delta() { glam::Vec3::ZERO } else { ls.n };
+        let mut v = Vertex::light(li as u32, ls.p, ls.p_error, ng, ls.li / (pmf * ls.pdf.0), PdfArea(0.0));
         v.pdf_fwd = v.pdf_light_origin(scene);
         l = pt.beta * pt.f(scene, &v, TransportMode::Radiance) * v.beta;
         if l == Rgb::ZERO || !visible(scene, pt, &v, rays) {
@@ -101,21 +90,14 @@ pub fn connect(
         sampled = Some(v);
     } else {
         let (qs, pt) = (&light[s - 1], &camera[t - 1]);
-        if !qs.connectible(scene)
-            || !pt.connectible(scene)
-            || qs.hit().is_none()
-            || pt.hit().is_none()
-        {
+        if !qs.connectible(scene) || !pt.connectible(scene) || qs.hit().is_none() || pt.hit().is_none() {
             return None;
         }
         let dist2 = (qs.p - pt.p).length_squared();
         if !(dist2 > 0.0) {
             return None;
         }
-        l = qs.beta
-            * qs.f(scene, pt, TransportMode::Importance)
-            * pt.f(scene, qs, TransportMode::Radiance)
-            * pt.beta
+        l = qs.beta * qs.f(scene, pt, TransportMode::Importance) * pt.f(scene, qs, TransportMode::Radiance) * pt.beta
             / dist2;
         if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
             return None;

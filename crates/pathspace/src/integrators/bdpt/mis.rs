@@ -22,11 +22,7 @@ struct Densities {
 
 impl Densities {
     fn of(v: &Vertex) -> Self {
-        Self {
-            fwd: v.pdf_fwd.0,
-            rev: v.pdf_rev.0,
-            delta: v.delta,
-        }
+        Self { fwd: v.pdf_fwd.0, rev: v.pdf_rev.0, delta: v.delta }
     }
 }
 

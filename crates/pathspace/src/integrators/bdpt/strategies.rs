@@ -47,14 +47,25 @@ struct BandOut {
 /// Renders `spp` samples per pixel of `bdpt` (with depth limited to `max_depth`) into one weighted and
 /// one unweighted film per strategy; the films hold sums over the samples (scale by 1/spp for the
 /// image) and count the non-finite values they dropped. None when cancelled.
-pub fn render_strategy_images(scene: &Scene, bdpt: &Bdpt, max_depth: u32, spp: u32, seed: u64, progress: &Progress) -> Option<Vec<StrategyImages>> {
+pub fn render_strategy_images(
+    scene: &Scene,
+    bdpt: &Bdpt,
+    max_depth: u32,
+    spp: u32,
+    seed: u64,
+    progress: &Progress,
+) -> Option<Vec<StrategyImages>> {
     let bdpt = Bdpt { settings: super::BdptSettings { max_depth: bdpt.settings.max_depth.min(max_depth) } };
     let list = strategy_list(bdpt.settings.max_depth);
     let index = |s: usize, t: usize| list.iter().position(|&st| st == (s, t));
     let (w, h) = (scene.camera.width, scene.camera.height);
     let bands = run_bands(w, h, spp, progress, |y0, y1| {
         let n = ((y1 - y0) * w) as usize;
-        let mut out = BandOut { sums: vec![vec![[DVec3::ZERO; 2]; n]; list.len()], splats: Vec::new(), dropped: vec![0; list.len()] };
+        let mut out = BandOut {
+            sums: vec![vec![[DVec3::ZERO; 2]; n]; list.len()],
+            splats: Vec::new(),
+            dropped: vec![0; list.len()],
+        };
         let mut scratch = SampleOutput::default();
         for y in y0..y1 {
             for x in 0..w {

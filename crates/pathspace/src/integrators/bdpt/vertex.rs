@@ -65,14 +65,7 @@ impl Vertex {
     }
 
     /// A vertex on a light.
-    pub fn light(
-        light: u32,
-        p: Vec3,
-        p_error: Vec3,
-        ng: Vec3,
-        beta: Rgb,
-        pdf_fwd: PdfArea,
-    ) -> Self {
+    pub fn light(light: u32, p: Vec3, p_error: Vec3, ng: Vec3, beta: Rgb, pdf_fwd: PdfArea) -> Self {
         Self {
             kind: VertexKind::Light { light },
             p,
@@ -162,9 +155,7 @@ impl Vertex {
         if wi == Vec3::ZERO {
             return Rgb::ZERO;
         }
-        ShadingPoint::new(*hit, self.wo, scene.material(hit), mode)
-            .eval(wi)
-            .0
+        ShadingPoint::new(*hit, self.wo, scene.material(hit), mode).eval(wi).0
     }
 
     /// Radiance emitted from this vertex towards `to` (zero unless it lies on an area light).
@@ -192,9 +183,7 @@ impl Vertex {
                     return PdfArea(0.0);
                 };
                 let wo = (prev.p - self.p).normalize_or_zero();
-                ShadingPoint::new(*hit, wo, scene.material(hit), TransportMode::Radiance)
-                    .eval(wn)
-                    .1
+                ShadingPoint::new(*hit, wo, scene.material(hit), TransportMode::Radiance).eval(wn).1
             }
         };
         self.convert_density(pdf_dir, next)

@@ -82,17 +82,7 @@ pub fn camera_subpath(
     // Camera rays are generated with density We, so the lens vertex starts with unit throughput.
     path.push(Vertex::camera(ray.origin, Rgb::ONE));
     let (_, pdf_dir) = scene.camera.pdf_we(ray.dir);
-    random_walk(
-        scene,
-        ray,
-        sampler,
-        Rgb::ONE,
-        pdf_dir,
-        max_vertices,
-        TransportMode::Radiance,
-        path,
-        rays,
-    );
+    random_walk(scene, ray, sampler, Rgb::ONE, pdf_dir, max_vertices, TransportMode::Radiance, path, rays);
 }
 
 /// The light subpath: a light chosen in proportion to power, a point and direction on it, then each
@@ -126,9 +116,7 @@ pub fn light_subpath(
     let delta = light.is_delta();
     let ng = if delta { glam::Vec3::ZERO } else { e.n };
     let pdf_origin = PdfArea(pmf * e.pdf_pos.0);
-    path.push(Vertex::light(
-        li as u32, e.p, e.p_error, ng, e.le, pdf_origin,
-    ));
+    path.push(Vertex::light(li as u32, e.p, e.p_error, ng, e.le, pdf_origin));
     let cos = if delta { 1.0 } else { e.n.dot(e.dir).abs() };
     let beta = e.le * (cos / (pdf_origin.0 * e.pdf_dir.0));
     let origin = crate::geometry::offset_ray_origin(e.p, e.p_error, e.n, e.dir);

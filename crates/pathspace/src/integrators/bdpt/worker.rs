@@ -82,21 +82,8 @@ impl Bdpt {
     ) {
         let max_depth = self.settings.max_depth as usize;
         let mut p = Paths::default();
-        camera_subpath(
-            scene,
-            raster,
-            sampler,
-            max_depth.saturating_add(2),
-            &mut p.camera,
-            rays,
-        );
-        light_subpath(
-            scene,
-            sampler,
-            max_depth.saturating_add(1),
-            &mut p.light,
-            rays,
-        );
+        camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
+        light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
         sampler.start_stream(Stream::Connection);
         for t in 1..=p.camera.len() {
             for s in 0..=p.light.len() {
@@ -108,13 +95,7 @@ impl Bdpt {
                     continue;
                 };
                 if let Some(rec) = record.as_deref_mut() {
-                    rec(StrategyRecord {
-                        s,
-                        t,
-                        raster: c.raster.unwrap_or(raster),
-                        l: c.l,
-                        weight: c.weight,
-                    });
+                    rec(StrategyRecord { s, t, raster: c.raster.unwrap_or(raster), l: c.l, weight: c.weight });
                 }
                 emit(c.raster, c.l * c.weight);
             }
@@ -167,14 +148,7 @@ impl Bdpt {
 }
 
 impl PixelEstimator for Bdpt {
-    fn estimate(
-        &self,
-        scene: &Scene,
-        x: u32,
-        y: u32,
-        sampler: &mut dyn Sampler,
-        out: &mut SampleOutput,
-    ) {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
         self.estimate_inner(scene, x, y, sampler, out, None);
     }
 }
@@ -183,10 +157,7 @@ impl PixelEstimator for Bdpt {
 fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> Vec2 {
     sampler.start_stream(Stream::Camera);
     let u = sampler.next_2d();
-    Vec2::new(
-        u.x * scene.camera.width as f32,
-        u.y * scene.camera.height as f32,
-    )
+    Vec2::new(u.x * scene.camera.width as f32, u.y * scene.camera.height as f32)
 }
 
 /// Full bidirectional evaluation of one state: the raster position, both subpaths and every
@@ -198,7 +169,12 @@ pub fn evaluate_full(scene: &Scene, settings: &BdptSettings, sampler: &mut dyn S
 
 /// [`evaluate_full`] restricted to paths of at least `min_depth` scattering events (Metropolis
 /// renders depth 0, the emitters seen directly, on its own).
-pub fn evaluate_full_from(scene: &Scene, settings: &BdptSettings, min_depth: u32, sampler: &mut dyn Sampler) -> PathContribution {
+pub fn evaluate_full_from(
+    scene: &Scene,
+    settings: &BdptSettings,
+    min_depth: u32,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
     let raster = sample_raster(scene, sampler);
     let mut out = PathContribution::default();
     let bdpt = Bdpt { settings: *settings };
@@ -250,8 +226,7 @@ pub fn evaluate_strategy(
     sampler.start_stream(Stream::Connection);
     if let Some(c) = connect(scene, &light, &camera, s, t, sampler, &mut out.rays) {
         let scale = if strategy.is_some() { 1.0 } else { n as f32 };
-        out.splats
-            .push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
+        out.splats.push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
     }
     out.finish()
 }

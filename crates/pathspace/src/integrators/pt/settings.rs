@@ -18,10 +18,6 @@ pub struct PtSettings {
 
 impl Default for PtSettings {
     fn default() -> Self {
-        Self {
-            max_depth: 16,
-            rr_depth: 3,
-            min_depth: 0,
-        }
+        Self { max_depth: 16, rr_depth: 3, min_depth: 0 }
     }
 }

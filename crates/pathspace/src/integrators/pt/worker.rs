@@ -20,13 +20,7 @@ pub struct PathTracer {
 impl PathTracer {
     /// Radiance arriving along `ray`. Random numbers come from the camera stream in a fixed pattern per
     /// bounce (light choice, light point, BSDF lobe and direction, roulette).
-    pub fn radiance(
-        &self,
-        scene: &Scene,
-        mut ray: Ray,
-        sampler: &mut dyn Sampler,
-        rays: &mut RayStats,
-    ) -> Rgb {
+    pub fn radiance(&self, scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, rays: &mut RayStats) -> Rgb {
         let mut l = Rgb::ZERO;
         let mut beta = Rgb::ONE;
         let mut eta_scale = 1.0f32;
@@ -48,8 +42,8 @@ impl PathTracer {
                         if specular {
                             l += beta * le;
                         } else {
-                            let pdf_light = scene.light_distribution.pmf(li as usize)
-                                * light.pdf_li(prev_p, hit.p, hit.ng).0;
+                            let pdf_light =
+                                scene.light_distribution.pmf(li as usize) * light.pdf_li(prev_p, hit.p, hit.ng).0;
                             l += beta * le * power_heuristic(prev_bsdf_pdf, pdf_light);
                         }
                     }
@@ -140,14 +134,7 @@ impl PathTracer {
 }
 
 impl PixelEstimator for PathTracer {
-    fn estimate(
-        &self,
-        scene: &Scene,
-        x: u32,
-        y: u32,
-        sampler: &mut dyn Sampler,
-        out: &mut SampleOutput,
-    ) {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
         sampler.start_stream(Stream::Camera);
         let jitter = sampler.next_2d();
         let lens = sampler.next_2d();
@@ -160,7 +147,11 @@ impl PixelEstimator for PathTracer {
 /// Unidirectional evaluation of one state (Kelemen's original primary-sample-space target): a raster
 /// position uniform over the image, then the path traced from it. The image estimate of a pixel is
 /// (pixel count) x the mean of the splats landing in it.
-pub fn evaluate(scene: &Scene, settings: &PtSettings, sampler: &mut dyn Sampler) -> crate::integrators::bdpt::PathContribution {
+pub fn evaluate(
+    scene: &Scene,
+    settings: &PtSettings,
+    sampler: &mut dyn Sampler,
+) -> crate::integrators::bdpt::PathContribution {
     sampler.start_stream(Stream::Camera);
     let u = sampler.next_2d();
     let lens = sampler.next_2d();
@@ -168,5 +159,9 @@ pub fn evaluate(scene: &Scene, settings: &PtSettings, sampler: &mut dyn Sampler)
     let ray = scene.camera.generate_ray(raster, lens);
     let mut rays = RayStats::default();
     let l = PathTracer { settings: *settings }.radiance(scene, ray, sampler, &mut rays);
-    crate::integrators::bdpt::PathContribution { splats: vec![(raster, l)], contribution: crate::color::luminance(l), rays }
+    crate::integrators::bdpt::PathContribution {
+        splats: vec![(raster, l)],
+        contribution: crate::color::luminance(l),
+        rays,
+    }
 }

@@ -38,10 +38,7 @@ fn outgoing() -> Vec<Vec3> {
 
 /// Every non-delta material under test, with a name.
 fn rough_materials() -> Vec<(String, Material)> {
-    let mut v = vec![(
-        "diffuse".to_string(),
-        Material::Diffuse(Diffuse { albedo: Vec3::new(0.8, 0.5, 0.2) }),
-    )];
+    let mut v = vec![("diffuse".to_string(), Material::Diffuse(Diffuse { albedo: Vec3::new(0.8, 0.5, 0.2) }))];
     for r in ROUGHNESS {
         v.push((format!("conductor a={r}"), Material::rough_conductor(r, Vec3::new(0.95, 0.6, 0.3))));
         v.push((format!("glass a={r}"), Material::rough_glass(r, 1.5)));

@@ -59,11 +59,7 @@ fn adaptive(f: &impl Fn(Vec3) -> f64, t: (f64, f64), p: (f64, f64), whole: f64, 
     if depth == 0 || (sum - whole).abs() <= tol {
         return sum;
     }
-    quads
-        .iter()
-        .zip(parts)
-        .map(|(&(a, b, c, d), q)| adaptive(f, (a, b), (c, d), q, tol, depth - 1))
-        .sum()
+    quads.iter().zip(parts).map(|(&(a, b, c, d), q)| adaptive(f, (a, b), (c, d), q, tol, depth - 1)).sum()
 }
 
 /// Cell edges in theta for bin `i` over [t0, t1]: `sub` equal cells, and in the two bins that touch
@@ -141,10 +137,8 @@ fn chi2(sample: impl Fn(&mut IndependentSampler) -> Option<Vec3>, pdf: impl Fn(V
 
 /// Runs the chi-square test for every (material, wo, mode) with the Šidák-corrected level.
 fn chi2_materials(mats: &[(String, Material)]) {
-    let cases: Vec<_> = mats
-        .iter()
-        .flat_map(|m| outgoing().into_iter().flat_map(move |wo| MODES.map(|mode| (m, wo, mode))))
-        .collect();
+    let cases: Vec<_> =
+        mats.iter().flat_map(|m| outgoing().into_iter().flat_map(move |wo| MODES.map(|mode| (m, wo, mode)))).collect();
     let level = stats::sidak(stats::SIGNIFICANCE, cases.len());
     let mut failures = Vec::new();
     for (k, ((name, m), wo, mode)) in cases.iter().enumerate() {
@@ -227,5 +221,3 @@ fn sample_matches_eval_and_pdf() {
         }
     }
 }
-
-

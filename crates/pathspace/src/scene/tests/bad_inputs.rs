@@ -146,7 +146,9 @@ fn scene_bad_inputs_table() {
                 assert!(msg.starts_with(&format!("{FILE}:{l}:{column}: ")), "{what}: {msg}");
             }
             (Want::Invalid(field), SceneError::Invalid { field: f, .. }) => assert_eq!(f, field, "{what}: {msg}"),
-            (Want::Unknown(field), SceneError::UnknownMaterial { field: f, .. }) => assert_eq!(f, field, "{what}: {msg}"),
+            (Want::Unknown(field), SceneError::UnknownMaterial { field: f, .. }) => {
+                assert_eq!(f, field, "{what}: {msg}")
+            }
             _ => panic!("{what}: wanted {want:?}, got {e:?}"),
         }
     }
@@ -155,19 +157,26 @@ fn scene_bad_inputs_table() {
 #[test]
 fn scene_syntax_error_column() {
     let text = "Scene(\n    camera: (position: (0, 1, 3), look_at: (0, 1, 0)),\n    render: (spp: 4, sed: 1),\n)";
-    let SceneError::Syntax { line, column, message, .. } = err(text, Path::new(".")) else { panic!("not a syntax error") };
+    let SceneError::Syntax { line, column, message, .. } = err(text, Path::new(".")) else {
+        panic!("not a syntax error")
+    };
     assert_eq!((line, column), (3, 22), "{message}");
 }
 
 #[test]
 fn scene_missing_and_unreadable_files() {
     let dir = scratch("files");
-    let scene = |path: &str| with_material("Diffuse(albedo: (0.5, 0.5, 0.5))", &format!("shapes: [Mesh(path: {path:?}, material: \"m\")]"));
+    let scene = |path: &str| {
+        with_material("Diffuse(albedo: (0.5, 0.5, 0.5))", &format!("shapes: [Mesh(path: {path:?}, material: \"m\")]"))
+    };
     // Missing OBJ.
     let e = err(&scene("missing.obj"), &dir);
     let SceneError::MeshRead { ref obj, ref source, .. } = e else { panic!("missing OBJ: {e:?}") };
     assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
-    assert!(obj.ends_with("missing.obj") && e.to_string().contains("missing.obj") && e.to_string().starts_with(FILE), "{e}");
+    assert!(
+        obj.ends_with("missing.obj") && e.to_string().contains("missing.obj") && e.to_string().starts_with(FILE),
+        "{e}"
+    );
     // Unreadable OBJ: a directory.
     std::fs::create_dir_all(dir.join("folder.obj")).unwrap();
     let e = err(&scene("folder.obj"), &dir);
@@ -175,7 +184,12 @@ fn scene_missing_and_unreadable_files() {
     // Not text.
     std::fs::write(dir.join("binary.obj"), [0xff, 0xfe, b'v', 0, b' ', 0, 0x80, 0x81]).unwrap();
     let e = err(&scene("binary.obj"), &dir);
-    assert!(matches!(e, SceneError::MeshParse { .. }) && e.to_string().contains("binary.obj") && e.to_string().contains("UTF-8"), "{e}");
+    assert!(
+        matches!(e, SceneError::MeshParse { .. })
+            && e.to_string().contains("binary.obj")
+            && e.to_string().contains("UTF-8"),
+        "{e}"
+    );
     // A missing scene file.
     let e = load_scene(&dir.join("nothing.ron")).unwrap_err();
     assert!(matches!(e, SceneError::Read { .. }) && e.to_string().contains("nothing.ron"), "{e}");
@@ -195,12 +209,20 @@ fn scene_missing_mtl_is_an_error_only_when_needed() {
     // No mtllib and no usemtl: the shape must name a material.
     std::fs::write(dir.join("bare.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let e = err(&minimal("shapes: [Mesh(path: \"bare.obj\")]"), &dir);
-    assert!(matches!(e, SceneError::Mtl { .. }) && e.to_string().contains("has no material") && e.to_string().contains("bare.obj"), "{e}");
+    assert!(
+        matches!(e, SceneError::Mtl { .. })
+            && e.to_string().contains("has no material")
+            && e.to_string().contains("bare.obj"),
+        "{e}"
+    );
     // MTL values out of range.
     std::fs::write(dir.join("hot.obj"), "mtllib hot.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n").unwrap();
     std::fs::write(dir.join("hot.mtl"), "newmtl a\nKd 2 0 0\n").unwrap();
     let e = err(&minimal("shapes: [Mesh(path: \"hot.obj\")]"), &dir);
-    assert!(matches!(e, SceneError::Mtl { .. }) && e.to_string().contains("Kd") && e.to_string().contains("hot.mtl"), "{e}");
+    assert!(
+        matches!(e, SceneError::Mtl { .. }) && e.to_string().contains("Kd") && e.to_string().contains("hot.mtl"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -14,7 +14,8 @@ fn load(name: &str) -> Scene {
 
 /// Every area light triangle faces down and sits just below the ceiling (y = 1.99 or 2).
 fn assert_ceiling_light(scene: &Scene) {
-    let areas: Vec<_> = scene.lights.iter().filter_map(|l| if let Light::Area(a) = l { Some(a) } else { None }).collect();
+    let areas: Vec<_> =
+        scene.lights.iter().filter_map(|l| if let Light::Area(a) = l { Some(a) } else { None }).collect();
     assert_eq!(areas.len(), 1, "one area light");
     for &p in &areas[0].prims {
         let Primitive::Triangle(t) = scene.geometry.primitives()[p as usize] else { panic!("light is not a mesh") };
@@ -88,7 +89,8 @@ fn scene_readme_example_loads() {
     let start = readme.find("## A complete example").expect("example section");
     let body = &readme[start..];
     let code = body.split("```ron\n").nth(1).and_then(|b| b.split("```").next()).expect("ron block");
-    let s = crate::scene::load_scene_str(code, &repo_root().join("scenes"), "README.md").unwrap_or_else(|e| panic!("{e}"));
+    let s =
+        crate::scene::load_scene_str(code, &repo_root().join("scenes"), "README.md").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((s.camera.width, s.camera.height), (320, 240));
     assert_eq!(s.settings.spp, 128);
     assert_eq!(s.settings.max_depth, 16);

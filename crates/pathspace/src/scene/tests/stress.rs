@@ -55,7 +55,11 @@ fn scene_obj_stress_files_never_panic() {
                             assert!(!t.is_degenerate(), "{name}: a degenerate triangle survived");
                         }
                     }
-                    println!("ok    {name} (own material: {own}): {} triangles, {} dropped", scene.geometry.primitives().len(), scene.dropped_triangles);
+                    println!(
+                        "ok    {name} (own material: {own}): {} triangles, {} dropped",
+                        scene.geometry.primitives().len(),
+                        scene.dropped_triangles
+                    );
                 }
                 Ok(Err(e)) => {
                     failed += 1;
@@ -69,7 +73,12 @@ fn scene_obj_stress_files_never_panic() {
     }
     assert!(ok > 0 && failed > 0, "some load, some fail: ok {ok}, failed {failed}");
     // What TOBJ-CHECK.txt records as tobj failures must come out as parse errors.
-    for bad in ["tobj/invalid_index.obj", "tinyobjloader/test-nan.obj", "assimp/box_UTF16BE.obj", "tinyobjloader/issue-140-zero-face-idx.obj"] {
+    for bad in [
+        "tobj/invalid_index.obj",
+        "tinyobjloader/test-nan.obj",
+        "assimp/box_UTF16BE.obj",
+        "tinyobjloader/issue-140-zero-face-idx.obj",
+    ] {
         let r = try_load(&dir.join(bad), true).expect("no panic");
         assert!(matches!(r, Err(SceneError::MeshParse { .. })), "{bad}: {:?}", r.err());
     }
@@ -81,7 +90,8 @@ fn scene_degenerate_and_nan_triangles_dropped() {
     std::fs::create_dir_all(&dir).unwrap();
     let obj = dir.join("degenerate.obj");
     // A good triangle, a collinear one, one with a repeated vertex, and one with a NaN vertex.
-    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nv NaN 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 2\nf 1 2 5\n").unwrap();
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nv NaN 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 2\nf 1 2 5\n")
+        .unwrap();
     match try_load(&obj, true).expect("no panic") {
         Ok(s) => {
             assert_eq!(s.geometry.primitives().len(), 1);

@@ -51,7 +51,11 @@ fn mesh_scene(shape: &str) -> Scene {
 }
 
 fn triangles(s: &Scene) -> Vec<crate::geometry::Triangle> {
-    s.geometry.primitives().iter().filter_map(|p| if let Primitive::Triangle(t) = p { Some(*t) } else { None }).collect()
+    s.geometry
+        .primitives()
+        .iter()
+        .filter_map(|p| if let Primitive::Triangle(t) = p { Some(*t) } else { None })
+        .collect()
 }
 
 #[test]
@@ -79,14 +83,21 @@ fn scene_rect_and_cuboid() {
 fn scene_world_transform_scales_everything() {
     let path = repo_root().join("scenes/cornell-caustics.ron");
     let base = load_scene(&path).unwrap();
-    for (scale, shift) in [(1e-4, Vec3::ZERO), (1e5, Vec3::ZERO), (1.0, Vec3::splat(1e5)), (3.0, Vec3::new(-7.0, 2.0, 5.0))] {
+    for (scale, shift) in
+        [(1e-4, Vec3::ZERO), (1e5, Vec3::ZERO), (1.0, Vec3::splat(1e5)), (3.0, Vec3::new(-7.0, 2.0, 5.0))]
+    {
         let world = Mat4::from_translation(shift) * Mat4::from_scale(Vec3::splat(scale));
         let s = load_scene_with(&path, &LoadOptions { world_transform: world, ..LoadOptions::default() }).unwrap();
         let tol = |x: f32| 1e-5 * x.abs().max(scale) + 1e-5 * shift.abs().max_element();
         for (a, b) in base.geometry.primitives().iter().zip(s.geometry.primitives()) {
             match (a, b) {
                 (Primitive::Sphere(a), Primitive::Sphere(b)) => {
-                    assert!((b.radius - a.radius * scale).abs() <= 1e-5 * b.radius, "radius {} vs {}", b.radius, a.radius);
+                    assert!(
+                        (b.radius - a.radius * scale).abs() <= 1e-5 * b.radius,
+                        "radius {} vs {}",
+                        b.radius,
+                        a.radius
+                    );
                     assert!((b.center - (a.center * scale + shift)).abs().max_element() <= tol(b.center.length()));
                 }
                 (Primitive::Triangle(a), Primitive::Triangle(b)) => {
@@ -121,16 +132,28 @@ fn scene_world_transform_scales_everything() {
 #[test]
 fn scene_world_transform_keeps_point_light_irradiance() {
     let text = minimal("lights: [Point(position: (0, 2, 0), intensity: (1, 2, 3)), Spot(position: (0, 2, 0), look_at: (1, 0, 0), intensity: (1, 1, 1))]");
-    let s = crate::scene::load_scene_str_with(&text, std::path::Path::new("."), "t.ron", &LoadOptions { world_transform: Mat4::from_scale(Vec3::splat(10.0)), ..LoadOptions::default() }).unwrap();
+    let s = crate::scene::load_scene_str_with(
+        &text,
+        std::path::Path::new("."),
+        "t.ron",
+        &LoadOptions { world_transform: Mat4::from_scale(Vec3::splat(10.0)), ..LoadOptions::default() },
+    )
+    .unwrap();
     let crate::lights::Light::Point(p) = &s.lights[0] else { panic!() };
     assert_eq!(p.position, Vec3::new(0.0, 20.0, 0.0));
     assert!((p.intensity - Vec3::new(100.0, 200.0, 300.0)).abs().max_element() < 1e-3);
     let crate::lights::Light::Spot(sp) = &s.lights[1] else { panic!() };
     assert!((sp.direction - Vec3::new(1.0, -2.0, 0.0).normalize()).length() < 1e-6);
-    assert!((sp.cos_end - 30f32.to_radians().cos()).abs() < 1e-6 && (sp.cos_start - 25f32.to_radians().cos()).abs() < 1e-6);
+    assert!(
+        (sp.cos_end - 30f32.to_radians().cos()).abs() < 1e-6 && (sp.cos_start - 25f32.to_radians().cos()).abs() < 1e-6
+    );
     // Non-uniform world scaling is refused when the scene has spheres.
     let spheres = repo_root().join("scenes/cornell-caustics.ron");
-    let e = load_scene_with(&spheres, &LoadOptions { world_transform: Mat4::from_scale(Vec3::new(1.0, 2.0, 1.0)), ..LoadOptions::default() }).unwrap_err();
+    let e = load_scene_with(
+        &spheres,
+        &LoadOptions { world_transform: Mat4::from_scale(Vec3::new(1.0, 2.0, 1.0)), ..LoadOptions::default() },
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("world_transform"), "{e}");
     // A primary ray check that the camera convention holds: the image centre looks at look_at.
     let c = s.camera.generate_ray(Vec2::new(128.0, 128.0), Vec2::ZERO);

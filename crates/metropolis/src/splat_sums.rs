@@ -78,14 +78,8 @@ impl SplatSums {
             self.dropped.fetch_add(1, Ordering::Relaxed);
             return;
         };
-        if !(p.x >= 0.0 && p.y >= 0.0) {
-            return;
-        }
-        let (x, y) = (p.x as u32, p.y as u32);
-        if x >= self.width || y >= self.height {
-            return;
-        }
-        let base = (y as usize * self.width as usize + x as usize) * 6;
+        let Some(pixel) = pathspace::film::pixel_index(p, self.width, self.height) else { return };
+        let base = pixel * 6;
         for (c, v) in [r, g, b].into_iter().enumerate() {
             if v != 0 {
                 self.add_word(base + 2 * c, v);

@@ -12,6 +12,17 @@ pub use output::{read_exr, write_atomic, write_exr, write_png, OutputError};
 use crate::color::{is_finite, Rgb};
 use glam::{DVec3, Vec2};
 
+/// Row-major index of the pixel holding raster position `p` on a `width` x `height` image (box
+/// filter), or None off the image (NaN positions included).
+#[inline]
+pub fn pixel_index(p: Vec2, width: u32, height: u32) -> Option<usize> {
+    if !(p.x >= 0.0 && p.y >= 0.0) {
+        return None;
+    }
+    let (x, y) = (p.x as u32, p.y as u32);
+    (x < width && y < height).then(|| y as usize * width as usize + x as usize)
+}
+
 /// Accumulated image.
 #[derive(Clone, Debug)]
 pub struct Film {
@@ -50,15 +61,9 @@ impl Film {
             self.dropped += 1;
             return;
         }
-        if !(p.x >= 0.0 && p.y >= 0.0) {
-            return;
+        if let Some(i) = pixel_index(p, self.width, self.height) {
+            self.splats[i] += value.as_dvec3();
         }
-        let (x, y) = (p.x as u32, p.y as u32);
-        if x >= self.width || y >= self.height {
-            return;
-        }
-        let i = y as usize * self.width as usize + x as usize;
-        self.splats[i] += value.as_dvec3();
     }
 
     /// Number of dropped non-finite values.

@@ -42,7 +42,6 @@ fn scene() -> Scene {
 /// Gives the vertices of `full` (light end first) the densities and flags that a light walk over the
 /// first `s` and a camera walk over the rest would have given them.
 fn resplit(scene: &Scene, full: &[Vertex], s: usize) -> (Vec<Vertex>, Vec<Vertex>) {
-    let k = full.len();
     let as_light = |v: &Vertex| -> Vertex {
         let li = v.light_index(scene).expect("a path starts on a light");
         let mut l = Vertex::light(li, v.p, v.p_error, v.ng, v.beta, Default::default());
@@ -79,7 +78,6 @@ fn resplit(scene: &Scene, full: &[Vertex], s: usize) -> (Vec<Vertex>, Vec<Vertex
     let cam_order: Vec<Vertex> = full[s..].iter().rev().copied().collect();
     let lens = cam_order[0];
     let camera = walk(cam_order, lens);
-    let _ = k;
     (light, camera)
 }
 

@@ -12,7 +12,7 @@ use pathspace::color::Rgb;
 use pathspace::film::metrics;
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::materials::{Glass, Material, Mirror};
+use pathspace::materials::{Glass, Material};
 use pathspace::scene::Scene;
 
 const DEPTH: u32 = 4;
@@ -100,7 +100,6 @@ fn mlt_error_falls_as_mutations_grow() {
 #[test]
 fn mlt_matches_bdpt_on_the_caustic_box() {
     let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let _ = Mirror { reflectance: Rgb::ONE };
     let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), light_half_size: 0.4 }, 16, 16);
     let reference = batch_stats(&scene, &Bdpt { settings: BdptSettings { max_depth: DEPTH } }, 64, 40, 5);
     // Independent renders (each with its own bootstrap and chains) give the tolerance.

@@ -17,19 +17,34 @@ use pathspace::scene::Scene;
 
 const DEPTH: u32 = 4;
 
-/// A calibrated MLT image and its bootstrap's b with standard error.
-fn mlt(scene: &Scene, kind: MltTarget, mpp: u64, bootstrap: usize, seed: u64) -> (Vec<Rgb>, f64, f64) {
+/// A calibrated MLT image (chains plus the direct pass at `direct_ratio` samples per mutation) and
+/// its bootstrap's b with standard error.
+fn mlt_with(
+    scene: &Scene,
+    kind: MltTarget,
+    mpp: u64,
+    bootstrap: usize,
+    seed: u64,
+    direct_ratio: f64,
+) -> (Vec<Rgb>, f64, f64) {
     let (w, h) = (scene.camera.width, scene.camera.height);
-    let settings = MltSettings { mutations_per_pixel: mpp, chains: 256, bootstrap, seed, ..MltSettings::default() };
+    let settings =
+        MltSettings { mutations_per_pixel: mpp, chains: 256, bootstrap, seed, direct_ratio, ..MltSettings::default() };
     let targets = render_targets(scene, kind, DEPTH);
     let b = Bootstrap::new(&targets, &settings).expect("the box carries light");
     let mut set = ChainSet::start(&targets, &b, &settings, 0..settings.chains).unwrap();
     let total = settings.total_mutations(w as u64 * h as u64);
     let r = set.run(&targets, &settings, total, w, h);
     assert_eq!(r.sums.dropped(), 0);
-    let direct = metropolis::render::direct_image(scene, seed);
+    let spp = metropolis::direct_spp_for(direct_ratio, total, w as u64 * h as u64);
+    let direct = metropolis::direct::direct_image(scene, seed, DEPTH, spp);
     let img = r.image(b.b.mean, total).iter().zip(&direct).map(|(a, d)| *a + *d).collect();
     (img, b.b.mean, b.b.std_error)
+}
+
+/// [`mlt_with`] at the default direct ratio.
+fn mlt(scene: &Scene, kind: MltTarget, mpp: u64, bootstrap: usize, seed: u64) -> (Vec<Rgb>, f64, f64) {
+    mlt_with(scene, kind, mpp, bootstrap, seed, MltSettings::default().direct_ratio)
 }
 
 fn image_mean_luminance(img: &[Rgb]) -> f64 {
@@ -48,20 +63,17 @@ fn mlt_brightness_matches_the_path_tracer_within_one_percent() {
     );
     let (pt_mean, pt_se) = mean_luminance(&pt);
     for kind in [MltTarget::Multiplexed, MltTarget::Bdpt, MltTarget::Pt] {
-        let (img, b, b_se) = mlt(&scene, kind, 16, 100_000, 2);
+        // The direct pass (depths 0 and 1) at 1024 samples per pixel keeps its own error small.
+        let (img, b, b_se) = mlt_with(&scene, kind, 16, 100_000, 2, 64.0);
         let m = image_mean_luminance(&img);
-        // The chains' image has mean luminance b exactly (per-depth weights preserve it); depth 0
-        // (the light seen directly) comes from the per-pixel pass, whose error is added.
-        let direct = metropolis::render::direct_image(&scene, 2);
+        // The chains' image has mean luminance b exactly (per-depth weights preserve it); depths 0
+        // and 1 come from the per-pixel direct pass, whose error is added.
+        let direct = metropolis::direct::direct_image(&scene, 2, DEPTH, 1024);
         let d_mean = image_mean_luminance(&direct);
         assert!((m - d_mean - b).abs() <= 1e-4 * b, "{kind:?}: image mean {m} vs b {b} + direct {d_mean}");
         // The depth-0 pass's standard error, from an independent run of the same size.
-        let (_, direct_se) = mean_luminance(&pixel_stats(
-            &scene,
-            &metropolis::direct_estimator(),
-            metropolis::render::direct_spp(256),
-            77,
-        ));
+        let (_, direct_se) =
+            mean_luminance(&pixel_stats(&scene, &metropolis::direct::direct_estimator(DEPTH), 1024, 77));
         let se = (b_se * b_se + pt_se * pt_se + direct_se * direct_se).sqrt();
         let z = (m - pt_mean) / se;
         println!(

@@ -263,23 +263,27 @@ pub fn mlt_for(
     seconds: f64,
     seed: u64,
 ) -> anyhow::Result<(Vec<pathspace::color::Rgb>, u64, metropolis::ChainStats, f64)> {
-    use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltSettings, MltTarget};
+    use metropolis::{direct_spp_for, render_targets, Bootstrap, ChainSet, ChainsResult, DirectPass, MltSettings};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let pixels = w as u64 * h as u64;
     let settings = MltSettings { seed, ..MltSettings::default() };
-    let targets = render_targets(scene, MltTarget::Multiplexed, scene.settings.max_depth);
+    let depth = scene.settings.max_depth;
+    let targets = render_targets(scene, metropolis::MltTarget::Multiplexed, depth);
     let t = Instant::now();
-    // The depth-0 pass and the bootstrap count against the budget, as they would for a user.
-    let direct = metropolis::render::direct_image(scene, seed);
+    // The bootstrap counts against the budget, as it would for a user.
     let bootstrap = Bootstrap::new(&targets, &settings)?;
     let boot = t.elapsed().as_secs_f64();
     let mut set = ChainSet::start(&targets, &bootstrap, &settings, 0..settings.chains)?;
     let mut total = ChainsResult::new(w, h);
-    // The time budget includes the bootstrap, as a user's would.
+    let mut direct = DirectPass::new(scene, seed, depth);
+    // Rounds of one mutation per pixel, each followed by the direct pass's share, as `caustic render`.
     while t.elapsed().as_secs_f64() < seconds || total.mutations == 0 {
         total.merge(&set.run(&targets, &settings, pixels, w, h));
+        let spp = direct_spp_for(settings.direct_ratio, total.mutations, pixels);
+        direct.advance_to(scene, spp, &Progress::default());
     }
-    let image = total.image(bootstrap.b.mean, total.mutations).iter().zip(&direct).map(|(a, d)| *a + *d).collect();
+    let image =
+        total.image(bootstrap.b.mean, total.mutations).iter().zip(&direct.image()).map(|(a, d)| *a + *d).collect();
     Ok((image, total.mutations, total.total_stats(), boot))
 }
 

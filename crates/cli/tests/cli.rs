@@ -203,7 +203,7 @@ fn mlt_shards_merge_to_the_single_run_and_threads_do_not_matter() {
     let o = caustic(&mlt_args(s, single.to_str().unwrap(), &["--threads", "2"]));
     assert!(o.status.success(), "{}", stderr(&o));
     let report = std::fs::read_to_string(single.with_extension("report.txt")).unwrap();
-    for needle in ["b   ", "acceptance", "rejected invalid", "R-hat mean luminance", "bootstrap"] {
+    for needle in ["b   ", "acceptance", "rejected invalid", "R-hat top-left quadrant", "direct pass", "bootstrap"] {
         assert!(report.contains(needle), "report lacks {needle}: {report}");
     }
     assert!(single.with_extension("error.exr").exists());

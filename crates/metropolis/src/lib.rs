@@ -22,6 +22,7 @@
 pub mod analytic;
 mod bootstrap;
 mod chain;
+pub mod direct;
 mod error;
 mod mutation;
 mod primary_sample;
@@ -34,10 +35,11 @@ mod target;
 
 pub use bootstrap::{Bootstrap, Estimate};
 pub use chain::{replay, Chain, ChainStats};
+pub use direct::{direct_spp_for, DirectPass, CHAIN_MIN_DEPTH};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleState};
-pub use render::{direct_estimator, render_targets, MltTarget, RenderTarget};
+pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,
     ChainsResult,

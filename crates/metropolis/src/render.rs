@@ -9,14 +9,15 @@
 //! In every case f is the luminance of the sum of the state's splats, and the splats cover the whole
 //! image (the raster position is part of the state).
 //!
-//! The targets carry paths of depth 1 and more. Depth 0, the emitters the camera sees directly, is
-//! left to an ordinary per-pixel estimator ([`direct_estimator`]): it costs one ray per sample, and
-//! estimating it through the bootstrap instead makes b (and so the image's brightness) noisy, since
-//! only the few states that land on a light carry it.
+//! The targets carry paths of [`CHAIN_MIN_DEPTH`] (2) scattering events and more. Shorter paths,
+//! emitters seen directly and direct lighting, are the [direct pass](crate::direct)'s: a per-pixel
+//! estimator with next-event estimation renders them with far less noise per unit of time than
+//! chains would, and keeps them out of the bootstrap's b.
 //!
 //! Settings come from the command line (`--mlt-target multiplexed|bdpt|pt`, `--max-depth`); a scene
 //! needs nothing extra.
 
+use crate::direct::CHAIN_MIN_DEPTH;
 use crate::target::{Evaluation, Target};
 use pathspace::integrators::bdpt::{evaluate_full_from, evaluate_strategy, BdptSettings, PathContribution};
 use pathspace::integrators::pt::{self, PtSettings};
@@ -65,60 +66,33 @@ impl<'a> RenderTarget<'a> {
     }
 }
 
-/// The targets of `kind` for `scene` with paths of 1 to `max_depth` scattering events: one per depth
-/// for the multiplexed target, else one. Empty when `max_depth` is 0.
+/// The targets of `kind` for `scene` with paths of [`CHAIN_MIN_DEPTH`] to `max_depth` scattering
+/// events: one per depth for the multiplexed target, else one. Empty when `max_depth` is below
+/// [`CHAIN_MIN_DEPTH`].
 pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<RenderTarget<'_>> {
     let make = |kind| RenderTarget { scene, kind, rays: AtomicU64::new(0) };
-    if max_depth == 0 {
+    if max_depth < CHAIN_MIN_DEPTH {
         return Vec::new();
     }
     match kind {
-        MltTarget::Multiplexed => (1..=max_depth).map(|d| make(Kind::Strategy(d))).collect(),
+        MltTarget::Multiplexed => (CHAIN_MIN_DEPTH..=max_depth).map(|d| make(Kind::Strategy(d))).collect(),
         MltTarget::Bdpt => vec![make(Kind::Full(BdptSettings { max_depth }))],
-        MltTarget::Pt => {
-            vec![make(Kind::Unidirectional(PtSettings { max_depth, min_depth: 1, ..PtSettings::default() }))]
-        }
+        MltTarget::Pt => vec![make(Kind::Unidirectional(PtSettings {
+            max_depth,
+            min_depth: CHAIN_MIN_DEPTH,
+            ..PtSettings::default()
+        }))],
     }
-}
-
-/// The per-pixel estimator of depth 0 (emitters seen directly) that completes the chains' image.
-pub fn direct_estimator() -> pathspace::integrators::pt::PathTracer {
-    pathspace::integrators::pt::PathTracer { settings: PtSettings { max_depth: 0, ..PtSettings::default() } }
 }
 
 impl Target for RenderTarget<'_> {
     fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let c: PathContribution = match self.kind {
             Kind::Strategy(depth) => evaluate_strategy(self.scene, depth, None, sampler),
-            Kind::Full(settings) => evaluate_full_from(self.scene, &settings, 1, sampler),
+            Kind::Full(settings) => evaluate_full_from(self.scene, &settings, CHAIN_MIN_DEPTH, sampler),
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
         };
         self.rays.fetch_add(c.rays.extension + c.rays.shadow, Ordering::Relaxed);
         Evaluation { f: c.contribution, splats: c.splats }
     }
-}
-
-/// Samples per pixel of the depth-0 pass (one ray per sample): at least 64, and at least 2^22
-/// samples over the image, so small images get a precise depth 0 too (a second or so of rays).
-pub fn direct_spp(pixels: u64) -> u32 {
-    (1u64 << 22).div_ceil(pixels.max(1)).clamp(64, 1 << 16) as u32
-}
-
-/// The depth-0 image, emitters seen directly, from [`direct_estimator`] with seeds of its own; it
-/// completes the chains' image of depths 1 and more.
-pub fn direct_image(scene: &Scene, seed: u64) -> Vec<pathspace::color::Rgb> {
-    let mut film = pathspace::film::Film::new(scene.camera.width, scene.camera.height);
-    let progress = pathspace::integrators::Progress::default();
-    let spp = direct_spp(scene.camera.width as u64 * scene.camera.height as u64);
-    let _ = pathspace::integrators::render_pass(
-        scene,
-        &direct_estimator(),
-        seed ^ 0xd1ec_7000,
-        0,
-        spp,
-        &mut film,
-        &progress,
-    );
-    let s = 1.0 / spp as f64;
-    film.image(s, s)
 }

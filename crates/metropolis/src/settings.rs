@@ -8,6 +8,7 @@
 //! | `large_step_prob` | probability that a proposal redraws every coordinate | 0.3 |
 //! | `sigma` | standard deviation of a small step in primary sample space | 0.01 |
 //! | `seed` | global seed of every generator | 0 |
+//! | `direct_ratio` | samples per pixel of the [direct pass](crate::direct) per mutation per pixel | 1 |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -19,6 +20,7 @@
 //!     large_step_prob: 0.3,
 //!     sigma: 0.01,
 //!     seed: 0,
+//!     direct_ratio: 1.0,
 //! )
 //! ```
 
@@ -41,11 +43,23 @@ pub struct MltSettings {
     pub sigma: f32,
     /// Global seed. Default 0.
     pub seed: u64,
+    /// Samples per pixel of the direct pass (paths of depth 0 and 1) per mutation per pixel.
+    /// Default 1: a direct sample costs a fraction of a mutation (on `ring`, 0.5, 2 and 8 gave
+    /// relative errors 0.049, 0.053 and 0.088 after 8 s: the chains' error dominates).
+    pub direct_ratio: f64,
 }
 
 impl Default for MltSettings {
     fn default() -> Self {
-        Self { mutations_per_pixel: 100, chains: 1000, bootstrap: 100_000, large_step_prob: 0.3, sigma: 0.01, seed: 0 }
+        Self {
+            mutations_per_pixel: 100,
+            chains: 1000,
+            bootstrap: 100_000,
+            large_step_prob: 0.3,
+            sigma: 0.01,
+            seed: 0,
+            direct_ratio: 1.0,
+        }
     }
 }
 
@@ -64,6 +78,9 @@ impl MltSettings {
         }
         if !(self.sigma > 0.0 && self.sigma.is_finite()) {
             return bad("sigma must be positive and finite");
+        }
+        if !(self.direct_ratio > 0.0 && self.direct_ratio.is_finite()) {
+            return bad("direct_ratio must be positive and finite");
         }
         Ok(())
     }
@@ -91,6 +108,8 @@ mod tests {
         assert!(MltSettings { sigma: 0.0, ..Default::default() }.validate().is_err());
         assert!(MltSettings { large_step_prob: 1.5, ..Default::default() }.validate().is_err());
         assert!(MltSettings { chains: 0, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { direct_ratio: 0.0, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { direct_ratio: f64::NAN, ..Default::default() }.validate().is_err());
         assert!(MltSettings::default().validate().is_ok());
     }
 }

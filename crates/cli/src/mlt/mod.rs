@@ -10,9 +10,10 @@ use crate::render::Outcome;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::ProgressBar;
-use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltError, MltSettings, MltTarget};
+use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, DirectPass, MltError, MltSettings, MltTarget};
 use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
+use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -50,6 +51,10 @@ pub struct MltArgs {
     /// Standard deviation of a small step.
     #[arg(long, default_value_t = 0.01)]
     pub sigma: f32,
+    /// Samples per pixel of the direct pass (emitters seen directly and direct lighting, rendered
+    /// per pixel beside the chains) per mutation per pixel.
+    #[arg(long, default_value_t = 1.0)]
+    pub direct_ratio: f64,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -61,11 +66,7 @@ pub struct MltArgs {
 /// Independent groups of chains for the convergence check.
 const GROUPS: usize = 8;
 
-fn direct_image(scene: &Scene, seed: u64) -> Vec<Rgb> {
-    metropolis::render::direct_image(scene, seed)
-}
-
-/// Chains' image plus the depth-0 image.
+/// Chains' image plus the direct pass's image.
 pub fn add_images(a: &[Rgb], b: &[Rgb]) -> Vec<Rgb> {
     a.iter().zip(b).map(|(x, y)| *x + *y).collect()
 }
@@ -128,6 +129,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         large_step_prob: a.large_step_prob,
         sigma: a.sigma,
         seed: job.seed,
+        direct_ratio: a.direct_ratio,
     };
     settings.validate()?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
@@ -144,16 +146,17 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         TargetArg::Bdpt => MltTarget::Bdpt,
         TargetArg::Pt => MltTarget::Pt,
     };
-    // Until the first round of chains has run there is nothing to save: a signal during the depth-0
-    // image, the bootstrap or the chains' start (none of which can stop part-way) ends the process.
+    // Until the first round of chains has run there is nothing to save: a signal during the bootstrap
+    // or the chains' start (neither of which can stop part-way) ends the process.
     job.interrupt.set_nothing_to_save(true);
     if job.interrupt.requested() {
         eprintln!("interrupted before any work completed: no image written");
         return Ok(Outcome::Interrupted);
     }
     let targets = render_targets(scene, kind, job.max_depth);
-    let direct = pool.install(|| direct_image(scene, job.seed));
-    let direct_is_black = direct.iter().all(|p| *p == Rgb::ZERO);
+    // The direct pass belongs to the render once: shard 0 (or an unsharded render) runs it.
+    let runs_direct = shard.is_none_or(|s| s.0 == 0);
+    let mut direct = DirectPass::new(scene, job.seed, job.max_depth);
 
     let t0 = Instant::now();
     let bootstrap = match if targets.is_empty() {
@@ -163,15 +166,17 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     } {
         Ok(b) => b,
         Err(MltError::NoLight { states, invalid }) => {
-            if direct_is_black {
-                eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0, and no light is seen directly; writing a black image");
-            } else {
-                eprintln!("b = 0 for paths of depth 1 and more ({states} bootstrap paths carry nothing): the image holds only the emitters seen directly");
-            }
             job.interrupt.set_nothing_to_save(false);
-            write_exr(job.output, w, h, &direct)?;
-            write_png(&job.output.with_extension("png"), w, h, &direct, job.exposure)?;
-            return Ok(if job.interrupt.requested() { Outcome::Interrupted } else { Outcome::Complete });
+            let interrupted = direct_only(job, &settings, &mut direct, pool, t0)?;
+            let image = direct.image();
+            if image.iter().all(|p| *p == Rgb::ZERO) {
+                eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0, and the direct pass ({} samples per pixel) found no light either; writing a black image", direct.spp());
+            } else {
+                eprintln!("b = 0 for paths of depth {} and more ({states} bootstrap paths carry nothing): the image holds only the direct pass (depths 0 and 1, {} samples per pixel)", metropolis::CHAIN_MIN_DEPTH, direct.spp());
+            }
+            write_exr(job.output, w, h, &image)?;
+            write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
+            return Ok(if interrupted || job.interrupt.requested() { Outcome::Interrupted } else { Outcome::Complete });
         }
         Err(e) => return Err(e.into()),
     };
@@ -227,6 +232,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     let mut last_snapshot = Instant::now();
     let mut r = 0u64;
     let mut interrupted = false;
+    let mut direct_rays = 0u64;
     while r < rounds {
         if job.interrupt.requested() {
             interrupted = true;
@@ -248,6 +254,12 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         });
         all_mutations += rt;
         r += 1;
+        if runs_direct {
+            let spp = metropolis::direct_spp_for(settings.direct_ratio, all_mutations, pixels);
+            if let Some(rays) = pool.install(|| direct.advance_to(scene, spp, &Progress::default())) {
+                direct_rays += rays.extension + rays.shadow;
+            }
+        }
         if job.time.is_some() {
             bar.set_position((t1.elapsed().as_secs_f64() * 10.0) as u64);
         } else {
@@ -256,7 +268,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         if let Some(every) = a.snapshot_every {
             if last_snapshot.elapsed().as_secs_f64() >= every && shard.is_none() {
                 let total = merged(&group_results, w, h);
-                let img = add_images(&total.image(bootstrap.b.mean, all_mutations), &direct);
+                let img = add_images(&total.image(bootstrap.b.mean, all_mutations), &direct.image());
                 write_exr(job.output, w, h, &img)?;
                 write_png(&job.output.with_extension("png"), w, h, &img, job.exposure)?;
                 last_snapshot = Instant::now();
@@ -278,7 +290,8 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     let shard_mutations = total.mutations;
     // A shard's own preview is calibrated by the mutations its chains ran; the full render by all.
     let chains_image = total.image(bootstrap.b.mean, if shard.is_some() { shard_mutations } else { all_mutations });
-    let image = add_images(&chains_image, &direct);
+    let direct_image = direct.image();
+    let image = add_images(&chains_image, &direct_image);
     write_exr(job.output, w, h, &image)?;
     write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
     if interrupted && shard.is_some() {
@@ -300,12 +313,12 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             chains: (range.start, range.end),
             mutations: shard_mutations,
             dropped: total.sums.dropped(),
-            direct_spp: metropolis::render::direct_spp(pixels),
+            direct_spp: metropolis::direct_spp_for(settings.direct_ratio, all_mutations, pixels),
         };
         shard::write(job.output, &record, &total.sums)?;
-        // The depth-0 image belongs to the render once: shard 0 carries it.
+        // The direct pass belongs to the render once: shard 0 carries it.
         if s.0 == 0 {
-            write_exr(&shard::direct_path(job.output), w, h, &direct)?;
+            write_exr(&shard::direct_path(job.output), w, h, &direct_image)?;
         }
     }
 
@@ -327,8 +340,8 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
         bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
     );
-    for (d, e) in bootstrap.per_target.iter().enumerate() {
-        if targets.len() > 1 {
+    for (t, e) in targets.iter().zip(&bootstrap.per_target) {
+        if let (Some(d), true) = (t.depth(), targets.len() > 1) {
             let _ = writeln!(text, "  b[depth {d:>2}]    {:.6e} +- {:.2e}", e.mean, e.std_error);
         }
     }
@@ -365,8 +378,8 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
                 per[c.target()].merge(&c.stats);
             }
         }
-        for (d, s) in per.iter().enumerate() {
-            if s.proposed() > 0 {
+        for (t, s) in targets.iter().zip(&per) {
+            if let (Some(d), true) = (t.depth(), s.proposed() > 0) {
                 let _ = writeln!(
                     text,
                     "  depth {d:>2}       acceptance {:.4} over {} proposals",
@@ -377,12 +390,19 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         }
     }
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
-    let _ = writeln!(
-        text,
-        "depth 0          emitters seen directly: {} samples per pixel, mean luminance {:.6e} (not in b)",
-        metropolis::render::direct_spp(pixels),
-        direct.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64
-    );
+    if runs_direct {
+        let _ = writeln!(
+            text,
+            "direct pass      depths 0 and 1 per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
+            direct.spp(),
+            settings.direct_ratio,
+            direct_rays as f64 / 1e6,
+            direct_image.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / pixels as f64,
+            direct.dropped()
+        );
+    } else {
+        let _ = writeln!(text, "direct pass      run by shard 0");
+    }
     let _ = writeln!(text, "dropped splats   {}", total.sums.dropped());
     if interrupted {
         let _ = writeln!(text, "interrupted      after {r} rounds; calibrated by the {all_mutations} mutations run");
@@ -401,7 +421,9 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         sets.len(),
         series.first().map_or(0, |s| s.len())
     );
-    for (k, name) in names.iter().enumerate() {
+    // The whole image's mean luminance is b in every round by construction (each step splats a
+    // luminance of exactly 1, weighted per depth), so only the quadrants say anything about mixing.
+    for (k, name) in names.iter().enumerate().skip(1) {
         let per_group: Vec<Vec<f64>> = series.iter().map(|s| s.iter().map(|v| v[k]).collect()).collect();
         match report::r_hat(&per_group) {
             Some(rh) => {
@@ -436,4 +458,33 @@ fn merged(groups: &[ChainsResult], w: u32, h: u32) -> ChainsResult {
         total.merge(g);
     }
     total
+}
+
+/// The direct pass alone, for a render whose chains carry nothing (b = 0): as many samples as the
+/// chains' mutations would have given, or passes until the time budget is spent. Returns whether an
+/// interrupt stopped it.
+fn direct_only(
+    job: &Job,
+    settings: &MltSettings,
+    direct: &mut DirectPass,
+    pool: &rayon::ThreadPool,
+    start: Instant,
+) -> Result<bool> {
+    let pixels = job.scene.camera.width as u64 * job.scene.camera.height as u64;
+    let step = metropolis::direct_spp_for(settings.direct_ratio, pixels, pixels);
+    let goal = match job.time {
+        Some(_) => u32::MAX,
+        None => metropolis::direct_spp_for(settings.direct_ratio, settings.total_mutations(pixels), pixels),
+    };
+    while direct.spp() < goal {
+        if job.interrupt.requested() && direct.spp() > 0 {
+            return Ok(true);
+        }
+        if job.time.is_some_and(|t| start.elapsed() >= t) && direct.spp() > 0 {
+            break;
+        }
+        let next = direct.spp().saturating_add(step).min(goal);
+        pool.install(|| direct.advance_to(job.scene, next, &Progress::default()));
+    }
+    Ok(false)
 }

@@ -7,6 +7,7 @@
 //! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters
 //! some (not all) of the noise of a shared machine.
 
+mod errors;
 mod plot;
 pub mod refs;
 mod scenes;
@@ -256,13 +257,23 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Metropolis (multiplexed, default settings) for `seconds` after its bootstrap: the calibrated image,
-/// the mutations run, the acceptance rates and the bootstrap time.
-pub fn mlt_for(
-    scene: &Scene,
-    seconds: f64,
-    seed: u64,
-) -> anyhow::Result<(Vec<pathspace::color::Rgb>, u64, metropolis::ChainStats, f64)> {
+/// What [`mlt_for`] gives: the calibrated image, the mutations run, the acceptance counts, the
+/// bootstrap time and the dropped splats and samples.
+pub struct MltRun {
+    /// Calibrated image (chains plus direct pass).
+    pub image: Vec<pathspace::color::Rgb>,
+    /// Mutations run.
+    pub mutations: u64,
+    /// Acceptance counts.
+    pub stats: metropolis::ChainStats,
+    /// Seconds of the bootstrap.
+    pub bootstrap_seconds: f64,
+    /// Non-finite splats and direct samples dropped.
+    pub dropped: u64,
+}
+
+/// Metropolis (multiplexed, default settings) for `seconds`, its bootstrap included.
+pub fn mlt_for(scene: &Scene, seconds: f64, seed: u64) -> anyhow::Result<MltRun> {
     use metropolis::{direct_spp_for, render_targets, Bootstrap, ChainSet, ChainsResult, DirectPass, MltSettings};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let pixels = w as u64 * h as u64;
@@ -284,7 +295,13 @@ pub fn mlt_for(
     }
     let image =
         total.image(bootstrap.b.mean, total.mutations).iter().zip(&direct.image()).map(|(a, d)| *a + *d).collect();
-    Ok((image, total.mutations, total.total_stats(), boot))
+    Ok(MltRun {
+        image,
+        mutations: total.mutations,
+        stats: total.total_stats(),
+        bootstrap_seconds: boot,
+        dropped: total.sums.dropped() + direct.dropped(),
+    })
 }
 
 /// Relative MSE of the path tracer, BDPT and MLT after `seconds` each (all threads), against a BDPT
@@ -342,12 +359,12 @@ pub fn bench_equal_time(
         );
         errors.push(m.rel_mse);
     }
-    let (px, mutations, stats, boot) =
+    let MltRun { image: px, mutations, stats, bootstrap_seconds: boot, .. } =
         pool(rayon::current_num_threads())?.install(|| mlt_for(scene, seconds, scene.settings.seed))?;
     let m = metrics::compare(&px, &reference_image);
     let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };
     println!(
-        "  {:<12} {seconds:.0} s: {:>7.1} mutations/pixel ({:.3} M/s after {boot:.2} s of depth-0 pass and bootstrap), relative MSE {:.4e}, mean luminance {:.5}",
+        "  {:<12} {seconds:.0} s: {:>7.1} mutations/pixel ({:.3} M/s after {boot:.2} s of bootstrap), relative MSE {:.4e}, mean luminance {:.5}",
         "mlt",
         mutations as f64 / (w as f64 * h as f64),
         mutations as f64 / (seconds - boot).max(1e-3) / 1e6,

@@ -30,9 +30,12 @@ pub struct RefsArgs {
     /// Independent batches (seeds) per scene; at least 2, for the error estimate.
     #[arg(long, default_value_t = 8)]
     pub batches: u32,
-    /// Integrator of the references.
-    #[arg(long, default_value = "bdpt", value_parser = ["pt", "bdpt"])]
+    /// Integrator of the references (mlt batches are weighted by their mutations).
+    #[arg(long, default_value = "bdpt", value_parser = ["pt", "bdpt", "mlt"])]
     pub integrator: String,
+    /// Image width in pixels (the height keeps the scene's aspect), as `caustic trade run --width`.
+    #[arg(long, default_value_t = 128)]
+    pub width: u32,
 }
 
 /// The mean of independent batches, weighted by their sample counts, and the estimated relative MSE
@@ -73,7 +76,7 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
     anyhow::ensure!(a.time > 0.0, "--time must be > 0, got {}", a.time);
     std::fs::create_dir_all(&a.out_dir).with_context(|| format!("creating {}", a.out_dir.display()))?;
     for path in &a.scenes {
-        let scene = pathspace::scene::load_scene(path)?;
+        let scene = super::trade::load_at_width(path, a.width)?;
         let name = super::trade::scene_name(path);
         let (w, h) = (scene.camera.width, scene.camera.height);
         let depth = scene.settings.max_depth;
@@ -86,6 +89,13 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         let mut dropped = 0;
         for k in 0..a.batches {
             let seed = 0x5eed_0000 + k as u64;
+            if a.integrator == "mlt" {
+                let run = super::mlt_for(&scene, per_batch, seed)?;
+                let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
+                dropped += run.dropped;
+                batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));
+                continue;
+            }
             let (film, done, _) = crate::render::render_with(
                 &scene,
                 est,
@@ -113,7 +123,8 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         writeln!(t, "threads = {}", rayon::current_num_threads())?;
         writeln!(t, "batches = {} (seeds 0x5eed0000 + k), {per_batch:.1} s each", a.batches)?;
         writeln!(t, "wall_seconds = {wall:.1}")?;
-        writeln!(t, "samples_per_pixel = {total} (per batch: {})", spp.join(", "))?;
+        let unit = if a.integrator == "mlt" { "mutations_per_pixel" } else { "samples_per_pixel" };
+        writeln!(t, "{unit} = {total} (per batch: {})", spp.join(", "))?;
         writeln!(t, "dropped_samples = {dropped}")?;
         writeln!(t, "mean_luminance = {lum:.6}")?;
         writeln!(t, "# relative MSE of the mean against the converged image, estimated from the batches' spread")?;

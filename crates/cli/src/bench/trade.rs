@@ -2,7 +2,10 @@
 //! MLT), a ladder of time budgets over several seeds; each render's relative MSE and mean-luminance
 //! error against the scene's reference (`caustic trade refs`), the samples or mutations it ran, a CSV
 //! and a log-log plot per scene, and a summary: the time each integrator needs to reach the path
-//! tracer's error at the longest budget, interpolated on the log-log curve, and the ratio.
+//! tracer's error at the longest budget, interpolated on the log-log curve, and the ratio. Every scene
+//! renders at `--width` (128) pixels wide. For the longest budget it also prints where each
+//! integrator's error lies (dark, middle, bright third of the pixels) and writes
+//! `<scene>-errors.png`: the reference and each integrator's image, and each one's error map below.
 
 use super::refs::{read_reference, recorded_error, RefsArgs};
 use anyhow::Context;
@@ -34,8 +37,11 @@ pub enum TradeAction {
 #[derive(clap::Args, Debug, Clone)]
 pub struct RunArgs {
     /// Scenes to measure.
-    #[arg(default_values = ["scenes/cornell-caustics.ron", "scenes/pool.ron", "scenes/door.ron", "scenes/ring.ron", "scenes/glossy-caustics.ron"])]
+    #[arg(default_values = SUITE)]
     pub scenes: Vec<PathBuf>,
+    /// Image width in pixels the scenes are rendered at (the height keeps the scene's aspect).
+    #[arg(long, default_value_t = 128)]
+    pub width: u32,
     /// Time budgets in seconds, comma-separated.
     #[arg(long, default_value = "1,2,4,8,16,32")]
     pub budgets: String,
@@ -51,6 +57,28 @@ pub struct RunArgs {
     /// Output folder: `<scene>.csv`, `<scene>.svg`, `summary.md`.
     #[arg(long, default_value = "out/trade")]
     pub out_dir: PathBuf,
+}
+
+/// The scene suite, in the order of scenes/README.md.
+pub const SUITE: [&str; 7] = [
+    "scenes/cornell-diffuse.ron",
+    "scenes/cornell-caustics.ron",
+    "scenes/point-caustic.ron",
+    "scenes/pool.ron",
+    "scenes/door.ron",
+    "scenes/ring.ron",
+    "scenes/glossy-caustics.ron",
+];
+
+/// Loads a scene and sets its image to `width` pixels wide, the height keeping its aspect (at least
+/// one pixel): the benchmark measures every scene at one small size.
+pub fn load_at_width(path: &std::path::Path, width: u32) -> anyhow::Result<pathspace::scene::Scene> {
+    anyhow::ensure!(width >= 1, "--width must be at least 1");
+    let mut scene = pathspace::scene::load_scene(path)?;
+    let (w, h) = (scene.camera.width as u64, scene.camera.height as u64);
+    scene.camera.height = ((h * width as u64 + w / 2) / w).max(1) as u32;
+    scene.camera.width = width;
+    Ok(scene)
 }
 
 /// Runs `caustic trade`.
@@ -216,8 +244,8 @@ fn render_for(
         "pt" => &pt,
         "bdpt" => &bdpt,
         _ => {
-            let (img, mutations, _, _) = super::mlt_for(scene, seconds, seed)?;
-            return Ok((img, mutations as f64 / (w as f64 * h as f64)));
+            let run = super::mlt_for(scene, seconds, seed)?;
+            return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
         }
     };
     // Passes of one sample per pixel, so a budget ends within one pass of its time (the renderer's
@@ -304,7 +332,7 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
     // Check every scene and reference before spending minutes on the first.
     let mut jobs = Vec::new();
     for path in &a.scenes {
-        let scene = pathspace::scene::load_scene(path)?;
+        let scene = load_at_width(path, a.width)?;
         let name = scene_name(path);
         let ref_path = find_reference(&a.refs, &name)?;
         let reference = read_reference(&ref_path, scene.camera.width, scene.camera.height)?;
@@ -321,6 +349,9 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         let floor = recorded_error(ref_path).map_or("not recorded".into(), |e| format!("{e:.2e}"));
         println!("\n{name}: reference {} (its estimated relative MSE {floor})", ref_path.display());
         let mut rows = Vec::new();
+        // The first seed's image at the longest budget, per integrator, for the error pictures.
+        let mut longest: Vec<Vec<pathspace::color::Rgb>> = Vec::new();
+        let top = budgets.iter().copied().fold(0.0, f64::max);
         for integ in &integrators {
             for &budget in &budgets {
                 for k in 0..a.seeds {
@@ -347,6 +378,16 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
                         100.0 * row.lum_error()
                     );
                     rows.push(row);
+                    if k == 0 && budget == top {
+                        let [dark, mid, bright] = super::errors::error_by_brightness(&img, reference);
+                        println!(
+                            "    share of its relative MSE in the dark / middle / bright third of the pixels: {:.0}% / {:.0}% / {:.0}%",
+                            100.0 * dark,
+                            100.0 * mid,
+                            100.0 * bright
+                        );
+                        longest.push(img);
+                    }
                 }
             }
         }
@@ -354,6 +395,14 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         let svg = a.out_dir.join(format!("{name}.svg"));
         super::plot::error_vs_time(&svg, name, &rows, &integrators)?;
         println!("  wrote {} and {}", a.out_dir.join(format!("{name}.csv")).display(), svg.display());
+        let pictures = a.out_dir.join(format!("{name}-errors.png"));
+        let views: Vec<&[pathspace::color::Rgb]> = longest.iter().map(|v| v.as_slice()).collect();
+        super::errors::write_side_by_side(&pictures, scene.camera.width, scene.camera.height, reference, &views)?;
+        println!(
+            "  wrote {}: reference, then {} after {top} s (seed 1000); below, each one's per-pixel relative error",
+            pictures.display(),
+            integrators.join(", ")
+        );
         if let Some(s) = summarize(name, &rows, &integrators) {
             sums.push(s);
         }

@@ -268,6 +268,47 @@ fn find_reference(dirs: &[PathBuf], name: &str) -> anyhow::Result<PathBuf> {
     })
 }
 
+/// Least-squares slope of log error against log time over the points from `from_seconds` on: -1 is
+/// the Monte Carlo rate of an unbiased estimator, 0 an error that does not fall. None with fewer
+/// than two such points or a non-positive error among them.
+pub fn log_slope(points: &[(f64, f64)], from_seconds: f64) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = points.iter().filter(|p| p.0 >= from_seconds).copied().collect();
+    if pts.len() < 2 || pts.iter().any(|p| !(p.0 > 0.0 && p.1 > 0.0)) {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0.ln()).sum::<f64>() / n, pts.iter().map(|p| p.1.ln()).sum::<f64>() / n);
+    let sxy: f64 = pts.iter().map(|p| (p.0.ln() - mx) * (p.1.ln() - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0.ln() - mx).powi(2)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The convergence table: per scene, the reference's own estimated error and each integrator's
+/// log-log slope over the budgets from an eighth of the longest on, with its mean |luminance error|
+/// at the longest budget.
+pub fn slope_table(scenes: &[(String, Option<f64>, Vec<Row>)], integrators: &[String]) -> String {
+    let mut s = String::from("| scene | reference error |");
+    for i in integrators {
+        let _ = write!(s, " {} slope | {} luminance error |", i.to_uppercase(), i.to_uppercase());
+    }
+    s.push('\n');
+    s.push_str(&"|---".repeat(2 + 2 * integrators.len()));
+    s.push_str("|\n");
+    for (scene, floor, rows) in scenes {
+        let top = rows.iter().map(|r| r.budget).fold(0.0, f64::max);
+        let _ = write!(s, "| {scene} | {} |", floor.map_or("-".into(), |e| format!("{e:.1e}")));
+        for i in integrators {
+            let c = curve(rows, i);
+            let pts: Vec<(f64, f64)> = c.iter().map(|p| (p.0, p.1)).collect();
+            let slope = log_slope(&pts, top / 8.0 * 0.9).map_or("-".into(), |v| format!("{v:.2}"));
+            let lum = c.last().map_or("-".into(), |p| format!("{:.2}%", 100.0 * p.2));
+            let _ = write!(s, " {slope} | {lum} |");
+        }
+        s.push('\n');
+    }
+    s
+}
+
 /// One summary line per scene and integrator.
 #[derive(Clone, Debug)]
 pub struct Summary {
@@ -345,6 +386,7 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         rayon::current_num_threads()
     );
     let mut sums = Vec::new();
+    let mut all_rows = Vec::new();
     for (name, scene, ref_path, reference) in &jobs {
         let floor = recorded_error(ref_path).map_or("not recorded".into(), |e| format!("{e:.2e}"));
         println!("\n{name}: reference {} (its estimated relative MSE {floor})", ref_path.display());
@@ -406,10 +448,15 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         if let Some(s) = summarize(name, &rows, &integrators) {
             sums.push(s);
         }
+        all_rows.push((name.clone(), recorded_error(ref_path), rows));
     }
     let table = summary_table(&sums);
-    std::fs::write(a.out_dir.join("summary.md"), &table)?;
+    let slopes = slope_table(&all_rows, &integrators);
+    std::fs::write(a.out_dir.join("summary.md"), format!("{table}\n{slopes}"))?;
     println!("\ntime to reach the path tracer's error at its longest budget:\n{table}");
+    println!(
+        "log-log slope of the error from an eighth of the longest budget on (-1: the Monte Carlo rate):\n{slopes}"
+    );
     Ok(())
 }
 
@@ -460,6 +507,19 @@ mod tests {
         assert!(time_to_error(&bumpy, 0.3).unwrap().seconds() < 2.0);
         assert_eq!(time_to_error(&[], 1.0), None);
         assert_eq!(time_to_error(&pts, 0.0), None);
+    }
+
+    #[test]
+    fn slopes_of_falling_and_flat_errors() {
+        let falling: Vec<(f64, f64)> = [1.0, 2.0, 4.0, 8.0].iter().map(|&t| (t, 3.0 / t)).collect();
+        assert!((log_slope(&falling, 0.0).unwrap() + 1.0).abs() < 1e-12);
+        let flat: Vec<(f64, f64)> = [1.0, 2.0, 4.0].iter().map(|&t| (t, 0.5)).collect();
+        assert!(log_slope(&flat, 0.0).unwrap().abs() < 1e-12);
+        assert_eq!(log_slope(&falling, 8.0), None);
+        assert_eq!(log_slope(&[(1.0, 0.0), (2.0, 1.0)], 0.0), None);
+        let rows: Vec<Row> = [1.0, 2.0, 4.0, 8.0].iter().map(|&t| row("pt", t, 0, 1.0 / t)).collect();
+        let table = slope_table(&[("s".into(), Some(1e-4), rows)], &["pt".into()]);
+        assert!(table.contains("| s | 1.0e-4 | -1.00 |"), "{table}");
     }
 
     #[test]

@@ -141,4 +141,34 @@ mod tests {
         let mean = f.sample_sums()[0].x / n as f64;
         assert!((mean - 0.1f32 as f64).abs() / 0.1 < 1e-9);
     }
+
+    #[test]
+    fn a_billion_samples_per_pixel_keep_the_mean_within_1e_minus_6() {
+        // As the renderer accumulates: each pass sums its samples of a pixel in f64, then adds the
+        // pass sum to the film. Values k / 2^24 (exact in f32) give an exact integer reference.
+        let (n, pass) = (1_000_000_000u64, 64u64);
+        let mut f = Film::new(1, 1);
+        let mut state = 0x853c_49e6_748f_ea9bu64;
+        let mut exact = 0u128;
+        let mut single = 0.0f32;
+        for _ in 0..n / pass {
+            let mut sum = 0.0f64;
+            for _ in 0..pass {
+                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                let k = (state >> 40) as u32; // 24 bits
+                exact += k as u128;
+                sum += (k as f32 / (1u32 << 24) as f32) as f64;
+            }
+            f.add_row_sums(0, &[DVec3::splat(sum)]);
+            single += sum as f32;
+        }
+        let exact_mean = exact as f64 / (1u64 << 24) as f64 / n as f64;
+        let mean = f.sample_sums()[0].x / n as f64;
+        let rel = (mean - exact_mean).abs() / exact_mean;
+        assert!(rel < 1e-6, "relative error {rel:e} of the mean after 1e9 samples");
+        // Pass sums added into an f32 film instead miss the bound, so the check can fail.
+        let single_mean = single as f64 / n as f64;
+        let single_rel = (single_mean - exact_mean).abs() / exact_mean;
+        assert!(single_rel > 1e-6, "an f32 film was expected to fail this check: {single_rel:e}");
+    }
 }

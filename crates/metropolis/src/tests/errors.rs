@@ -56,3 +56,37 @@ fn a_non_reproducible_target_fails_the_bootstrap_check() {
     assert!(matches!(err, MltError::BootstrapMismatch { .. }), "{err}");
     assert!(matches!(ChainSet::start(&targets, &boot, &s, 1..3), Err(MltError::ChainRange { .. })));
 }
+
+#[test]
+fn a_chain_whose_start_is_the_only_lit_state_stays_finite_and_calibrated() {
+    use crate::analytic::{Factor, Term};
+    // Light only on x in [0.5, 0.5 + 1e-5), bin 5 of 10: a bootstrap of 20,000 finds it about 0.2
+    // times, so some seed finds it exactly once and every chain starts from that one state.
+    let target = Analytic {
+        dims: 1,
+        bins: 10,
+        terms: vec![Term { weight: 1.0, x: Factor::interval(0.5, 0.5 + 1e-5), y: Factor::ONE }],
+    };
+    let targets = [&target];
+    let (boot, s) = (0..200u64)
+        .find_map(|seed| {
+            let s = MltSettings { chains: 4, bootstrap: 20_000, seed, ..Default::default() };
+            let b = Bootstrap::new(&targets, &s).ok()?;
+            let lit = (0..b.samples).filter(|&i| b.value(i, 0) > 0.0).count();
+            (lit == 1).then_some((b, s))
+        })
+        .expect("some seed's bootstrap finds the lit interval exactly once");
+    // b is that one state's share: f / N.
+    assert!((boot.b.mean * 20_000.0 - 1.0).abs() < 1e-12, "{}", boot.b.mean);
+    let mutations = 20_000;
+    let r = run_chains(&targets, &boot, &s, 0..4, mutations, 10, 1).unwrap();
+    let image = r.image(boot.b.mean, mutations);
+    assert!(image.iter().all(|c| c.is_finite()));
+    // All light stays in the lit bin, and the image integrates to b (mean over 10 bins = b).
+    assert!(image.iter().enumerate().all(|(i, c)| i == 5 || c.y == 0.0), "{image:?}");
+    let mean = image.iter().map(|c| c.y as f64).sum::<f64>() / 10.0;
+    assert!((mean - boot.b.mean).abs() < 1e-6 * boot.b.mean, "{mean} vs b {}", boot.b.mean);
+    // With sigma 0.01 against a support of 1e-5, almost every proposal falls off it and is rejected.
+    let st = r.total_stats();
+    assert!(st.accepted() < st.proposed() / 10, "{st:?}");
+}

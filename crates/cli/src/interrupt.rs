@@ -1,7 +1,8 @@
 //! Ctrl-C and SIGTERM during `caustic render`: the first signal asks the render to stop at the next
 //! safe point (between bands of a path-tracing pass, whose partial pass is then discarded, or between
 //! Metropolis rounds), after which the image of the work completed so far is written, calibrated by
-//! that work alone. A second signal aborts at once with exit code 130 and writes nothing more (files
+//! that work alone, with the checkpoint that `--resume` continues from ([`crate::checkpoint`]). A
+//! second signal aborts at once with exit code 130 and writes nothing more (files
 //! already written stay whole: every output is written to a temporary file and renamed).
 //!
 //! Exit code: 130 (the shell's 128 + SIGINT) after SIGINT, SIGTERM or SIGHUP alike (the handler does not

@@ -1,6 +1,7 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
 mod bench;
+mod checkpoint;
 mod compare;
 mod interrupt;
 mod limits;

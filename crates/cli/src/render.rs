@@ -1,6 +1,8 @@
 //! `caustic render`: load a scene, render it on threads to a sample count or a time budget, and write
-//! the EXR and the PNG preview.
+//! the EXR and the PNG preview; a render stopped before its total leaves a checkpoint that `--resume`
+//! continues from to the image of one uninterrupted render ([`crate::checkpoint`]).
 
+use crate::checkpoint::{self, Checkpoint, Fingerprint, Payload};
 use crate::interrupt::Interrupt;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
@@ -69,6 +71,12 @@ pub struct RenderArgs {
     /// 8 GiB when it cannot be read). A render that would need more is refused before it starts.
     #[arg(long, value_name = "MIB")]
     pub max_memory_mib: Option<u64>,
+    /// Continue the render whose checkpoint (`<output>` with extension `ckpt`, written when a render
+    /// stops before its total) lies beside the output, to `--spp` samples per pixel or
+    /// `--mutations-per-pixel` in all (the same image, bit for bit, as one uninterrupted render), or for
+    /// `--time` more seconds. Every setting that shapes the image must be the checkpoint's.
+    #[arg(long)]
+    pub resume: bool,
     /// Metropolis settings.
     #[command(flatten)]
     pub mlt: crate::mlt::MltArgs,
@@ -114,12 +122,13 @@ pub fn check_writable(path: &Path) -> Result<()> {
 /// budget is kept closely and an interrupt (which discards the pass under way) loses little work.
 const PASS_SAMPLES: u64 = 1 << 17;
 
-/// Samples per pixel of a pass: about [`PASS_SAMPLES`] pixel samples, at least 1 and at most 64, never
-/// more than asked. A function of the image size alone, so an interrupted render's completed passes
-/// are exactly those of a `--spp` render of the same count.
-fn pass_size(pixels: u64, total: Option<u32>) -> u32 {
-    let p = (PASS_SAMPLES / pixels.max(1)).clamp(1, 64) as u32;
-    total.map_or(p, |t| p.min(t.max(1)))
+/// Samples per pixel of a pass: about [`PASS_SAMPLES`] pixel samples, at least 1 and at most 64. A
+/// function of the image size alone: passes start at multiples of it (the last one cut short at the
+/// total), so an interrupted render's completed passes are exactly those of a `--spp` render of the
+/// same count, and a resumed render's passes land on the same sample indices as a straight one's
+/// (the film then adds the same per-pass sums in the same order, bit for bit).
+fn pass_size(pixels: u64) -> u32 {
+    (PASS_SAMPLES / pixels.max(1)).clamp(1, 64) as u32
 }
 
 /// Runs `estimator` to `spp` samples or for `time`; returns the film, the samples per pixel done and
@@ -132,11 +141,28 @@ pub fn render_with(
     time: Option<Duration>,
     progress: &Progress,
 ) -> (Film, u32, RayStats) {
+    let film = Film::new(scene.camera.width, scene.camera.height);
+    render_from(scene, estimator, seed, film, 0, spp, time, progress, &mut |_, _| {})
+}
+
+/// [`render_with`] continued from `film` holding samples `0..done` of every pixel (`done` a multiple
+/// of the pass size, or the total): runs to `spp` samples in all, or for `time` (at least one pass).
+/// `after_pass` sees the film and the samples done after each pass.
+pub fn render_from(
+    scene: &Scene,
+    estimator: &dyn PixelEstimator,
+    seed: u64,
+    mut film: Film,
+    mut done: u32,
+    spp: Option<u32>,
+    time: Option<Duration>,
+    progress: &Progress,
+    after_pass: &mut dyn FnMut(&Film, u32),
+) -> (Film, u32, RayStats) {
     let (w, h) = (scene.camera.width, scene.camera.height);
-    let mut film = Film::new(w, h);
-    let pass = pass_size(w as u64 * h as u64, spp);
+    let pass = pass_size(w as u64 * h as u64);
     let start = Instant::now();
-    let mut done = 0u32;
+    let first = done;
     let mut rays = RayStats::default();
     loop {
         let count = match spp {
@@ -145,7 +171,7 @@ pub fn render_with(
             None => pass,
         };
         if let Some(limit) = time {
-            if start.elapsed() >= limit && done > 0 {
+            if start.elapsed() >= limit && done > first {
                 break;
             }
         }
@@ -154,8 +180,31 @@ pub fn render_with(
             None => break,
         }
         done += count;
+        after_pass(&film, done);
     }
     (film, done, rays)
+}
+
+/// Everything a checkpoint of this render must share with it (see [`crate::checkpoint`]).
+fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w: u32, h: u32) -> Fingerprint {
+    let integrator = a.integrator.to_possible_value().map_or(String::new(), |v| v.get_name().to_string());
+    let f = Fingerprint::default()
+        .with("scene file contents (FNV-1a)", format!("{:016x}", crate::mlt::shard::fnv1a(scene_bytes)))
+        .with("integrator", integrator)
+        .with("seed", seed)
+        .with("max depth", max_depth)
+        .with("resolution", format!("{w}x{h}"));
+    if a.integrator != IntegratorKind::Mlt {
+        return f;
+    }
+    let m = &a.mlt;
+    let target = m.mlt_target.to_possible_value().map_or(String::new(), |v| v.get_name().to_string());
+    f.with("mlt target", target)
+        .with("chains", m.chains)
+        .with("bootstrap", m.bootstrap)
+        .with("large step probability", m.large_step_prob)
+        .with("sigma", m.sigma)
+        .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""))
 }
 
 /// Renders and writes the images.
@@ -181,6 +230,20 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     }
     let spp = if a.time.is_some() { None } else { Some(a.spp.unwrap_or(settings.spp)) };
     let time = a.time.map(Duration::from_secs_f64);
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let scene_bytes = std::fs::read(&a.scene).with_context(|| format!("cannot read {}", a.scene.display()))?;
+    let print = fingerprint(a, &scene_bytes, settings.seed, settings.max_depth, w, h);
+    let ckpt_path = checkpoint::path(&a.output);
+    if a.resume && a.strategies.is_some() {
+        bail!("--strategies cannot be resumed");
+    }
+    let resumed = if a.resume {
+        let c = checkpoint::read(&ckpt_path)?;
+        print.check(&c.fingerprint, &ckpt_path)?;
+        Some(c.payload)
+    } else {
+        None
+    };
 
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = a.threads {
@@ -215,6 +278,11 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         }
         crate::limits::check_mlt(&scene, &a.mlt, settings.max_depth, budget)?;
         let interrupt = Interrupt::install();
+        let resume = match resumed {
+            Some(Payload::Mlt(m)) => Some(m),
+            Some(Payload::Film { .. }) => bail!("{} is not a Metropolis checkpoint", ckpt_path.display()),
+            None => None,
+        };
         let job = crate::mlt::Job {
             scene: &scene,
             scene_path: &a.scene,
@@ -225,12 +293,40 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
             exposure: a.exposure,
             quiet: a.quiet,
             interrupt: &interrupt,
+            checkpoint: crate::mlt::resume::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
         };
         return crate::mlt::run(&job, &a.mlt, &pool);
     }
-    if a.mlt.shard.is_some() || a.mlt.snapshot_every.is_some() {
-        bail!("--shard and --snapshot-every belong to --integrator mlt");
+    if a.mlt.shard.is_some() {
+        bail!("--shard belongs to --integrator mlt");
     }
+    let checkpoint_every = match a.mlt.snapshot_every {
+        Some(s) if !(s.is_finite() && s > 0.0) => {
+            bail!("--snapshot-every must be a positive number of seconds, got {s}")
+        }
+        s => s.map(Duration::from_secs_f64),
+    };
+    let pass = pass_size(w as u64 * h as u64);
+    let (film0, done0) = match resumed {
+        Some(Payload::Film { done, film }) => {
+            if (film.width, film.height) != (w, h) {
+                bail!("{} holds a {}x{} film, the scene is {w}x{h}", ckpt_path.display(), film.width, film.height);
+            }
+            if let Some(n) = spp.filter(|&n| done > n) {
+                bail!("{} already holds {done} spp, more than --spp {n}", ckpt_path.display());
+            }
+            if done % pass != 0 && Some(done) != spp {
+                bail!(
+                    "{} holds {done} spp, not a whole number of passes of {pass}: it cannot be continued exactly",
+                    ckpt_path.display()
+                );
+            }
+            eprintln!("resuming from {} at {done} spp", ckpt_path.display());
+            (film, done)
+        }
+        Some(Payload::Mlt(_)) => bail!("{} is a Metropolis checkpoint", ckpt_path.display()),
+        None => (Film::new(w, h), 0),
+    };
 
     let estimator: Box<dyn PixelEstimator> = match a.integrator {
         IntegratorKind::Pt => {
@@ -240,7 +336,6 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         IntegratorKind::Mlt => unreachable!("handled above"),
     };
 
-    let (w, h) = (scene.camera.width, scene.camera.height);
     let bvh = scene.geometry.bvh_stats();
     eprintln!(
         "{}: {}x{}, {} primitives, BVH built in {:.1} ms, {} lights, {} degenerate triangles dropped",
@@ -272,14 +367,34 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
             .progress_chars("=> "),
     );
     let start = Instant::now();
+    let scene_name = a.scene.display().to_string();
+    let save = |film: &Film, done: u32| {
+        let payload = Payload::Film { done, film: film.clone() };
+        let c = Checkpoint { scene: scene_name.clone(), fingerprint: print.clone(), payload };
+        checkpoint::write(&ckpt_path, &c)
+    };
+    let mut last_save = Instant::now();
+    let mut periodic = |film: &Film, done: u32| {
+        let due = checkpoint_every.is_some_and(|e| last_save.elapsed() >= e);
+        if due && spp.is_none_or(|n| done < n) {
+            if let Err(e) = save(film, done) {
+                eprintln!("warning: {e:#}");
+            }
+            last_save = Instant::now();
+        }
+    };
     let (film, done, rays) = std::thread::scope(|s| {
-        let worker =
-            s.spawn(|| pool.install(|| render_with(&scene, estimator.as_ref(), settings.seed, spp, time, &progress)));
+        let worker = s.spawn(|| {
+            pool.install(|| {
+                let est = estimator.as_ref();
+                render_from(&scene, est, settings.seed, film0, done0, spp, time, &progress, &mut periodic)
+            })
+        });
         while !worker.is_finished() {
             if interrupt.requested() {
                 progress.cancel.store(true, Ordering::Relaxed);
             }
-            let samples = progress.samples.load(Ordering::Relaxed);
+            let samples = progress.samples.load(Ordering::Relaxed) + pixels * done0 as u64;
             if spp.is_some() {
                 bar.set_position(samples);
             } else {
@@ -302,13 +417,28 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     write_exr(&a.output, w, h, &image)?;
     let png = png_path(&a.output);
     write_png(&png, w, h, &image, a.exposure)?;
+    // A render short of its total (time budget, interrupt) leaves a checkpoint; a complete one removes
+    // any stale checkpoint of this output.
+    if spp.is_some_and(|n| done >= n) {
+        let _ = std::fs::remove_file(&ckpt_path);
+    } else {
+        save(&film, done)?;
+        eprintln!("wrote checkpoint {} at {done} spp (continue with --resume)", ckpt_path.display());
+    }
 
-    let samples = pixels * done as u64;
+    let samples = pixels * (done - done0) as u64;
     let total_rays = rays.extension + rays.shadow;
     if interrupted {
         eprintln!("interrupted: completed {done} spp (the pass under way was discarded); the image is the mean of those {done} samples per pixel");
     }
-    eprintln!("rendered {done} spp in {elapsed:.2} s on {threads} threads");
+    if done0 > 0 {
+        eprintln!(
+            "rendered {} spp after the checkpoint's {done0} in {elapsed:.2} s on {threads} threads",
+            done - done0
+        );
+    } else {
+        eprintln!("rendered {done} spp in {elapsed:.2} s on {threads} threads");
+    }
     eprintln!(
         "  {:.3} M samples/s, {:.3} M rays/s ({} extension, {} shadow)",
         samples as f64 / elapsed / 1e6,

@@ -18,7 +18,7 @@
 use crate::bootstrap::Bootstrap;
 use crate::error::MltError;
 use crate::mutation::uniform_f64;
-use crate::primary_sample::PrimarySample;
+use crate::primary_sample::{PrimarySample, SampleSnapshot};
 use crate::seeds::{key, pcg, Domain};
 use crate::settings::MltSettings;
 use crate::target::{Evaluation, Target};
@@ -75,6 +75,29 @@ impl ChainStats {
     }
 }
 
+/// A chain between steps, as plain data (for checkpoints): [`Chain::state`] and
+/// [`Chain::from_state`] round-trip it exactly, so a restored chain continues bit for bit as the
+/// original would have.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainState {
+    /// Chain index.
+    pub index: usize,
+    /// Target (path depth) it runs on.
+    pub target: usize,
+    /// Bootstrap state (i, d) it started from.
+    pub start: (usize, usize),
+    /// Its primary sample.
+    pub sample: SampleSnapshot,
+    /// Evaluation of the current state.
+    pub current: Evaluation,
+    /// Its decision generator.
+    pub rng: Pcg32,
+    /// Steps taken.
+    pub steps: u64,
+    /// Counts so far.
+    pub stats: ChainStats,
+}
+
 /// One chain.
 #[derive(Clone, Debug)]
 pub struct Chain {
@@ -114,6 +137,34 @@ impl Chain {
         let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
         sample.reseed(key(settings.seed, Domain::ChainMutations, index as u64));
         Ok(Self { index, target: d, start: (i, d), sample, current, rng, steps: 0, stats: ChainStats::default() })
+    }
+
+    /// The chain as plain data.
+    pub fn state(&self) -> ChainState {
+        ChainState {
+            index: self.index,
+            target: self.target,
+            start: self.start,
+            sample: self.sample.snapshot(),
+            current: self.current.clone(),
+            rng: self.rng.clone(),
+            steps: self.steps,
+            stats: self.stats,
+        }
+    }
+
+    /// The chain whose [`state`](Self::state) `s` is; None when its sample's stream is out of range.
+    pub fn from_state(s: ChainState) -> Option<Self> {
+        Some(Self {
+            index: s.index,
+            target: s.target,
+            start: s.start,
+            sample: PrimarySample::from_snapshot(s.sample)?,
+            current: s.current,
+            rng: s.rng,
+            steps: s.steps,
+            stats: s.stats,
+        })
     }
 
     /// The chain's index.

@@ -33,10 +33,10 @@ mod splat_sums;
 mod target;
 
 pub use bootstrap::{Bootstrap, Estimate};
-pub use chain::{replay, Chain, ChainStats};
+pub use chain::{replay, Chain, ChainState, ChainStats};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
-pub use primary_sample::{Coordinate, PrimarySample, SampleState};
+pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState, STREAMS};
 pub use render::{direct_estimator, render_targets, MltTarget, RenderTarget};
 pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,

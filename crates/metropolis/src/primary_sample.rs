@@ -22,7 +22,7 @@ use pathspace::sampling::{Sampler, Stream};
 use rand_pcg::Pcg32;
 
 /// Number of interleaved streams.
-const STREAMS: usize = 3;
+pub const STREAMS: usize = 3;
 
 /// Largest f32 below one.
 const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
@@ -45,6 +45,25 @@ pub struct SampleState {
     pub iteration: i64,
     /// Iteration of the last accepted large step (0 before any).
     pub last_large_step: i64,
+}
+
+/// A primary sample between iterations, as plain data (for checkpoints): [`PrimarySample::snapshot`]
+/// and [`PrimarySample::from_snapshot`] round-trip it exactly. Between iterations nothing is backed
+/// up and the vector's length is its length when the next iteration starts, so these fields are all.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleSnapshot {
+    /// Coordinates and counters.
+    pub state: SampleState,
+    /// Standard deviation of a small step.
+    pub sigma: f64,
+    /// Whether the last iteration was a large step.
+    pub large: bool,
+    /// The mutation generator.
+    pub rng: Pcg32,
+    /// Stream read last.
+    pub stream: usize,
+    /// Numbers read from each stream in the last iteration.
+    pub counters: [usize; STREAMS],
 }
 
 /// The lazily mutated primary-sample vector of one chain (or one bootstrap state).
@@ -81,6 +100,34 @@ impl PrimarySample {
     /// Replaces the generator (a chain rebuilt from a bootstrap state continues with its own).
     pub fn reseed(&mut self, key: u64) {
         self.rng = pcg(key);
+    }
+
+    /// The sample as plain data; call it between iterations (after [`accept`](Self::accept) or
+    /// [`reject`](Self::reject)), where nothing is backed up.
+    pub fn snapshot(&self) -> SampleSnapshot {
+        debug_assert!(self.backup.is_empty() && self.len_before == self.state.coords.len(), "mid-iteration");
+        SampleSnapshot {
+            state: self.state.clone(),
+            sigma: self.sigma,
+            large: self.large,
+            rng: self.rng.clone(),
+            stream: self.stream,
+            counters: self.counters,
+        }
+    }
+
+    /// The sample a [`snapshot`](Self::snapshot) was taken of; None when the stream is out of range.
+    pub fn from_snapshot(s: SampleSnapshot) -> Option<Self> {
+        (s.stream < STREAMS).then(|| Self {
+            len_before: s.state.coords.len(),
+            state: s.state,
+            sigma: s.sigma,
+            large: s.large,
+            rng: s.rng,
+            stream: s.stream,
+            counters: s.counters,
+            backup: Vec::new(),
+        })
     }
 
     /// Starts a proposal: a large step (every coordinate redrawn) or a small one.

@@ -160,6 +160,22 @@ impl ChainSet {
         Ok(Self { range, chains, weights: target_weights(bootstrap, settings) })
     }
 
+    /// Chains `range` restored from their states (e.g. from a checkpoint), which must be those
+    /// chains in index order, each on a target of the bootstrap.
+    pub fn from_chains(
+        bootstrap: &Bootstrap,
+        settings: &MltSettings,
+        range: Range<usize>,
+        chains: Vec<Chain>,
+    ) -> Result<Self, MltError> {
+        settings.validate()?;
+        let in_order = chains.len() == range.len() && chains.iter().zip(range.clone()).all(|(c, i)| c.index() == i);
+        if range.end > settings.chains || !in_order || chains.iter().any(|c| c.target() >= bootstrap.targets) {
+            return Err(MltError::ChainRange { start: range.start, end: range.end, chains: settings.chains });
+        }
+        Ok(Self { range, chains, weights: target_weights(bootstrap, settings) })
+    }
+
     /// The chain indices held.
     pub fn range(&self) -> Range<usize> {
         self.range.clone()
@@ -180,13 +196,26 @@ impl ChainSet {
         width: u32,
         height: u32,
     ) -> ChainsResult {
+        self.run_counts(targets, settings, |i| mutations_for_chain(round_total, settings.chains, i), width, height)
+    }
+
+    /// One round in which chain i runs `mutations(i)` mutations (e.g. what it lacks of a schedule
+    /// after a resumed render); otherwise as [`run`](Self::run).
+    pub fn run_counts<T: Target>(
+        &mut self,
+        targets: &[T],
+        settings: &MltSettings,
+        mutations: impl Fn(usize) -> u64 + Sync,
+        width: u32,
+        height: u32,
+    ) -> ChainsResult {
         let sums = SplatSums::new(width, height);
         let stats = self
             .chains
             .par_iter_mut()
             .with_max_len(1)
             .map(|chain| {
-                let n = mutations_for_chain(round_total, settings.chains, chain.index());
+                let n = mutations(chain.index());
                 let before = chain.stats;
                 let target = &targets[chain.target()];
                 let w = self.weights[chain.target()];

@@ -3,6 +3,7 @@
 //! module only schedules it and writes files.
 
 pub mod report;
+pub mod resume;
 pub mod shard;
 
 use crate::interrupt::Interrupt;
@@ -10,7 +11,7 @@ use crate::render::Outcome;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::ProgressBar;
-use metropolis::{render_targets, Bootstrap, ChainSet, ChainsResult, MltError, MltSettings, MltTarget};
+use metropolis::{render_targets, Bootstrap, ChainsResult, MltError, MltSettings, MltTarget};
 use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
@@ -53,7 +54,8 @@ pub struct MltArgs {
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
-    /// Write the calibrated image every this many seconds while rendering.
+    /// Write the calibrated image (Metropolis) and the checkpoint (every integrator) every this many
+    /// seconds while rendering.
     #[arg(long, value_name = "SECONDS")]
     pub snapshot_every: Option<f64>,
 }
@@ -89,7 +91,7 @@ pub fn shard_range(chains: usize, (i, n): (usize, usize)) -> std::ops::Range<usi
 
 /// Number of rounds of a render of `total` mutations: a function of the total alone, so every shard
 /// and every thread count runs the same schedule.
-fn rounds_for(total: u64) -> u64 {
+pub(crate) fn rounds_for(total: u64) -> u64 {
     (total / 250_000).clamp(8, 10_000)
 }
 
@@ -114,6 +116,8 @@ pub struct Job<'a> {
     /// Stop request (Ctrl-C, SIGTERM): honoured between rounds, so every chain has run the same
     /// rounds and the calibration by the mutations run stays exact.
     pub interrupt: &'a Interrupt,
+    /// Checkpoint file, fingerprint, and the state resumed from (`--resume`).
+    pub checkpoint: resume::Checkpointing<'a>,
 }
 
 /// Runs the Metropolis render.
@@ -200,32 +204,32 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
         .filter(|r| !r.is_empty())
         .collect();
     let t1 = Instant::now();
-    let mut sets: Vec<ChainSet> = pool.install(|| {
-        groups.iter().map(|r| ChainSet::start(&targets, &bootstrap, &settings, r.clone())).collect::<Result<_, _>>()
-    })?;
+    // Chains started from the bootstrap, or restored from the checkpoint with their sums so far.
+    let resume::Groups { mut sets, results: mut group_results, mut series, mut all_mutations } =
+        resume::start_or_restore(job, &targets, &bootstrap, &settings, &groups, (w, h), pool)?;
     job.interrupt.set_nothing_to_save(false);
 
     // The round schedule depends on the total only; with a time budget, rounds of one mutation per
     // pixel run until the time is spent.
     let total_planned = job.time.map_or(settings.total_mutations(pixels), |_| 0);
-    let rounds = if job.time.is_some() { u64::MAX } else { rounds_for(total_planned) };
-    let round_total = |r: u64| -> u64 {
-        if job.time.is_some() {
-            pixels
-        } else {
-            total_planned / rounds + u64::from(r < total_planned % rounds)
-        }
-    };
+    let plan = resume::Plan::new(
+        job.time.map_or(Some(total_planned), |_| None),
+        pixels,
+        &settings,
+        &sets,
+        job.checkpoint.resume.as_deref(),
+    )?;
+    let rounds = plan.rounds;
     let bar = if job.quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(job.time.map_or(total_planned, |t| (t.as_secs_f64() * 10.0) as u64))
     };
-    let mut group_results: Vec<ChainsResult> = groups.iter().map(|_| ChainsResult::new(w, h)).collect();
-    let mut series: Vec<Vec<[f64; 5]>> = groups.iter().map(|_| Vec::new()).collect();
-    let mut all_mutations = 0u64; // over every chain of the render, shards included
+    if job.time.is_none() {
+        bar.set_position(all_mutations.min(total_planned));
+    }
     let mut last_snapshot = Instant::now();
-    let mut r = 0u64;
+    let mut r = plan.first;
     let mut interrupted = false;
     while r < rounds {
         if job.interrupt.requested() {
@@ -233,14 +237,14 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             break;
         }
         if let Some(limit) = job.time {
-            if t1.elapsed() >= limit && r > 0 {
+            if t1.elapsed() >= limit && r > plan.first {
                 break;
             }
         }
-        let rt = round_total(r);
+        let rt = plan.round_mutations(r);
         pool.install(|| {
             for (g, set) in sets.iter_mut().enumerate() {
-                let res = set.run(&targets, &settings, rt, w, h);
+                let res = set.run_counts(&targets, &settings, |i| plan.chain_mutations(r, i), w, h);
                 let scale = metropolis::calibration_scale(bootstrap.b.mean, pixels, res.mutations);
                 series[g].push(report::statistics(&res.sums, scale));
                 group_results[g].merge(&res);
@@ -254,11 +258,16 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             bar.inc(rt);
         }
         if let Some(every) = a.snapshot_every {
-            if last_snapshot.elapsed().as_secs_f64() >= every && shard.is_none() {
-                let total = merged(&group_results, w, h);
-                let img = add_images(&total.image(bootstrap.b.mean, all_mutations), &direct);
-                write_exr(job.output, w, h, &img)?;
-                write_png(&job.output.with_extension("png"), w, h, &img, job.exposure)?;
+            if last_snapshot.elapsed().as_secs_f64() >= every && r < rounds {
+                if shard.is_none() {
+                    let total = merged(&group_results, w, h);
+                    let img = add_images(&total.image(bootstrap.b.mean, all_mutations), &direct);
+                    write_exr(job.output, w, h, &img)?;
+                    write_png(&job.output.with_extension("png"), w, h, &img, job.exposure)?;
+                }
+                let b = bootstrap.b.mean;
+                let c = &job.checkpoint;
+                resume::save(c, job.scene_path, &plan, r, all_mutations, b, &sets, &group_results, &series)?;
                 last_snapshot = Instant::now();
             }
         }
@@ -281,8 +290,19 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     let image = add_images(&chains_image, &direct);
     write_exr(job.output, w, h, &image)?;
     write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
+    // A render short of its total leaves a checkpoint for --resume; a complete one removes any stale one.
+    if interrupted || job.time.is_some() {
+        let c = &job.checkpoint;
+        resume::save(c, job.scene_path, &plan, r, all_mutations, bootstrap.b.mean, &sets, &group_results, &series)?;
+        eprintln!("wrote checkpoint {} after {r} rounds (continue with --resume)", c.path.display());
+    } else {
+        let _ = std::fs::remove_file(job.checkpoint.path);
+    }
     if interrupted && shard.is_some() {
-        eprintln!("an interrupted shard writes its own preview but not its record and sums: merged with complete shards it would be weighted wrongly; render it again");
+        // A record and sums left by an earlier render of this output do not describe this image.
+        let (rec, sums) = shard::paths(job.output);
+        let _ = (std::fs::remove_file(rec), std::fs::remove_file(sums));
+        eprintln!("an interrupted shard writes its own preview and a checkpoint but not its record and sums: merged with complete shards it would be weighted wrongly; complete it with --resume");
     }
     if let Some(s) = shard.filter(|_| !interrupted) {
         let record = shard::ShardRecord {

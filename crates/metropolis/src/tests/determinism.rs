@@ -85,3 +85,34 @@ fn mutation_counts_split_exactly() {
         assert_eq!(sum, total);
     }
 }
+
+#[test]
+fn chains_restored_from_their_states_continue_bit_for_bit() {
+    let (t, s) = (targets(), settings());
+    let boot = Bootstrap::new(&t, &s).unwrap();
+    let mut straight = ChainSet::start(&t, &boot, &s, 0..s.chains).unwrap();
+    let mut first = straight.run(&t, &s, 4000, 8, 8);
+    first.merge(&straight.run(&t, &s, 6007, 8, 8));
+
+    let mut cut = ChainSet::start(&t, &boot, &s, 0..s.chains).unwrap();
+    let mut resumed = cut.run(&t, &s, 4000, 8, 8);
+    let states: Vec<crate::ChainState> = cut.chains().iter().map(|c| c.state()).collect();
+    let chains: Vec<crate::Chain> = states.into_iter().map(|st| crate::Chain::from_state(st).unwrap()).collect();
+    for (a, b) in chains.iter().zip(cut.chains()) {
+        assert_eq!(a.state(), b.state());
+        assert_eq!(a.sample(), b.sample());
+    }
+    let mut restored = ChainSet::from_chains(&boot, &s, 0..s.chains, chains).unwrap();
+    // The second round as per-chain counts: the same mutations as `run(6007)`.
+    resumed.merge(&restored.run_counts(&t, &s, |i| mutations_for_chain(6007, s.chains, i), 8, 8));
+    assert_eq!(resumed.sums, first.sums);
+    assert_eq!(resumed.mutations, first.mutations);
+    for (a, b) in restored.chains().iter().zip(straight.chains()) {
+        assert_eq!(a.state(), b.state());
+    }
+    // Chains out of order, or fewer than the range, are refused.
+    let mut wrong: Vec<crate::Chain> = straight.chains().to_vec();
+    wrong.swap(0, 1);
+    assert!(ChainSet::from_chains(&boot, &s, 0..s.chains, wrong).is_err());
+    assert!(ChainSet::from_chains(&boot, &s, 0..s.chains, straight.chains()[1..].to_vec()).is_err());
+}

@@ -66,6 +66,14 @@ impl Film {
         }
     }
 
+    /// A film rebuilt from its raw sums (as read by [`sample_sums`](Self::sample_sums) and
+    /// [`splat_sums`](Self::splat_sums), row-major) and dropped count, e.g. from a checkpoint; None
+    /// when the lengths do not match the size.
+    pub fn from_parts(width: u32, height: u32, samples: Vec<DVec3>, splats: Vec<DVec3>, dropped: u64) -> Option<Self> {
+        let n = width as usize * height as usize;
+        (samples.len() == n && splats.len() == n).then_some(Self { width, height, samples, splats, dropped })
+    }
+
     /// Number of dropped non-finite values.
     pub fn dropped(&self) -> u64 {
         self.dropped

@@ -7,7 +7,7 @@
 //! - path tracing and BDPT: [`FILM_BYTES_PER_PIXEL`] per pixel (film sums and splats in f64, a pass's
 //!   band sums, the image and the PNG);
 //! - Metropolis: [`MLT_BYTES_PER_PIXEL`] per pixel (fixed-point splat sums of every chain group and
-//!   their merge, the group images, error and depth-0 images), plus [`chain_bytes`] per chain and
+//!   their merge, the group images, error and direct-pass images), plus [`chain_bytes`] per chain and
 //!   8 bytes per bootstrap sample and target (plus the targets themselves).
 
 use anyhow::{bail, Result};

@@ -66,7 +66,7 @@ pub fn run(a: &MergeArgs) -> Result<()> {
             crate::mlt::add_images(&chains, &direct)
         }
         None => {
-            eprintln!("warning: shard 0, which carries the emitters seen directly (depth 0), is missing");
+            eprintln!("warning: shard 0, which carries the direct pass (emitters seen directly and direct lighting), is missing");
             chains
         }
     };

@@ -8,16 +8,18 @@
 //! [`CHAIN_MIN_DEPTH`]; the image is the chains' image plus this pass's.
 //!
 //! The pass runs in steps interleaved with the chains' rounds. After `m` mutations over a
-//! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel: a function
-//! of the mutation count alone, so the pass boundaries (and so every bit of the f64 film) are the
-//! same at any thread count, under shards, and after a resume. Sample k of pixel p always uses the
-//! seed (seed, p, k), so the image does not depend on how the samples were grouped into passes
-//! beyond the order of the f64 additions.
+//! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel. Sample k of
+//! pixel p always uses the seed (seed, p, k), and the samples are summed exactly in the chains'
+//! fixed point ([`SplatSums`]), so the image depends on the final sample count alone: not on the
+//! thread count, nor on how the samples were grouped into steps (rounds of a `--time` render, of a
+//! mutation count, or of a resumed render).
 
+use crate::splat_sums::SplatSums;
+use glam::Vec2;
 use pathspace::color::Rgb;
-use pathspace::film::Film;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{render_pass, Progress, RayStats};
+use pathspace::integrators::{run_bands, PixelEstimator, Progress, RayStats, SampleOutput};
+use pathspace::sampling::{pixel_seed, IndependentSampler};
 use pathspace::scene::Scene;
 
 /// Shortest path, in scattering events, that the chains carry; shorter ones are the direct pass's.
@@ -48,10 +50,10 @@ pub fn direct_spp_for(ratio: f64, mutations: u64, pixels: u64) -> u32 {
     }
 }
 
-/// The direct pass's film and the samples per pixel it holds.
+/// The direct pass's exact sums and the samples per pixel they hold.
 #[derive(Clone, Debug)]
 pub struct DirectPass {
-    film: Film,
+    sums: SplatSums,
     spp: u32,
     seed: u64,
     max_depth: u32,
@@ -60,12 +62,12 @@ pub struct DirectPass {
 impl DirectPass {
     /// An empty pass over `scene`'s image for a render with `seed` and `max_depth`.
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
-        Self { film: Film::new(scene.camera.width, scene.camera.height), spp: 0, seed, max_depth }
+        Self { sums: SplatSums::new(scene.camera.width, scene.camera.height), spp: 0, seed, max_depth }
     }
 
-    /// A pass restored from its film and sample count (a checkpoint).
-    pub fn from_parts(film: Film, spp: u32, seed: u64, max_depth: u32) -> Self {
-        Self { film, spp, seed, max_depth }
+    /// A pass restored from its sums and sample count (a checkpoint).
+    pub fn from_parts(sums: SplatSums, spp: u32, seed: u64, max_depth: u32) -> Self {
+        Self { sums, spp, seed, max_depth }
     }
 
     /// Samples per pixel so far.
@@ -73,33 +75,58 @@ impl DirectPass {
         self.spp
     }
 
-    /// The film (sums of the samples so far).
-    pub fn film(&self) -> &Film {
-        &self.film
+    /// The exact sums of the samples so far.
+    pub fn sums(&self) -> &SplatSums {
+        &self.sums
     }
 
-    /// Renders samples `spp()..target` of every pixel as one pass (nothing if already there).
-    /// Returns the rays traced, or None if `progress` was cancelled (the pass is then discarded).
+    /// Renders samples `spp()..target` of every pixel (nothing if already there), in parallel over
+    /// bands of rows. Returns the rays traced, or None if `progress` was cancelled (the samples of
+    /// the step are then discarded).
     pub fn advance_to(&mut self, scene: &Scene, target: u32, progress: &Progress) -> Option<RayStats> {
         if target <= self.spp {
             return Some(RayStats::default());
         }
         let est = direct_estimator(self.max_depth);
-        let count = target - self.spp;
-        let rays = render_pass(scene, &est, direct_seed(self.seed), self.spp, count, &mut self.film, progress)?;
+        let (first, count) = (self.spp, target - self.spp);
+        let (w, h, seed) = (self.sums.width(), self.sums.height(), direct_seed(self.seed));
+        let step = SplatSums::new(w, h);
+        let rays = run_bands(w, h, count, progress, |y0, y1| {
+            let mut rays = RayStats::default();
+            let mut out = SampleOutput::default();
+            for y in y0..y1 {
+                for x in 0..w {
+                    let pixel = y as u64 * w as u64 + x as u64;
+                    let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                    for k in first..target {
+                        let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, k as u64));
+                        out.value = Rgb::ZERO;
+                        out.rays = RayStats::default();
+                        out.splats.clear();
+                        est.estimate(scene, x, y, &mut sampler, &mut out);
+                        rays += out.rays;
+                        step.add(centre, out.value);
+                    }
+                }
+            }
+            rays
+        })?;
+        self.sums.merge(&step);
         self.spp = target;
-        Some(rays)
+        Some(rays.into_iter().fold(RayStats::default(), |mut a, b| {
+            a += b;
+            a
+        }))
     }
 
     /// The calibrated image (black before the first sample).
     pub fn image(&self) -> Vec<Rgb> {
-        let s = if self.spp > 0 { 1.0 / self.spp as f64 } else { 0.0 };
-        self.film.image(s, s)
+        self.sums.image(if self.spp > 0 { 1.0 / self.spp as f64 } else { 0.0 })
     }
 
     /// Non-finite samples dropped so far.
     pub fn dropped(&self) -> u64 {
-        self.film.dropped()
+        self.sums.dropped()
     }
 }
 
@@ -124,5 +151,28 @@ mod tests {
         assert_eq!(direct_spp_for(f64::INFINITY, 10, 10), 1);
         assert_eq!(direct_estimator(0).settings.max_depth, 0);
         assert_eq!(direct_estimator(16).settings.max_depth, 1);
+    }
+
+    #[test]
+    fn the_image_depends_on_the_sample_count_alone() {
+        let text = r#"Scene(
+            camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), resolution: (8, 6)),
+            materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)) },
+            shapes: [
+                Rect(transform: [RotateX(-90)], material: "white"),
+                Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.9, 0))], material: "white",
+                     emission: (10, 10, 10)),
+            ],
+        )"#;
+        let scene = pathspace::scene::load_scene_str(text, std::path::Path::new("."), "test").unwrap();
+        let mut one = DirectPass::new(&scene, 5, 4);
+        one.advance_to(&scene, 12, &Progress::default()).unwrap();
+        let mut steps = DirectPass::new(&scene, 5, 4);
+        for t in [1, 2, 7, 12] {
+            steps.advance_to(&scene, t, &Progress::default()).unwrap();
+        }
+        assert_eq!(one.sums(), steps.sums());
+        assert_eq!(one.image(), steps.image());
+        assert!(one.image().iter().any(|p| *p != Rgb::ZERO));
     }
 }

@@ -34,11 +34,11 @@ mod splat_sums;
 mod target;
 
 pub use bootstrap::{Bootstrap, Estimate};
-pub use chain::{replay, Chain, ChainStats};
+pub use chain::{replay, Chain, ChainState, ChainStats};
 pub use direct::{direct_spp_for, DirectPass, CHAIN_MIN_DEPTH};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
-pub use primary_sample::{Coordinate, PrimarySample, SampleState};
+pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState, STREAMS};
 pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,

@@ -125,7 +125,7 @@ pub struct Row {
     pub integrator: String,
     pub budget: f64,
     pub seed: u64,
-    /// Wall time of the render, including MLT's depth-0 pass and bootstrap.
+    /// Wall time of the render, including MLT's bootstrap and direct pass.
     pub seconds: f64,
     /// Samples per pixel (pt, bdpt) or mutations per pixel (mlt).
     pub work_per_pixel: f64,

@@ -41,7 +41,7 @@ pub struct ShardRecord {
     pub mutations: u64,
     /// Splats dropped as non-finite.
     pub dropped: u64,
-    /// Samples per pixel of the depth-0 image (carried by shard 0 as `out.direct.exr`).
+    /// Samples per pixel of the direct pass (depths 0 and 1, carried by shard 0 as `out.direct.exr`).
     pub direct_spp: u32,
 }
 
@@ -69,7 +69,7 @@ pub fn paths(image: &Path) -> (PathBuf, PathBuf) {
     (image.with_extension("mlt.ron"), image.with_extension("sums"))
 }
 
-/// The depth-0 image of shard 0 beside `image`.
+/// The direct-pass image of shard 0 beside `image`.
 pub fn direct_path(image: &Path) -> PathBuf {
     image.with_extension("direct.exr")
 }

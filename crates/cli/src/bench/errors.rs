@@ -38,8 +38,9 @@ pub fn error_by_brightness(image: &[Rgb], reference: &[Rgb]) -> [f64; 3] {
 }
 
 /// Writes a PNG of two rows: the reference and each image on top, and below each image the square
-/// root of its per-pixel relative squared error as grey (1 = an error as large as the value), all
-/// through the renderer's tone map.
+/// root of its per-pixel relative squared error as grey, all through the renderer's tone map. The
+/// error maps share one scale, set so that the largest root-mean-square error among them shows as
+/// 0.5 before the tone map: the panels compare with each other, not across scenes.
 pub fn write_side_by_side(path: &Path, w: u32, h: u32, reference: &[Rgb], images: &[&[Rgb]]) -> anyhow::Result<()> {
     let cols = images.len() as u32 + 1;
     let (tw, th) = (w * cols, h * 2);
@@ -52,10 +53,13 @@ pub fn write_side_by_side(path: &Path, w: u32, h: u32, reference: &[Rgb], images
         }
     };
     put(0, 0, reference);
-    for (k, img) in images.iter().enumerate() {
+    let maps: Vec<Vec<f64>> = images.iter().map(|img| relative_error_map(img, reference)).collect();
+    let rms = maps.iter().map(|m| (m.iter().sum::<f64>() / m.len().max(1) as f64).sqrt()).fold(0.0, f64::max);
+    let scale = if rms > 0.0 { 0.5 / rms } else { 1.0 };
+    for (k, (img, map)) in images.iter().zip(&maps).enumerate() {
         put(k as u32 + 1, 0, img);
-        let map: Vec<Rgb> = relative_error_map(img, reference).iter().map(|e| Rgb::splat(e.sqrt() as f32)).collect();
-        put(k as u32 + 1, 1, &map);
+        let grey: Vec<Rgb> = map.iter().map(|e| Rgb::splat((e.sqrt() * scale) as f32)).collect();
+        put(k as u32 + 1, 1, &grey);
     }
     pathspace::film::write_png(path, tw, th, &px, 0.0)?;
     Ok(())

@@ -5,7 +5,8 @@
 //! tracer's error at the longest budget, interpolated on the log-log curve, and the ratio. Every scene
 //! renders at `--width` (128) pixels wide. For the longest budget it also prints where each
 //! integrator's error lies (dark, middle, bright third of the pixels) and writes
-//! `<scene>-errors.png`: the reference and each integrator's image, and each one's error map below.
+//! `<scene>-errors.png`: the reference and each integrator's image, and each one's error map below
+//! (the images themselves as `<scene>-<integrator>-<budget>s.exr`).
 
 use super::refs::{read_reference, recorded_error, RefsArgs};
 use anyhow::Context;
@@ -428,6 +429,8 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
                             100.0 * mid,
                             100.0 * bright
                         );
+                        let exr = a.out_dir.join(format!("{name}-{integ}-{top}s.exr"));
+                        pathspace::film::write_exr(&exr, scene.camera.width, scene.camera.height, &img)?;
                         longest.push(img);
                     }
                 }
@@ -441,7 +444,7 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         let views: Vec<&[pathspace::color::Rgb]> = longest.iter().map(|v| v.as_slice()).collect();
         super::errors::write_side_by_side(&pictures, scene.camera.width, scene.camera.height, reference, &views)?;
         println!(
-            "  wrote {}: reference, then {} after {top} s (seed 1000); below, each one's per-pixel relative error",
+            "  wrote {}: reference, then {} after {top} s (seed 1000); below, each one's per-pixel relative error (one scale: the largest RMS error is mid grey)",
             pictures.display(),
             integrators.join(", ")
         );

@@ -40,9 +40,8 @@ pub struct CornellExtras {
     pub light_half_size: f32,
 }
 
-/// The Cornell box, a cube [-1, 1]³ open towards +z, with a small area light under the ceiling, mapped
-/// by `world` (scale and offset) together with its camera.
-pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
+/// The walls of the Cornell box, a cube [-1, 1]³ open towards +z, mapped by `world`.
+pub fn cornell_walls(world: Mat4) -> SceneBuilder {
     let mut b = SceneBuilder::new();
     let white = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(0.73) }));
     let red = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::new(0.63, 0.065, 0.05) }));
@@ -76,21 +75,38 @@ pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
         black,
         false,
     );
-    // Light: a 0.5 x 0.5 square just below the ceiling, facing down.
-    let half = if extras.light_half_size > 0.0 { extras.light_half_size } else { 0.25 };
-    let light_m = Mat4::from_translation(Vec3::new(0.0, 0.99, 0.0))
+    b
+}
+
+/// The camera of the Cornell box, in front of its opening, mapped by `world`.
+pub fn cornell_camera(world: Mat4, w: u32, h: u32) -> Camera {
+    camera(world.transform_point3(Vec3::new(0.0, 0.0, 3.4)), world.transform_point3(Vec3::ZERO), 40.0, w, h)
+}
+
+/// A square light of half side `half` at height `y` under the Cornell box's ceiling, facing down.
+pub fn cornell_light(b: &mut SceneBuilder, world: Mat4, y: f32, half: f32, emission: Rgb) {
+    use std::f32::consts::FRAC_PI_2;
+    let white = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(0.73) }));
+    let light_m = Mat4::from_translation(Vec3::new(0.0, y, 0.0))
         * Mat4::from_rotation_x(FRAC_PI_2)
         * Mat4::from_scale(Vec3::new(half, half, 1.0));
-    b.add_triangles(rect(t(light_m)), white, Rgb::new(17.0, 12.0, 4.0), false);
+    b.add_triangles(rect(world * light_m), white, emission, false);
+}
+
+/// The Cornell box ([`cornell_walls`]) with a small area light under the ceiling, mapped by `world`
+/// (scale and offset) together with its camera.
+pub fn cornell(world: Mat4, extras: CornellExtras, w: u32, h: u32) -> Scene {
+    let mut b = cornell_walls(world);
+    // Light: a 0.5 x 0.5 square just below the ceiling, facing down.
+    let half = if extras.light_half_size > 0.0 { extras.light_half_size } else { 0.25 };
+    cornell_light(&mut b, world, 0.99, half, Rgb::new(17.0, 12.0, 4.0));
     if let Some(m) = extras.sphere {
         let mat = b.add_material(m);
         let c = world.transform_point3(Vec3::new(0.0, -0.55, 0.0));
         let r = world.transform_vector3(Vec3::new(0.45, 0.0, 0.0)).length();
-        b.add_sphere(c, r, mat, black, false);
+        b.add_sphere(c, r, mat, Rgb::ZERO, false);
     }
-    let pos = world.transform_point3(Vec3::new(0.0, 0.0, 3.4));
-    let target = world.transform_point3(Vec3::ZERO);
-    b.build(camera(pos, target, 40.0, w, h), RenderSettings::default())
+    b.build(cornell_camera(world, w, h), RenderSettings::default())
 }
 
 /// A diffuse plane z = 0 (size 2·half) under a point light, seen from above.
@@ -347,4 +363,94 @@ pub fn assert_chi2(what: &str, (chi2, dof): (f64, usize), alpha: f64) {
     let crit = normal_quantile_upper(alpha);
     println!("{what}: chi2 = {chi2:.1} over {dof} dof (z = {z:.2}, critical {crit:.2} at alpha = {alpha})");
     assert!(z < crit, "{what}: chi2 = {chi2:.1} over {dof} dof is too large (z = {z:.2} >= {crit:.2})");
+}
+
+/// Twelve triangles of the closed cube [-1, 1]³ under `m`, facing outwards, built from eight shared
+/// corners so that neighbouring faces meet along bit-identical edges.
+pub fn cube(m: Mat4) -> Vec<([Vec3; 3], Option<[Vec3; 3]>)> {
+    let v = |i: usize| {
+        let s = |b: usize| if i & b != 0 { 1.0 } else { -1.0 };
+        m.transform_point3(Vec3::new(s(1), s(2), s(4)))
+    };
+    // Corners of each face as bit indices (x = 1, y = 2, z = 4), in cyclic order.
+    let faces = [[0, 2, 6, 4], [1, 5, 7, 3], [0, 4, 5, 1], [2, 3, 7, 6], [0, 1, 3, 2], [4, 6, 7, 5]];
+    faces.iter().flat_map(|f| [([v(f[0]), v(f[2]), v(f[1])], None), ([v(f[0]), v(f[3]), v(f[2])], None)]).collect()
+}
+
+/// A closed white cube [-1, 1]³ under `world` holding an area light under its top and a point
+/// light, seen from outside: no light can reach the camera, so every pixel must be exactly black.
+pub fn closed_box(world: Mat4, w: u32, h: u32) -> Scene {
+    let mut b = SceneBuilder::new();
+    let white = b.add_material(Material::Diffuse(Diffuse { albedo: Rgb::splat(0.8) }));
+    b.add_triangles(cube(world), white, Rgb::ZERO, false);
+    let light = world
+        * Mat4::from_translation(Vec3::new(0.0, 0.9, 0.0))
+        * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2)
+        * Mat4::from_scale(Vec3::splat(0.3));
+    b.add_triangles(rect(light), white, Rgb::splat(20.0), false);
+    let intensity = world.transform_vector3(Vec3::X).length_squared();
+    b.add_light(Light::Point(PointLight {
+        position: world.transform_point3(Vec3::new(0.3, -0.2, 0.1)),
+        intensity: Rgb::splat(5.0 * intensity),
+    }));
+    let cam = camera(world.transform_point3(Vec3::new(3.0, 2.5, 4.0)), world.transform_point3(Vec3::ZERO), 45.0, w, h);
+    b.build(cam, RenderSettings::default())
+}
+
+/// The chains' image (paths of depth 1 and more, without the depth-0 pass) of one Metropolis render
+/// with its own bootstrap, and that bootstrap.
+pub fn mlt_chains_image(
+    scene: &Scene,
+    kind: metropolis::MltTarget,
+    max_depth: u32,
+    settings: &metropolis::MltSettings,
+) -> (Vec<Rgb>, metropolis::Bootstrap) {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let targets = metropolis::render_targets(scene, kind, max_depth);
+    let b = metropolis::Bootstrap::new(&targets, settings).expect("the scene carries light");
+    let mut set = metropolis::ChainSet::start(&targets, &b, settings, 0..settings.chains).unwrap();
+    let total = settings.total_mutations(w as u64 * h as u64);
+    let r = set.run(&targets, settings, total, w, h);
+    assert_eq!(r.sums.dropped(), 0, "non-finite splats were dropped");
+    assert_eq!(r.total_stats().invalid, 0, "invalid proposals");
+    let img = r.image(b.b.mean, total);
+    assert!(img.iter().all(|p| p.is_finite()));
+    (img, b)
+}
+
+/// Per-pixel statistics of independent images of a `w` x `h` raster (one per seed): the mean image
+/// and the variance of that mean from the images' spread.
+pub fn run_stats(images: &[Vec<Rgb>], w: u32, h: u32) -> PixelStats {
+    let n = images[0].len();
+    let rf = images.len() as f64;
+    let mean: Vec<DVec3> = (0..n).map(|i| images.iter().map(|im| im[i].as_dvec3()).sum::<DVec3>() / rf).collect();
+    let var = (0..n)
+        .map(|i| images.iter().map(|im| (im[i].as_dvec3() - mean[i]).powf(2.0)).sum::<DVec3>() / (rf - 1.0) / rf)
+        .collect();
+    PixelStats { width: w, height: h, mean, var, batches: Some(images.len() as u32) }
+}
+
+/// Independent Metropolis chains' images from seeds `seed..seed + runs` with `settings` otherwise,
+/// as [`PixelStats`] whose variance comes from their spread.
+pub fn mlt_run_stats(
+    scene: &Scene,
+    kind: metropolis::MltTarget,
+    max_depth: u32,
+    settings: &metropolis::MltSettings,
+    runs: u32,
+    seed: u64,
+) -> PixelStats {
+    let images: Vec<Vec<Rgb>> = (0..runs as u64)
+        .map(|k| mlt_chains_image(scene, kind, max_depth, &metropolis::MltSettings { seed: seed + k, ..*settings }).0)
+        .collect();
+    run_stats(&images, scene.camera.width, scene.camera.height)
+}
+
+/// Asserts two image mean luminances with standard errors agree (two-sided z-test at `alpha`).
+pub fn assert_same_mean(what: &str, (a, sa): (f64, f64), (b, sb): (f64, f64), alpha: f64) {
+    let se = (sa * sa + sb * sb).sqrt();
+    let z = (a - b) / se;
+    println!("{what}: {a:.6e} +- {sa:.1e} vs {b:.6e} +- {sb:.1e} ({:+.3}%, z = {z:.2})", 100.0 * (a / b - 1.0));
+    assert!(a.is_finite() && se.is_finite() && se > 0.0, "{what}: mean {a}, standard error {se}");
+    assert!(z.abs() < normal_quantile_upper(alpha / 2.0), "{what}: means differ significantly (z = {z:.2})");
 }

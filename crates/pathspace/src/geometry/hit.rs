@@ -40,9 +40,14 @@ impl SurfaceHit {
 
 /// Shadow ray between two points, each offset off its own surface towards the other. A point with no
 /// surface (a point light) passes a zero error and any normal.
+///
+/// Each end takes its side from the segment between the original points, the same direction the
+/// shading side tests see. Taking the target's side from the already offset origin instead would, for
+/// two points on one plane reached from opposite sides (a wall seen from outside, a light path inside),
+/// put both ends on the origin's side and let the ray run along the wall instead of through it.
 pub fn spawn_ray_between(from: Vec3, from_error: Vec3, from_n: Vec3, to: Vec3, to_error: Vec3, to_n: Vec3) -> Ray {
     let o = offset_ray_origin(from, from_error, from_n, to - from);
-    let target = offset_ray_origin(to, to_error, to_n, o - to);
+    let target = offset_ray_origin(to, to_error, to_n, from - to);
     Ray { origin: o, dir: target - o, t_max: 1.0 - SHADOW_EPSILON }
 }
 

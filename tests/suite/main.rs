@@ -7,6 +7,7 @@ mod bdpt;
 mod common;
 mod determinism;
 mod direct_light;
+mod extreme_ior;
 mod extreme_scale;
 mod extremes;
 mod finite;

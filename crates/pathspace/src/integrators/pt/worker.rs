@@ -82,7 +82,7 @@ impl PathTracer {
             if bounces > self.settings.rr_depth {
                 // Roulette on the throughput with the radiance scaling of refraction removed, so paths
                 // inside glass are not ended merely for crossing an interface.
-                let rr = (beta / eta_scale).max_element();
+                let rr = (beta * eta_scale).max_element();
                 if rr < 1.0 {
                     let q = (1.0 - rr).max(0.0);
                     if u_rr < q {

@@ -8,6 +8,7 @@ mod common;
 mod determinism;
 mod direct_light;
 mod extreme_ior;
+mod extreme_metropolis;
 mod extreme_roughness;
 mod extreme_scale;
 mod extremes;

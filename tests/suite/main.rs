@@ -23,6 +23,7 @@ mod scale;
 mod scene_fuzz;
 mod seam;
 mod shading_normals;
+mod tiny_light;
 
 /// Significance level of each statistical assertion.
 pub const ALPHA: f64 = 1e-4;

@@ -5,6 +5,7 @@
 
 mod bdpt;
 mod common;
+mod degenerate;
 mod determinism;
 mod direct_light;
 mod extreme_ior;
@@ -18,6 +19,7 @@ mod glass_invisible;
 mod hostile_mesh;
 mod mis;
 mod mlt;
+mod planted_nan;
 mod point_caustic;
 mod scale;
 mod scene_fuzz;

@@ -61,13 +61,11 @@ fn check_bdpt(what: &str, world: Mat4, seed: u64) {
     assert_agree(&format!("bdpt, caustic box, {what}"), &s, &reference, ALPHA);
 }
 
-/// MLT's chains' image (depths 1 and more) against the unit box's, each from 16 independent renders
-/// whose spread gives the variance.
-fn check_mlt(what: &str, world: Mat4, seed: u64) {
+/// MLT's chains' image (depths 1 and more) of the box under `world`, from 16 independent renders
+/// whose spread gives the variance, over 2 x 2 blocks.
+fn mlt_blocks(world: Mat4, seed: u64) -> crate::common::PixelStats {
     let settings = MltSettings { mutations_per_pixel: 1024, chains: 64, bootstrap: 4000, ..MltSettings::default() };
-    let run = |world, seed| mlt_run_stats(&caustic_box(world, 8, 8), MltTarget::Multiplexed, 4, &settings, 16, seed);
-    let reference = run(Mat4::IDENTITY, 1000).blocks(2);
-    assert_agree(&format!("mlt, caustic box, {what}"), &run(world, seed).blocks(2), &reference, ALPHA);
+    mlt_run_stats(&caustic_box(world, 8, 8), MltTarget::Multiplexed, 4, &settings, 16, seed).blocks(2)
 }
 
 #[test]
@@ -86,8 +84,10 @@ fn extremes_caustic_box_at_scales_1e_minus_4_and_1e5_bdpt() {
 
 #[test]
 fn extremes_caustic_box_at_every_scale_and_offset_mlt() {
+    let reference = mlt_blocks(Mat4::IDENTITY, 1000);
     for (k, (what, world)) in worlds().into_iter().chain([moved()]).enumerate() {
-        check_mlt(what, world, 100 * (k as u64 + 1));
+        let s = mlt_blocks(world, 100 * (k as u64 + 1));
+        assert_agree(&format!("mlt, caustic box, {what}"), &s, &reference, ALPHA);
     }
 }
 

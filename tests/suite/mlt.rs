@@ -3,10 +3,10 @@
 //! estimated from independent renders.
 
 use crate::common::{
-    assert_agree, batch_stats, cornell, mean_luminance, normal_quantile_upper, pixel_stats, CornellExtras, PixelStats,
+    assert_agree, batch_stats, cornell, mean_luminance, normal_quantile_upper, pixel_stats, run_stats, CornellExtras,
 };
 use crate::ALPHA;
-use glam::{DVec3, Mat4};
+use glam::Mat4;
 use metropolis::{render_targets, Bootstrap, ChainSet, MltSettings, MltTarget};
 use pathspace::color::Rgb;
 use pathspace::film::metrics;
@@ -106,12 +106,6 @@ fn mlt_matches_bdpt_on_the_caustic_box() {
     let runs = 16u32;
     let images: Vec<Vec<Rgb>> =
         (0..runs).map(|k| mlt(&scene, MltTarget::Multiplexed, 64, 40_000, 100 + k as u64).0).collect();
-    let n = images[0].len();
-    let rf = runs as f64;
-    let mean: Vec<DVec3> = (0..n).map(|i| images.iter().map(|im| im[i].as_dvec3()).sum::<DVec3>() / rf).collect();
-    let var = (0..n)
-        .map(|i| images.iter().map(|im| (im[i].as_dvec3() - mean[i]).powf(2.0)).sum::<DVec3>() / (rf - 1.0) / rf)
-        .collect();
-    let mlt_stats = PixelStats { width: 16, height: 16, mean, var, batches: Some(runs) };
+    let mlt_stats = run_stats(&images, 16, 16);
     assert_agree("mlt vs bdpt, caustic box", &mlt_stats.blocks(2), &reference.blocks(2), ALPHA);
 }

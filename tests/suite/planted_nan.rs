@@ -29,7 +29,7 @@ impl PixelEstimator for Poisoned {
             _ => return,
         };
         out.value = if self.poison { Rgb::new(0.5, bad, 0.5) } else { Rgb::ZERO };
-        if self.poison && (x + 2 * y) % 5 == 0 {
+        if self.poison && matches!((x + 2 * y) % 5, 0) {
             out.splats.push((Vec2::new(x as f32 + 0.5, y as f32 + 0.5), Rgb::splat(f32::NAN)));
         }
     }
@@ -83,7 +83,7 @@ impl<T: Target> Target for PoisonedTarget<T> {
     fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let mut e = self.inner.evaluate(sampler);
         match poison(e.f) {
-            Poison::BadF => e.f = if e.f.to_bits() % 7 == 0 { f32::NAN } else { f32::INFINITY },
+            Poison::BadF => e.f = if matches!(e.f.to_bits() % 7, 0) { f32::NAN } else { f32::INFINITY },
             Poison::BadSplat => e.splats.iter_mut().for_each(|s| s.1 = Rgb::splat(f32::NAN)),
             Poison::None => {}
         }

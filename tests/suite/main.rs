@@ -5,8 +5,13 @@
 
 mod bdpt;
 mod common;
+mod degenerate;
 mod determinism;
 mod direct_light;
+mod extreme_ior;
+mod extreme_metropolis;
+mod extreme_roughness;
+mod extreme_scale;
 mod extremes;
 mod finite;
 mod furnace;
@@ -14,11 +19,13 @@ mod glass_invisible;
 mod hostile_mesh;
 mod mis;
 mod mlt;
+mod planted_nan;
 mod point_caustic;
 mod scale;
 mod scene_fuzz;
 mod seam;
 mod shading_normals;
+mod tiny_light;
 
 /// Significance level of each statistical assertion.
 pub const ALPHA: f64 = 1e-4;

@@ -272,6 +272,21 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         return Ok(Outcome::Complete);
     }
 
+    let bvh = scene.geometry.bvh_stats();
+    eprintln!(
+        "{}: {}x{}, {} primitives, BVH built in {:.1} ms, {} lights, {} degenerate triangles dropped",
+        a.scene.display(),
+        w,
+        h,
+        bvh.primitives,
+        bvh.build_time.as_secs_f64() * 1e3,
+        scene.lights.len(),
+        scene.dropped_triangles
+    );
+    if scene.lights.is_empty() {
+        eprintln!("warning: the scene has no light; the image will be black");
+    }
+
     if a.integrator == IntegratorKind::Mlt {
         if a.spp.is_some() {
             bail!("--integrator mlt takes --mutations-per-pixel (or --time), not --spp");
@@ -335,21 +350,6 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         IntegratorKind::Bdpt => Box::new(Bdpt { settings: BdptSettings { max_depth: settings.max_depth } }),
         IntegratorKind::Mlt => unreachable!("handled above"),
     };
-
-    let bvh = scene.geometry.bvh_stats();
-    eprintln!(
-        "{}: {}x{}, {} primitives, BVH built in {:.1} ms, {} lights, {} degenerate triangles dropped",
-        a.scene.display(),
-        w,
-        h,
-        bvh.primitives,
-        bvh.build_time.as_secs_f64() * 1e3,
-        scene.lights.len(),
-        scene.dropped_triangles
-    );
-    if scene.lights.is_empty() {
-        eprintln!("warning: the scene has no light; the image will be black");
-    }
 
     let progress = Progress::default();
     let interrupt = Interrupt::install();

@@ -130,3 +130,38 @@ fn extremes_planted_nan_contributions_in_metropolis_are_counted_not_written() {
     let mean = img.iter().map(|p| luminance(*p) as f64).sum::<f64>() / 64.0;
     assert!(mean.is_finite() && mean > 0.0 && mean <= b.b.mean * (1.0 + 1e-4), "image mean {mean}, b {}", b.b.mean);
 }
+
+/// The Cornell box with a mirror sphere whose reflectance is NaN: every path that scatters off it
+/// gets a non-finite throughput, and, the mirror being a delta surface, no light sample there could
+/// show it.
+fn box_with_a_nan_sphere() -> Scene {
+    let nan =
+        pathspace::materials::Material::Mirror(pathspace::materials::Mirror { reflectance: Rgb::splat(f32::NAN) });
+    cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(nan), ..CornellExtras::default() }, 12, 10)
+}
+
+#[test]
+fn extremes_a_material_returning_nan_is_counted_by_every_integrator() {
+    use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
+    let scene = box_with_a_nan_sphere();
+    let pt = PathTracer { settings: PtSettings { max_depth: 4, ..PtSettings::default() } };
+    let bdpt = Bdpt { settings: BdptSettings { max_depth: 4 } };
+    for (name, est) in [("pt", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
+        let mut film = Film::new(12, 10);
+        render_pass(&scene, est, 5, 0, 8, &mut film, &Progress::default()).unwrap();
+        assert!(film.dropped() > 0, "{name}: the NaN material's samples must be counted");
+        assert!(film.image(1.0 / 8.0, 1.0 / 8.0).iter().all(|p| p.is_finite()), "{name}: NaN written");
+    }
+    let settings =
+        MltSettings { bootstrap: 4000, chains: 16, mutations_per_pixel: 4, seed: 2, ..MltSettings::default() };
+    for kind in [MltTarget::Multiplexed, MltTarget::Bdpt, MltTarget::Pt] {
+        let targets = render_targets(&scene, kind, 4);
+        let boot = Bootstrap::new(&targets, &settings).unwrap();
+        assert!(boot.invalid > 0, "{kind:?}: the NaN material's states must be counted invalid");
+        assert!(boot.b.mean.is_finite(), "{kind:?}");
+        let mut set = ChainSet::start(&targets, &boot, &settings, 0..settings.chains).unwrap();
+        let r = set.run(&targets, &settings, 12 * 10 * 4, 12, 10);
+        assert!(r.total_stats().invalid > 0, "{kind:?}: invalid proposals must be counted");
+        assert!(r.image(boot.b.mean, 12 * 10 * 4).iter().all(|p| p.is_finite()), "{kind:?}");
+    }
+}

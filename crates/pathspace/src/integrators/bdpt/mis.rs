@@ -136,10 +136,7 @@ pub fn mis_weight(
         }
         next = below;
     }
-    let w = 1.0 / (1.0 + sum);
-    if w.is_finite() {
-        w
-    } else {
-        0.0
-    }
+    // A NaN weight (a density ratio 0/0 or inf/inf) is passed on, so the sample is dropped and
+    // counted rather than silently weighted 0; an infinite sum gives the finite weight 0.
+    1.0 / (1.0 + sum)
 }

@@ -12,7 +12,8 @@ use glam::Vec2;
 
 /// Extends `path` (which holds its first vertex) by tracing `ray` and sampling BSDFs until it holds
 /// `max_vertices` vertices, the path leaves the scene, or it is absorbed. Each bounce reads three
-/// numbers from the sampler's current stream.
+/// numbers from the sampler's current stream. Returns false when the walk ended on a non-finite
+/// throughput (a material returned NaN or infinity): the caller drops the sample and counts it.
 pub fn random_walk(
     scene: &Scene,
     mut ray: Ray,
@@ -23,7 +24,7 @@ pub fn random_walk(
     mode: TransportMode,
     path: &mut Vec<Vertex>,
     rays: &mut RayStats,
-) {
+) -> bool {
     let mut pdf_fwd = pdf_dir;
     while path.len() < max_vertices {
         rays.extension += 1;
@@ -45,7 +46,10 @@ pub fn random_walk(
             break;
         };
         beta *= bs.f * (bs.wi.z.abs() / bs.pdf.0);
-        if !is_finite(beta) || beta == Rgb::ZERO {
+        if !is_finite(beta) {
+            return false;
+        }
+        if beta == Rgb::ZERO {
             break;
         }
         let n = path.len();
@@ -60,10 +64,11 @@ pub fn random_walk(
         path[n - 2].pdf_rev = cur.convert_density(rev, &path[n - 2]);
         ray = hit.spawn_ray(wi);
     }
+    true
 }
 
 /// The camera subpath through raster position `raster` (the first vertex is on the lens). Reads the lens
-/// sample and then each bounce from the camera stream.
+/// sample and then each bounce from the camera stream. False when a throughput became non-finite.
 pub fn camera_subpath(
     scene: &Scene,
     raster: Vec2,
@@ -71,10 +76,10 @@ pub fn camera_subpath(
     max_vertices: usize,
     path: &mut Vec<Vertex>,
     rays: &mut RayStats,
-) {
+) -> bool {
     path.clear();
     if max_vertices == 0 {
-        return;
+        return true;
     }
     sampler.start_stream(Stream::Camera);
     let lens = sampler.next_2d();
@@ -82,21 +87,21 @@ pub fn camera_subpath(
     // Camera rays are generated with density We, so the lens vertex starts with unit throughput.
     path.push(Vertex::camera(ray.origin, Rgb::ONE));
     let (_, pdf_dir) = scene.camera.pdf_we(ray.dir);
-    random_walk(scene, ray, sampler, Rgb::ONE, pdf_dir, max_vertices, TransportMode::Radiance, path, rays);
+    random_walk(scene, ray, sampler, Rgb::ONE, pdf_dir, max_vertices, TransportMode::Radiance, path, rays)
 }
 
 /// The light subpath: a light chosen in proportion to power, a point and direction on it, then each
-/// bounce, all from the light stream.
+/// bounce, all from the light stream. False when a throughput became non-finite.
 pub fn light_subpath(
     scene: &Scene,
     sampler: &mut dyn Sampler,
     max_vertices: usize,
     path: &mut Vec<Vertex>,
     rays: &mut RayStats,
-) {
+) -> bool {
     path.clear();
     if max_vertices == 0 {
-        return;
+        return true;
     }
     sampler.start_stream(Stream::Light);
     let u_light = sampler.next_1d();
@@ -104,14 +109,14 @@ pub fn light_subpath(
     let u_pos = sampler.next_2d();
     let u_dir = sampler.next_2d();
     let Some((li, pmf, _)) = scene.light_distribution.sample(u_light) else {
-        return;
+        return true;
     };
     let light = &scene.lights[li];
     let Some(e) = light.sample_le(&scene.geometry, u_prim, u_pos, u_dir) else {
-        return;
+        return true;
     };
     if e.le == Rgb::ZERO || !(e.pdf_pos.0 > 0.0) || !(e.pdf_dir.0 > 0.0) {
-        return;
+        return true;
     }
     let delta = light.is_delta();
     let ng = if delta { glam::Vec3::ZERO } else { e.n };
@@ -130,5 +135,5 @@ pub fn light_subpath(
         TransportMode::Importance,
         path,
         rays,
-    );
+    )
 }

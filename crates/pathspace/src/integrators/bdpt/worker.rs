@@ -82,8 +82,13 @@ impl Bdpt {
     ) {
         let max_depth = self.settings.max_depth as usize;
         let mut p = Paths::default();
-        camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
-        light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
+        let camera_ok = camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
+        let light_ok = light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
+        if !(camera_ok && light_ok) {
+            // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
+            emit(None, Rgb::splat(f32::NAN));
+            return;
+        }
         sampler.start_stream(Stream::Connection);
         for t in 1..=p.camera.len() {
             for s in 0..=p.light.len() {
@@ -215,11 +220,18 @@ pub fn evaluate_strategy(
     let raster = sample_raster(scene, sampler);
     let mut camera = Vec::new();
     let mut light = Vec::new();
-    camera_subpath(scene, raster, sampler, t, &mut camera, &mut out.rays);
+    // A non-finite throughput makes the state's contribution NaN: invalid, counted, never splatted.
+    if !camera_subpath(scene, raster, sampler, t, &mut camera, &mut out.rays) {
+        out.splats.push((raster, Rgb::splat(f32::NAN)));
+        return out.finish();
+    }
     if camera.len() != t {
         return out;
     }
-    light_subpath(scene, sampler, s, &mut light, &mut out.rays);
+    if !light_subpath(scene, sampler, s, &mut light, &mut out.rays) {
+        out.splats.push((raster, Rgb::splat(f32::NAN)));
+        return out.finish();
+    }
     if light.len() != s {
         return out;
     }

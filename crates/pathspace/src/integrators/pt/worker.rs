@@ -69,7 +69,11 @@ impl PathTracer {
             };
             let cos = bs.wi.z.abs();
             beta *= bs.f * (cos / bs.pdf.0);
-            if !crate::color::is_finite(beta) || beta == Rgb::ZERO {
+            if !crate::color::is_finite(beta) {
+                // A material gave a non-finite throughput: the sample is dropped, and counted.
+                return Rgb::splat(f32::NAN);
+            }
+            if beta == Rgb::ZERO {
                 break;
             }
             eta_scale *= bs.eta * bs.eta;

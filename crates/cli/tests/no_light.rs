@@ -33,3 +33,57 @@ fn a_scene_without_light_renders_black_and_says_why() {
         assert!(px.iter().all(|p| *p == glam::Vec3::ZERO), "{integrator}: the image is not black");
     }
 }
+
+const SHUT_IN: &str = r#"Scene(
+    camera: (position: (0, 0, 0.5), look_at: (0, 0, -1), resolution: (8, 6)),
+    materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)), "lamp": Diffuse(albedo: (0, 0, 0)) },
+    shapes: [
+        Cuboid(transform: [Scale(1.5)], material: "white"),
+        // Outside: a lit floor the camera would see through any gap.
+        Rect(transform: [Scale(20), RotateX(-90), Translate((0, -3, 0))], material: "white"),
+        Sphere(center: (0, 4, 0), radius: 0.5, material: "lamp", emission: (50, 50, 50)),
+    ],
+    lights: [ Point(position: (3, 0, 0), intensity: (100, 100, 100)) ],
+)"#;
+
+/// Renders `SHUT_IN` with each integrator and checks the image is black.
+fn shut_in(integrators: &[&str]) {
+    let d = std::env::temp_dir().join(format!("caustic-shut-in-{}-{}", std::process::id(), integrators.join("-")));
+    std::fs::create_dir_all(&d).unwrap();
+    let scene = d.join("shut-in.ron");
+    std::fs::write(&scene, SHUT_IN).unwrap();
+    for &integrator in integrators {
+        let out = d.join(format!("{integrator}.exr"));
+        let mut args =
+            vec!["render", scene.to_str().unwrap(), "--integrator", integrator, "-o", out.to_str().unwrap(), "--quiet"];
+        if integrator == "mlt" {
+            args.extend(["--mutations-per-pixel", "4", "--bootstrap", "5000", "--chains", "8"]);
+        } else {
+            args.extend(["--spp", "16"]);
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_caustic")).args(&args).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{integrator}: {e}");
+        if integrator == "mlt" {
+            assert!(e.contains("no light reaches the camera"), "{integrator}: {e}");
+        } else {
+            assert!(e.contains("dropped non-finite samples: 0"), "{integrator}: {e}");
+        }
+        let (_, _, px) = pathspace::film::read_exr(&out).unwrap();
+        assert!(px.iter().all(|p| *p == glam::Vec3::ZERO), "{integrator}: light got into the box");
+    }
+}
+
+#[test]
+fn a_camera_shut_in_a_closed_box_sees_black_with_pt_and_mlt() {
+    shut_in(&["pt", "mlt"]);
+}
+
+/// Known failure: BDPT lets a little light into the box through paths of 7 or more bounces (mean
+/// luminance 3.8e-7 at 64 spp, 6.9e-6 at 1024 spp with --max-depth 8; none at depth 6 or below).
+/// Edge cracks of the triangle test are not the cause (widening its edges by 2^-20 changed nothing).
+#[test]
+#[ignore = "known failure: BDPT paths of depth >= 7 leak light into a closed box"]
+fn a_camera_shut_in_a_closed_box_sees_black_with_bdpt() {
+    shut_in(&["bdpt"]);
+}

@@ -10,6 +10,7 @@
 mod errors;
 mod plot;
 pub mod refs;
+mod resummarize;
 mod scenes;
 pub mod trade;
 

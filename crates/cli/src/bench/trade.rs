@@ -32,6 +32,8 @@ pub enum TradeAction {
     Refs(RefsArgs),
     /// Run the ladder of time budgets and write CSVs, plots and the summary.
     Run(RunArgs),
+    /// Rebuild the summary from the CSVs of a folder (after rerunning some scenes on their own).
+    Summary(super::resummarize::SummaryArgs),
 }
 
 /// Options of `caustic trade run`.
@@ -87,6 +89,7 @@ pub fn run(a: &TradeArgs) -> anyhow::Result<()> {
     match &a.action {
         TradeAction::Refs(r) => super::refs::run(r),
         TradeAction::Run(r) => run_ladder(r),
+        TradeAction::Summary(r) => super::resummarize::run(r),
     }
 }
 

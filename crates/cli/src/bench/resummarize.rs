@@ -1,0 +1,116 @@
+//! `caustic trade summary DIR`: the summary tables rebuilt from the CSVs a ladder wrote, so that a
+//! scene rerun on its own (a new reference, say) joins the others' rows without rerunning them all.
+
+use super::trade::{slope_table, summarize, summary_table, Row, CSV_HEADER, SUITE};
+use anyhow::{bail, Context};
+use std::path::PathBuf;
+
+/// Options of `caustic trade summary`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SummaryArgs {
+    /// Folder holding `<scene>.csv` files; `summary.md` is written there.
+    #[arg(default_value = "out/trade")]
+    pub dir: PathBuf,
+    /// Folders searched for the references' records (`<scene>.txt`), for their estimated errors.
+    #[arg(long, value_delimiter = ',', default_value = "scenes/refs,out/bench-refs")]
+    pub refs: Vec<PathBuf>,
+}
+
+/// Rows of a CSV written by [`csv`].
+pub fn parse_csv(text: &str) -> anyhow::Result<Vec<Row>> {
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        bail!("not a trade CSV (the header differs)");
+    }
+    lines
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| {
+            let f: Vec<&str> = l.split(',').collect();
+            if f.len() != 11 {
+                bail!("line {}: {} fields, expected 11", i + 2, f.len());
+            }
+            let num = |k: usize| f[k].parse::<f64>().with_context(|| format!("line {}: field {}", i + 2, k + 1));
+            Ok(Row {
+                scene: f[0].to_string(),
+                integrator: f[1].to_string(),
+                budget: num(2)?,
+                seed: f[3].parse().with_context(|| format!("line {}: seed", i + 2))?,
+                seconds: num(4)?,
+                work_per_pixel: num(5)?,
+                rel_mse: num(7)?,
+                mean_lum: num(8)?,
+                ref_mean_lum: num(9)?,
+            })
+        })
+        .collect()
+}
+
+/// Rebuilds `summary.md` in `a.dir` from its CSVs (suite scenes first, in the suite's order).
+pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
+    let mut names: Vec<String> = std::fs::read_dir(&a.dir)
+        .with_context(|| format!("reading {}", a.dir.display()))?
+        .filter_map(|e| e.ok())
+        .filter_map(|e| e.file_name().to_str().and_then(|n| n.strip_suffix(".csv")).map(str::to_string))
+        .collect();
+    let rank = |n: &String| SUITE.iter().position(|s| super::trade::scene_name(std::path::Path::new(s)) == *n);
+    names.sort_by_key(|n| (rank(n).unwrap_or(usize::MAX), n.clone()));
+    let mut sums = Vec::new();
+    let mut all = Vec::new();
+    let mut integrators: Vec<String> = Vec::new();
+    for name in names {
+        let path = a.dir.join(format!("{name}.csv"));
+        let rows = parse_csv(&std::fs::read_to_string(&path)?).with_context(|| format!("{}", path.display()))?;
+        for r in &rows {
+            if !integrators.contains(&r.integrator) {
+                integrators.push(r.integrator.clone());
+            }
+        }
+        let floor = a.refs.iter().find_map(|d| super::refs::recorded_error(&d.join(format!("{name}.exr"))));
+        all.push((name, floor, rows));
+    }
+    if all.is_empty() {
+        bail!("no <scene>.csv in {}", a.dir.display());
+    }
+    for (name, _, rows) in &all {
+        if let Some(s) = summarize(name, rows, &integrators) {
+            sums.push(s);
+        }
+    }
+    let table = summary_table(&sums);
+    let slopes = slope_table(&all, &integrators);
+    std::fs::write(a.dir.join("summary.md"), format!("{table}\n{slopes}"))?;
+    println!("time to reach the path tracer's error at its longest budget:\n{table}");
+    println!(
+        "log-log slope of the error from an eighth of the longest budget on (-1: the Monte Carlo rate):\n{slopes}"
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::trade::csv;
+    use super::*;
+
+    #[test]
+    fn csv_reads_back_what_it_wrote() {
+        let rows = vec![Row {
+            scene: "s".into(),
+            integrator: "mlt".into(),
+            budget: 4.0,
+            seed: 1001,
+            seconds: 4.25,
+            work_per_pixel: 38.0,
+            rel_mse: 9.2059e-3,
+            mean_lum: 0.155,
+            ref_mean_lum: 0.156,
+        }];
+        let back = parse_csv(&csv(&rows)).unwrap();
+        assert_eq!(back.len(), 1);
+        let (a, b) = (&rows[0], &back[0]);
+        assert_eq!((&a.scene, &a.integrator, a.budget, a.seed), (&b.scene, &b.integrator, b.budget, b.seed));
+        assert!((a.rel_mse - b.rel_mse).abs() < 1e-9 && (a.mean_lum - b.mean_lum).abs() < 1e-9);
+        assert!(parse_csv("a,b\n").is_err());
+        assert!(parse_csv(&format!("{CSV_HEADER}\ns,pt,1\n")).is_err());
+    }
+}

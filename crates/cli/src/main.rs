@@ -7,6 +7,7 @@ mod interrupt;
 mod limits;
 mod merge;
 mod mlt;
+mod precision;
 mod render;
 mod strategies;
 

@@ -286,6 +286,9 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     if scene.lights.is_empty() {
         eprintln!("warning: the scene has no light; the image will be black");
     }
+    if let Some(w) = crate::precision::far_from_origin(&scene.geometry.bounds()) {
+        eprintln!("{w}");
+    }
 
     if a.integrator == IntegratorKind::Mlt {
         if a.spp.is_some() {

@@ -1,5 +1,6 @@
-//! `caustic trade summary DIR`: the summary tables rebuilt from the CSVs a ladder wrote, so that a
-//! scene rerun on its own (a new reference, say) joins the others' rows without rerunning them all.
+//! `caustic trade summary DIR`: the summary tables and the plots rebuilt from the CSVs a ladder
+//! wrote, so that a scene or an integrator rerun on its own (after a new reference or a fix, say)
+//! joins the other rows without rerunning them all.
 
 use super::trade::{slope_table, summarize, summary_table, Row, CSV_HEADER, SUITE};
 use anyhow::{bail, Context};
@@ -76,6 +77,7 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
         if let Some(s) = summarize(name, rows, &integrators) {
             sums.push(s);
         }
+        super::plot::error_vs_time(&a.dir.join(format!("{name}.svg")), name, rows, &integrators)?;
     }
     let table = summary_table(&sums);
     let slopes = slope_table(&all, &integrators);

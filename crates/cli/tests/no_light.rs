@@ -79,11 +79,14 @@ fn a_camera_shut_in_a_closed_box_sees_black_with_pt_and_mlt() {
     shut_in(&["pt", "mlt"]);
 }
 
-/// Known failure: BDPT lets a little light into the box through paths of 7 or more bounces (mean
-/// luminance 3.8e-7 at 64 spp, 6.9e-6 at 1024 spp with --max-depth 8; none at depth 6 or below).
-/// Edge cracks of the triangle test are not the cause (widening its edges by 2^-20 changed nothing).
+/// Known failure: BDPT lets a little light into the box (mean luminance 7.6e-6 at 4096 spp; the path
+/// tracer's image at 4096 spp is exactly black). At `--max-depth 3` all of it comes from the one
+/// strategy s = 2, t = 3 (a light vertex outside connected to the camera path's second vertex
+/// inside); depths 1 and 2 are black. Not edge cracks of the triangle test (widening its edges by
+/// 2^-20 changed nothing), and not connections along a face's plane (rejecting those changed
+/// nothing either).
 #[test]
-#[ignore = "known failure: BDPT paths of depth >= 7 leak light into a closed box"]
+#[ignore = "known failure: BDPT strategy s = 2, t = 3 leaks light into a closed box"]
 fn a_camera_shut_in_a_closed_box_sees_black_with_bdpt() {
     shut_in(&["bdpt"]);
 }

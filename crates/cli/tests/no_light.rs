@@ -75,18 +75,8 @@ fn shut_in(integrators: &[&str]) {
 }
 
 #[test]
-fn a_camera_shut_in_a_closed_box_sees_black_with_pt_and_mlt() {
-    shut_in(&["pt", "mlt"]);
-}
-
-/// Known failure: BDPT lets a little light into the box (mean luminance 7.6e-6 at 4096 spp; the path
-/// tracer's image at 4096 spp is exactly black). At `--max-depth 3` all of it comes from the one
-/// strategy s = 2, t = 3 (a light vertex outside connected to the camera path's second vertex
-/// inside); depths 1 and 2 are black. Not edge cracks of the triangle test (widening its edges by
-/// 2^-20 changed nothing), and not connections along a face's plane (rejecting those changed
-/// nothing either).
-#[test]
-#[ignore = "known failure: BDPT strategy s = 2, t = 3 leaks light into a closed box"]
-fn a_camera_shut_in_a_closed_box_sees_black_with_bdpt() {
-    shut_in(&["bdpt"]);
+fn a_camera_shut_in_a_closed_box_sees_black_with_every_integrator() {
+    // BDPT once let light in here: shadow rays ignored the last 1e-4 of their length, where a wall
+    // a fraction of a millimetre from the camera path's vertex stood between it and the light.
+    shut_in(&["pt", "bdpt", "mlt"]);
 }

@@ -51,6 +51,10 @@ pub fn spawn_ray_between(from: Vec3, from_error: Vec3, from_n: Vec3, to: Vec3, t
     Ray { origin: o, dir: target - o, t_max: 1.0 - SHADOW_EPSILON }
 }
 
-/// Fraction of a shadow ray's length left unexamined at its far end: the target surface itself lies
-/// there, already offset, so this only guards the final rounding of the parameter.
-pub const SHADOW_EPSILON: f32 = 1e-4;
+/// Fraction of a shadow ray's length left unexamined at its far end. The target point is already
+/// offset off its surface, but on a long segment that offset is smaller, in units of the parameter,
+/// than the rounding of the parameter the triangle test computes (a few 1e-7), so the target's own
+/// surface could still be hit just short of 1: eight times f32's epsilon covers that. A larger value
+/// (1e-4 was used) hides real blockers near the target: a point inside a closed box a fraction of a
+/// millimetre from a wall then saw light 10 m away outside through that wall.
+pub const SHADOW_EPSILON: f32 = 8.0 * f32::EPSILON;

@@ -2,7 +2,7 @@
 //! wrote, so that a scene or an integrator rerun on its own (after a new reference or a fix, say)
 //! joins the other rows without rerunning them all.
 
-use super::trade::{slope_table, summarize, summary_table, Row, CSV_HEADER, SUITE};
+use super::trade::{write_summary, Row, CSV_HEADER, SUITE};
 use anyhow::{bail, Context};
 use std::path::PathBuf;
 
@@ -56,7 +56,6 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
         .collect();
     let rank = |n: &String| SUITE.iter().position(|s| super::trade::scene_name(std::path::Path::new(s)) == *n);
     names.sort_by_key(|n| (rank(n).unwrap_or(usize::MAX), n.clone()));
-    let mut sums = Vec::new();
     let mut all = Vec::new();
     let mut integrators: Vec<String> = Vec::new();
     for name in names {
@@ -74,19 +73,9 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
         bail!("no <scene>.csv in {}", a.dir.display());
     }
     for (name, _, rows) in &all {
-        if let Some(s) = summarize(name, rows, &integrators) {
-            sums.push(s);
-        }
         super::plot::error_vs_time(&a.dir.join(format!("{name}.svg")), name, rows, &integrators)?;
     }
-    let table = summary_table(&sums);
-    let slopes = slope_table(&all, &integrators);
-    std::fs::write(a.dir.join("summary.md"), format!("{table}\n{slopes}"))?;
-    println!("time to reach the path tracer's error at its longest budget:\n{table}");
-    println!(
-        "log-log slope of the error from an eighth of the longest budget on (-1: the Monte Carlo rate):\n{slopes}"
-    );
-    Ok(())
+    write_summary(&a.dir, &all, &integrators)
 }
 
 #[cfg(test)]

@@ -389,7 +389,6 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         integrators.join(","),
         rayon::current_num_threads()
     );
-    let mut sums = Vec::new();
     let mut all_rows = Vec::new();
     for (name, scene, ref_path, reference) in &jobs {
         let floor = recorded_error(ref_path).map_or("not recorded".into(), |e| format!("{e:.2e}"));
@@ -451,15 +450,24 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
             pictures.display(),
             integrators.join(", ")
         );
-        if let Some(s) = summarize(name, &rows, &integrators) {
-            sums.push(s);
-        }
         all_rows.push((name.clone(), recorded_error(ref_path), rows));
     }
+    println!();
+    write_summary(&a.out_dir, &all_rows, &integrators)
+}
+
+/// Writes `dir/summary.md` (the time-to-error table and the convergence table) for the scenes'
+/// rows, each with its reference's estimated error, and prints both.
+pub fn write_summary(
+    dir: &Path,
+    scenes: &[(String, Option<f64>, Vec<Row>)],
+    integrators: &[String],
+) -> anyhow::Result<()> {
+    let sums: Vec<Summary> = scenes.iter().filter_map(|(name, _, rows)| summarize(name, rows, integrators)).collect();
     let table = summary_table(&sums);
-    let slopes = slope_table(&all_rows, &integrators);
-    std::fs::write(a.out_dir.join("summary.md"), format!("{table}\n{slopes}"))?;
-    println!("\ntime to reach the path tracer's error at its longest budget:\n{table}");
+    let slopes = slope_table(scenes, integrators);
+    std::fs::write(dir.join("summary.md"), format!("{table}\n{slopes}"))?;
+    println!("time to reach the path tracer's error at its longest budget:\n{table}");
     println!(
         "log-log slope of the error from an eighth of the longest budget on (-1: the Monte Carlo rate):\n{slopes}"
     );

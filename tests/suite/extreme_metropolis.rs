@@ -22,9 +22,15 @@ fn scene() -> Scene {
     cornell(Mat4::IDENTITY, CornellExtras { light_half_size: 0.6, ..CornellExtras::default() }, 8, 8)
 }
 
-/// The path tracer's image of depths `CHAIN_MIN_DEPTH` to `depth` (what the chains carry).
+/// The path tracer's image of depths `CHAIN_MIN_DEPTH` to `depth` without a specular prefix (what the
+/// chains carry).
 fn reference(scene: &Scene, depth: u32, spp: u32) -> PixelStats {
-    let settings = PtSettings { max_depth: depth, rr_depth: 3, min_depth: metropolis::CHAIN_MIN_DEPTH };
+    let settings = PtSettings {
+        max_depth: depth,
+        rr_depth: 3,
+        min_depth: metropolis::CHAIN_MIN_DEPTH,
+        paths: metropolis::CHAIN_PATHS,
+    };
     pixel_stats(scene, &PathTracer { settings }, spp, 1)
 }
 

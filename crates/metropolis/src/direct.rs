@@ -1,11 +1,23 @@
-//! The direct pass: the light of paths with at most one scattering event, estimated per pixel.
+//! The direct pass: the light of the paths that have a specular prefix, estimated per pixel.
 //!
-//! Emitters seen directly (depth 0) and direct lighting (depth 1: camera, one surface, light) are
-//! what an ordinary per-pixel estimator does best: next-event estimation with multiple importance
-//! sampling needs a shadow ray per sample, with no Markov chain correlation and no share of the
-//! bootstrap's b. Veach's thesis (section 11.4) computes them apart from the chains for the same
-//! reason. The chains ([`render_targets`](crate::render_targets)) start at depth
-//! [`CHAIN_MIN_DEPTH`]; the image is the chains' image plus this pass's.
+//! A path has a specular prefix ([`PathClass`]) when every scattering vertex but the last lies on
+//! a specular-like surface: Dirac-delta materials and microfacet ones no rougher than
+//! [`SPECULAR_ROUGHNESS`] (0.1). These are emitters seen directly (depth 0), direct lighting
+//! (depth 1) and both seen in mirrors, through glass or on polished metal. A per-pixel path tracer
+//! finds each of them by following the camera ray through the specular chain and sampling the light
+//! at its end with next-event estimation and multiple importance sampling, with no Markov chain
+//! correlation and no share of the bootstrap's b. Chains are poor at them: such a path's
+//! contribution is large on a tiny region of primary sample space (the light's image in a curved
+//! mirror), so a chain that enters it stays for thousands of steps and a bootstrap sample that finds
+//! it holds a large part of its depth's b. Veach's thesis (section 11.4) renders direct lighting
+//! apart from the chains for the same reasons. The chains ([`render_targets`](crate::render_targets))
+//! carry every other path ([`CHAIN_PATHS`]), from depth [`CHAIN_MIN_DEPTH`] on; the two classes
+//! are disjoint and hold every path, and the image is the chains' image plus this pass's.
+//!
+//! The split has one constant, [`SPECULAR_ROUGHNESS`]: a microfacet surface this rough or smoother
+//! keeps a prefix specular. At 0.1 it gives the polished gold of `scenes/ring.ron` (0.05) and the
+//! rough glass of `scenes/glossy-caustics.ron` (0.08) to the direct pass and leaves the rougher gold
+//! (0.12) and steel (0.2) of the latter to the chains.
 //!
 //! The pass runs in steps interleaved with the chains' rounds. After `m` mutations over a
 //! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel. Sample k of
@@ -18,11 +30,12 @@ use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{run_bands, PixelEstimator, Progress, RayStats, SampleOutput};
+use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
 use pathspace::sampling::{pixel_seed, IndependentSampler};
 use pathspace::scene::Scene;
 
-/// Shortest path, in scattering events, that the chains carry; shorter ones are the direct pass's.
+/// Shortest path, in scattering events, that the chains carry: every shorter path has a specular
+/// prefix and is the direct pass's.
 pub const CHAIN_MIN_DEPTH: u32 = 2;
 
 /// Seed of the direct pass, derived from the render's seed.
@@ -30,10 +43,20 @@ fn direct_seed(seed: u64) -> u64 {
     seed ^ 0xd1ec_7000
 }
 
-/// The per-pixel estimator of the direct pass: a path tracer of paths up to
-/// `min(max_depth, CHAIN_MIN_DEPTH - 1)` scattering events.
+/// Roughest microfacet surface that counts as specular when paths are split between the direct pass
+/// and the chains ([`PathClass`]).
+pub const SPECULAR_ROUGHNESS: f32 = 0.1;
+
+/// The paths the direct pass renders: those with a specular prefix.
+pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix { max_roughness: SPECULAR_ROUGHNESS };
+
+/// The paths the chains render: all others.
+pub const CHAIN_PATHS: PathClass = PathClass::Remainder { max_roughness: SPECULAR_ROUGHNESS };
+
+/// The per-pixel estimator of the direct pass: a path tracer of the specular-prefix paths of up to
+/// `max_depth` scattering events.
 pub fn direct_estimator(max_depth: u32) -> PathTracer {
-    PathTracer { settings: PtSettings { max_depth: max_depth.min(CHAIN_MIN_DEPTH - 1), ..PtSettings::default() } }
+    PathTracer { settings: PtSettings { max_depth, paths: DIRECT_PATHS, ..PtSettings::default() } }
 }
 
 /// Samples per pixel the direct pass holds after `mutations` mutations on a `pixels`-pixel image:
@@ -150,7 +173,8 @@ mod tests {
         assert_eq!(direct_spp_for(0.5, 1000, 100), 5);
         assert_eq!(direct_spp_for(f64::INFINITY, 10, 10), 1);
         assert_eq!(direct_estimator(0).settings.max_depth, 0);
-        assert_eq!(direct_estimator(16).settings.max_depth, 1);
+        assert_eq!(direct_estimator(16).settings.max_depth, 16);
+        assert_eq!(direct_estimator(16).settings.paths, DIRECT_PATHS);
     }
 
     #[test]

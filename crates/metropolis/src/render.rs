@@ -17,7 +17,7 @@
 //! Settings come from the command line (`--mlt-target multiplexed|bdpt|pt`, `--max-depth`); a scene
 //! needs nothing extra.
 
-use crate::direct::CHAIN_MIN_DEPTH;
+use crate::direct::{CHAIN_MIN_DEPTH, CHAIN_PATHS};
 use crate::target::{Evaluation, Target};
 use pathspace::integrators::bdpt::{evaluate_full_from, evaluate_strategy, BdptSettings, PathContribution};
 use pathspace::integrators::pt::{self, PtSettings};
@@ -80,6 +80,7 @@ pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<Ren
         MltTarget::Pt => vec![make(Kind::Unidirectional(PtSettings {
             max_depth,
             min_depth: CHAIN_MIN_DEPTH,
+            paths: CHAIN_PATHS,
             ..PtSettings::default()
         }))],
     }
@@ -88,8 +89,8 @@ pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<Ren
 impl Target for RenderTarget<'_> {
     fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let c: PathContribution = match self.kind {
-            Kind::Strategy(depth) => evaluate_strategy(self.scene, depth, None, sampler),
-            Kind::Full(settings) => evaluate_full_from(self.scene, &settings, CHAIN_MIN_DEPTH, sampler),
+            Kind::Strategy(depth) => evaluate_strategy(self.scene, depth, None, CHAIN_PATHS, sampler),
+            Kind::Full(settings) => evaluate_full_from(self.scene, &settings, CHAIN_MIN_DEPTH, CHAIN_PATHS, sampler),
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
         };
         self.rays.fetch_add(c.rays.extension + c.rays.shadow, Ordering::Relaxed);

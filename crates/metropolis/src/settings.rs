@@ -43,7 +43,7 @@ pub struct MltSettings {
     pub sigma: f32,
     /// Global seed. Default 0.
     pub seed: u64,
-    /// Samples per pixel of the direct pass (paths of depth 0 and 1) per mutation per pixel.
+    /// Samples per pixel of the direct pass (the paths with a specular prefix) per mutation per pixel.
     /// Default 1: a direct sample costs a fraction of a mutation (on `ring`, 0.5, 2 and 8 gave
     /// relative errors 0.049, 0.053 and 0.088 after 8 s: the chains' error dominates).
     pub direct_ratio: f64,

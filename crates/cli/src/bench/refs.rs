@@ -36,6 +36,10 @@ pub struct RefsArgs {
     /// Image width in pixels (the height keeps the scene's aspect), as `caustic trade run --width`.
     #[arg(long, default_value_t = 128)]
     pub width: u32,
+    /// Bootstrap samples per target of each mlt batch (a larger bootstrap makes each batch's
+    /// normalisation b more precise).
+    #[arg(long, default_value_t = metropolis::MltSettings::default().bootstrap)]
+    pub bootstrap: usize,
 }
 
 /// The mean of independent batches, weighted by their sample counts, and the estimated relative MSE
@@ -90,7 +94,8 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         for k in 0..a.batches {
             let seed = 0x5eed_0000 + k as u64;
             if a.integrator == "mlt" {
-                let run = super::mlt_for(&scene, per_batch, seed)?;
+                let settings = metropolis::MltSettings { seed, bootstrap: a.bootstrap, ..Default::default() };
+                let run = super::mlt_for(&scene, per_batch, settings)?;
                 let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
                 dropped += run.dropped;
                 batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));
@@ -120,6 +125,9 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         writeln!(t, "command = {}", std::env::args().collect::<Vec<_>>().join(" "))?;
         writeln!(t, "integrator = {}", a.integrator)?;
         writeln!(t, "max_depth = {depth}")?;
+        if a.integrator == "mlt" {
+            writeln!(t, "bootstrap = {} samples per target and batch", a.bootstrap)?;
+        }
         writeln!(t, "threads = {}", rayon::current_num_threads())?;
         writeln!(t, "batches = {} (seeds 0x5eed0000 + k), {per_batch:.1} s each", a.batches)?;
         writeln!(t, "wall_seconds = {wall:.1}")?;

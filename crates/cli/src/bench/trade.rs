@@ -248,7 +248,7 @@ fn render_for(
         "pt" => &pt,
         "bdpt" => &bdpt,
         _ => {
-            let run = super::mlt_for(scene, seconds, seed)?;
+            let run = super::mlt_for(scene, seconds, metropolis::MltSettings { seed, ..Default::default() })?;
             return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
         }
     };

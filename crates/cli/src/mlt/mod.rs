@@ -176,7 +176,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
             if image.iter().all(|p| *p == Rgb::ZERO) {
                 eprintln!("no light reaches the camera: all {states} bootstrap paths carry nothing ({invalid} invalid), so b = 0, and the direct pass ({} samples per pixel) found no light either; writing a black image", direct.spp());
             } else {
-                eprintln!("b = 0 for paths of depth {} and more ({states} bootstrap paths carry nothing): the image holds only the direct pass (depths 0 and 1, {} samples per pixel)", metropolis::CHAIN_MIN_DEPTH, direct.spp());
+                eprintln!("b = 0 for paths of depth {} and more ({states} bootstrap paths carry nothing): the image holds only the direct pass (the paths with a specular prefix, {} samples per pixel)", metropolis::CHAIN_MIN_DEPTH, direct.spp());
             }
             write_exr(job.output, w, h, &image)?;
             write_png(&job.output.with_extension("png"), w, h, &image, job.exposure)?;
@@ -417,7 +417,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     if runs_direct {
         let _ = writeln!(
             text,
-            "direct pass      depths 0 and 1 per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
+            "direct pass      specular-prefix paths per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
             direct.spp(),
             settings.direct_ratio,
             direct_rays as f64 / 1e6,

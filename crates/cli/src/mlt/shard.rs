@@ -41,7 +41,7 @@ pub struct ShardRecord {
     pub mutations: u64,
     /// Splats dropped as non-finite.
     pub dropped: u64,
-    /// Samples per pixel of the direct pass (depths 0 and 1, carried by shard 0 as `out.direct.exr`).
+    /// Samples per pixel of the direct pass (specular-prefix paths, carried by shard 0 as `out.direct.exr`).
     pub direct_spp: u32,
 }
 

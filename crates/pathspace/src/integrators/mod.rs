@@ -7,10 +7,12 @@
 
 pub mod bdpt;
 mod orchestrator;
+mod path_class;
 pub mod pt;
 mod shading;
 
 pub use orchestrator::{render_pass, run_bands, Progress, BAND_HEIGHT};
+pub use path_class::{has_specular_prefix, PathClass};
 pub use shading::ShadingPoint;
 
 use crate::color::Rgb;

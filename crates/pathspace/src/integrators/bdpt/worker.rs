@@ -3,7 +3,7 @@
 
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
 use crate::color::{luminance, Rgb};
-use crate::integrators::{PixelEstimator, RayStats, SampleOutput};
+use crate::integrators::{has_specular_prefix, PathClass, PixelEstimator, RayStats, SampleOutput};
 use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
 use glam::Vec2;
@@ -74,6 +74,7 @@ impl Bdpt {
         &self,
         scene: &Scene,
         min_depth: u32,
+        paths: PathClass,
         raster: Vec2,
         sampler: &mut dyn Sampler,
         rays: &mut RayStats,
@@ -94,6 +95,9 @@ impl Bdpt {
             for s in 0..=p.light.len() {
                 let depth = (s + t) as i64 - 2;
                 if (s == 1 && t == 1) || depth < min_depth as i64 || depth > max_depth as i64 {
+                    continue;
+                }
+                if paths != PathClass::All && !paths.counts(specular_prefix(scene, paths, &p.light, &p.camera, s, t)) {
                     continue;
                 }
                 let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
@@ -137,6 +141,7 @@ impl Bdpt {
         self.sample(
             scene,
             0,
+            PathClass::All,
             raster,
             sampler,
             &mut rays,
@@ -169,22 +174,32 @@ fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> Vec2 {
 /// strategy, MIS-weighted. The image estimate of a pixel is (pixel count) x the mean of the splats
 /// landing in it.
 pub fn evaluate_full(scene: &Scene, settings: &BdptSettings, sampler: &mut dyn Sampler) -> PathContribution {
-    evaluate_full_from(scene, settings, 0, sampler)
+    evaluate_full_from(scene, settings, 0, PathClass::All, sampler)
 }
 
-/// [`evaluate_full`] restricted to paths of at least `min_depth` scattering events (Metropolis
-/// renders depth 0, the emitters seen directly, on its own).
+/// [`evaluate_full`] restricted to paths of at least `min_depth` scattering events and of class
+/// `paths` (Metropolis renders the short and the specular-prefix paths in its direct pass).
 pub fn evaluate_full_from(
     scene: &Scene,
     settings: &BdptSettings,
     min_depth: u32,
+    paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
     let raster = sample_raster(scene, sampler);
     let mut out = PathContribution::default();
     let bdpt = Bdpt { settings: *settings };
     let mut splats = Vec::new();
-    bdpt.sample(scene, min_depth, raster, sampler, &mut out.rays, |at, v| splats.push((at.unwrap_or(raster), v)), None);
+    bdpt.sample(
+        scene,
+        min_depth,
+        paths,
+        raster,
+        sampler,
+        &mut out.rays,
+        |at, v| splats.push((at.unwrap_or(raster), v)),
+        None,
+    );
     out.splats = splats;
     out.finish()
 }
@@ -192,11 +207,13 @@ pub fn evaluate_full_from(
 /// One strategy of one depth (multiplexed): the strategy is `strategy` or, when None, chosen by the
 /// first number of the connection stream among the [`strategy_count`] strategies of `depth`. The
 /// contribution is the MIS-weighted connection times the number of strategies, so its mean over the
-/// strategy choice is the full bidirectional estimate of that depth.
+/// strategy choice is the full bidirectional estimate of that depth. Only paths of class `paths`
+/// contribute.
 pub fn evaluate_strategy(
     scene: &Scene,
     depth: u32,
     strategy: Option<(usize, usize)>,
+    paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
     let mut out = PathContribution::default();
@@ -235,10 +252,28 @@ pub fn evaluate_strategy(
     if light.len() != s {
         return out;
     }
+    if paths != PathClass::All && !paths.counts(specular_prefix(scene, paths, &light, &camera, s, t)) {
+        return out;
+    }
     sampler.start_stream(Stream::Connection);
     if let Some(c) = connect(scene, &light, &camera, s, t, sampler, &mut out.rays) {
         let scale = if strategy.is_some() { 1.0 } else { n as f32 };
         out.splats.push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
     }
     out.finish()
+}
+
+/// Whether the path of strategy (s, t) has a specular prefix ([`PathClass`]). Its scattering
+/// vertices, from the camera, are the camera subpath's surface vertices (all t - 1 of them, or t - 2
+/// for s = 0, whose last camera vertex is the emitter) and then the light subpath's vertices after
+/// its first, in reverse.
+fn specular_prefix(scene: &Scene, paths: PathClass, light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
+    let camera_end = if s == 0 { t.saturating_sub(1) } else { t };
+    let camera_side = camera.get(1..camera_end).unwrap_or(&[]);
+    let light_side = light.get(1..s).unwrap_or(&[]);
+    let specular = |v: &Vertex| v.hit().is_some_and(|h| paths.specular_like(scene.material(h)));
+    has_specular_prefix(
+        camera_side.len() + light_side.len(),
+        camera_side.iter().chain(light_side.iter().rev()).map(specular),
+    )
 }

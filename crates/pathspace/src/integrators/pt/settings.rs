@@ -1,5 +1,6 @@
 //! Settings of the path tracer.
 
+use crate::integrators::PathClass;
 use serde::Deserialize;
 
 /// Path tracer settings.
@@ -14,10 +15,12 @@ pub struct PtSettings {
     /// `min_depth = max_depth = d` the image holds the light of depth d alone, which the tests compare
     /// with single bidirectional strategies.
     pub min_depth: u32,
+    /// Which paths are counted (see [`PathClass`]). Default all.
+    pub paths: PathClass,
 }
 
 impl Default for PtSettings {
     fn default() -> Self {
-        Self { max_depth: 16, rr_depth: 3, min_depth: 0 }
+        Self { max_depth: 16, rr_depth: 3, min_depth: 0, paths: PathClass::All }
     }
 }

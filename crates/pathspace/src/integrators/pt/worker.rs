@@ -28,6 +28,12 @@ impl PathTracer {
         let mut prev_p = ray.origin;
         let mut prev_bsdf_pdf = 0.0f32;
         let mut bounces = 0u32;
+        let paths = self.settings.paths;
+        // Whether the scattering vertices so far (x1 .. x_bounces) are all specular-like, and whether
+        // all but the last are: the specular prefix of the path that direct lighting at the current
+        // hit, and of the path that emission from it, would complete.
+        let mut all_specular = true;
+        let mut all_but_last_specular = true;
         sampler.start_stream(Stream::Camera);
         loop {
             rays.extension += 1;
@@ -35,7 +41,7 @@ impl PathTracer {
                 break;
             };
             let wo = -ray.dir.normalize();
-            if bounces >= self.settings.min_depth {
+            if bounces >= self.settings.min_depth && paths.counts(all_but_last_specular) {
                 if let Some((li, light)) = scene.area_light(&hit) {
                     let le = light.le(hit.ng, wo);
                     if le != Rgb::ZERO {
@@ -60,7 +66,7 @@ impl PathTracer {
             let u_dir = sampler.next_2d();
             let u_rr = sampler.next_1d();
 
-            if !sp.material.is_delta() && bounces + 1 >= self.settings.min_depth {
+            if !sp.material.is_delta() && bounces + 1 >= self.settings.min_depth && paths.counts(all_specular) {
                 l += beta * self.next_event(scene, &sp, u_light, u_prim, u_point, rays);
             }
 
@@ -74,6 +80,12 @@ impl PathTracer {
                 return Rgb::splat(f32::NAN);
             }
             if beta == Rgb::ZERO {
+                break;
+            }
+            all_but_last_specular = all_specular;
+            all_specular &= paths.specular_like(sp.material);
+            if paths.needs_specular_prefix() && !all_but_last_specular {
+                // No path through here has a specular prefix any more.
                 break;
             }
             eta_scale *= bs.eta * bs.eta;

@@ -5,7 +5,7 @@
 use crate::common::{assert_agree, cornell, mean_luminance, pixel_stats, CornellExtras, PixelStats};
 use crate::ALPHA;
 use glam::{DVec3, Mat4};
-use metropolis::{CHAIN_PATHS, DIRECT_PATHS, SPECULAR_ROUGHNESS};
+use metropolis::{CHAIN_PATHS, DIRECT_PATHS};
 use pathspace::color::Rgb;
 use pathspace::film::Film;
 use pathspace::integrators::bdpt::{
@@ -104,12 +104,12 @@ fn scene_with(sphere: Material) -> Scene {
     cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(sphere), ..CornellExtras::default() }, 8, 8)
 }
 
-/// Spheres through or in which the camera sees the light along a specular prefix: smooth glass, and
-/// a metal rough enough to be sampled by connections yet below [`SPECULAR_ROUGHNESS`].
+/// Spheres through or in which the camera sees the light along a specular prefix: glass, and a
+/// metal smooth enough to be a mirror (below the smooth threshold of the microfacet model).
 fn specular_spheres() -> [(&'static str, Material); 2] {
     [
         ("glass", Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE })),
-        ("rough metal", Material::RoughConductor(RoughConductor::new(SPECULAR_ROUGHNESS / 2.0, Rgb::splat(0.9)))),
+        ("smooth metal", Material::RoughConductor(RoughConductor::new(1e-4, Rgb::splat(0.9)))),
     ]
 }
 
@@ -181,8 +181,8 @@ fn specular_prefix_paths_and_the_rest_add_up_to_the_image() {
 fn bidirectional_and_path_traced_specular_prefix_paths_agree() {
     // The specular-prefix part of full bidirectional samples (all strategies minus those the chains
     // keep, on the same numbers) against the path tracer's, from depth 2 on, where the two classify
-    // differently built paths (a camera path that hits the light, next-event estimation, and
-    // connections through polished metal). A large light gives every strategy its share.
+    // differently built paths (a camera path that hits the light, next-event estimation). A large
+    // light gives every strategy its share.
     let settings = BdptSettings { max_depth: DEPTH };
     let tracer = PathTracer {
         settings: PtSettings { max_depth: DEPTH, min_depth: 2, paths: DIRECT_PATHS, ..PtSettings::default() },

@@ -274,13 +274,18 @@ pub struct MltRun {
 }
 
 /// Metropolis (multiplexed, default settings) for `seconds`, its bootstrap included.
-pub fn mlt_for(scene: &Scene, seconds: f64, settings: metropolis::MltSettings) -> anyhow::Result<MltRun> {
+pub fn mlt_for(
+    scene: &Scene,
+    seconds: f64,
+    target: metropolis::MltTarget,
+    settings: metropolis::MltSettings,
+) -> anyhow::Result<MltRun> {
     use metropolis::{direct_spp_for, render_targets, Bootstrap, ChainSet, ChainsResult, DirectPass};
     let (w, h) = (scene.camera.width, scene.camera.height);
     let pixels = w as u64 * h as u64;
     let seed = settings.seed;
     let depth = scene.settings.max_depth;
-    let targets = render_targets(scene, metropolis::MltTarget::Multiplexed, depth);
+    let targets = render_targets(scene, target, depth);
     let t = Instant::now();
     // The bootstrap counts against the budget, as it would for a user.
     let bootstrap = Bootstrap::new(&targets, &settings)?;
@@ -362,7 +367,8 @@ pub fn bench_equal_time(
     }
     let MltRun { image: px, mutations, stats, bootstrap_seconds: boot, .. } = pool(rayon::current_num_threads())?
         .install(|| {
-            mlt_for(scene, seconds, metropolis::MltSettings { seed: scene.settings.seed, ..Default::default() })
+            let settings = metropolis::MltSettings { seed: scene.settings.seed, ..Default::default() };
+            mlt_for(scene, seconds, metropolis::MltTarget::Multiplexed, settings)
         })?;
     let m = metrics::compare(&px, &reference_image);
     let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };

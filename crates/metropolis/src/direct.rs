@@ -1,23 +1,25 @@
 //! The direct pass: the light of the paths that have a specular prefix, estimated per pixel.
 //!
 //! A path has a specular prefix ([`PathClass`]) when every scattering vertex but the last lies on
-//! a specular-like surface: Dirac-delta materials and microfacet ones no rougher than
-//! [`SPECULAR_ROUGHNESS`] (0.1). These are emitters seen directly (depth 0), direct lighting
-//! (depth 1) and both seen in mirrors, through glass or on polished metal. A per-pixel path tracer
-//! finds each of them by following the camera ray through the specular chain and sampling the light
-//! at its end with next-event estimation and multiple importance sampling, with no Markov chain
-//! correlation and no share of the bootstrap's b. Chains are poor at them: such a path's
-//! contribution is large on a tiny region of primary sample space (the light's image in a curved
-//! mirror), so a chain that enters it stays for thousands of steps and a bootstrap sample that finds
-//! it holds a large part of its depth's b. Veach's thesis (section 11.4) renders direct lighting
-//! apart from the chains for the same reasons. The chains ([`render_targets`](crate::render_targets))
-//! carry every other path ([`CHAIN_PATHS`]), from depth [`CHAIN_MIN_DEPTH`] on; the two classes
-//! are disjoint and hold every path, and the image is the chains' image plus this pass's.
+//! a specular (Dirac-delta) surface: emitters seen directly (depth 0), direct lighting (depth 1), and
+//! both seen in mirrors or through glass. A per-pixel path tracer finds each of them by following
+//! the camera ray through the specular chain and sampling the light at its end with next-event
+//! estimation and multiple importance sampling, with no Markov chain correlation and no share of the
+//! bootstrap's b. Chains are poor at them: such a path's contribution is large on a tiny region of
+//! primary sample space (the light's image in a curved mirror), so a chain that enters it stays for
+//! thousands of steps, and a bootstrap sample that finds it holds a large part of its depth's b.
+//! Veach's thesis (section 11.4) renders direct lighting apart from the chains for the same
+//! reasons. The chains ([`render_targets`](crate::render_targets)) carry every other path
+//! ([`CHAIN_PATHS`]), from depth [`CHAIN_MIN_DEPTH`] on; the two classes are disjoint and hold every
+//! path, and the image is the chains' image plus this pass's.
 //!
-//! The split has one constant, [`SPECULAR_ROUGHNESS`]: a microfacet surface this rough or smoother
-//! keeps a prefix specular. At 0.1 it gives the polished gold of `scenes/ring.ron` (0.05) and the
-//! rough glass of `scenes/glossy-caustics.ron` (0.08) to the direct pass and leaves the rougher gold
-//! (0.12) and steel (0.2) of the latter to the chains.
+//! Polished but not perfectly smooth surfaces do not count as specular. Counting microfacet
+//! surfaces up to roughness 0.1 too was measured and dropped: it gave the direct pass the walks
+//! between the walls of `scenes/ring.ron`'s gold ring (0.05) and through the rough glass of
+//! `scenes/glossy-caustics.ron` (0.08), which cost those scenes 13% and 6% of their mutations in
+//! 32 s on one core, with errors within the seeds' spread of those without (relative MSE by seed:
+//! ring 0.086/0.011/0.075 against 0.065/0.015/0.054, glossy-caustics 1.4e-3/1.5e-3/1.4e-3 against
+//! 1.2e-3/1.7e-3/1.4e-3).
 //!
 //! The pass runs in steps interleaved with the chains' rounds. After `m` mutations over a
 //! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel. Sample k of
@@ -43,15 +45,11 @@ fn direct_seed(seed: u64) -> u64 {
     seed ^ 0xd1ec_7000
 }
 
-/// Roughest microfacet surface that counts as specular when paths are split between the direct pass
-/// and the chains ([`PathClass`]).
-pub const SPECULAR_ROUGHNESS: f32 = 0.1;
-
 /// The paths the direct pass renders: those with a specular prefix.
-pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix { max_roughness: SPECULAR_ROUGHNESS };
+pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix;
 
 /// The paths the chains render: all others.
-pub const CHAIN_PATHS: PathClass = PathClass::Remainder { max_roughness: SPECULAR_ROUGHNESS };
+pub const CHAIN_PATHS: PathClass = PathClass::Remainder;
 
 /// The per-pixel estimator of the direct pass: a path tracer of the specular-prefix paths of up to
 /// `max_depth` scattering events.

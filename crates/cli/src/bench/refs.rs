@@ -95,7 +95,7 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
             let seed = 0x5eed_0000 + k as u64;
             if a.integrator == "mlt" {
                 let settings = metropolis::MltSettings { seed, bootstrap: a.bootstrap, ..Default::default() };
-                let run = super::mlt_for(&scene, per_batch, settings)?;
+                let run = super::mlt_for(&scene, per_batch, metropolis::MltTarget::Multiplexed, settings)?;
                 let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
                 dropped += run.dropped;
                 batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));
@@ -139,7 +139,8 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         writeln!(t, "estimated_rel_mse = {err:.4e}")?;
         std::fs::write(exr.with_extension("txt"), &t)?;
         println!(
-            "{name}: {total} spp in {wall:.1} s, estimated relative MSE {err:.3e}, {dropped} dropped -> {}",
+            "{name}: {total} {} in {wall:.1} s, estimated relative MSE {err:.3e}, {dropped} dropped -> {}",
+            if a.integrator == "mlt" { "mutations/pixel" } else { "spp" },
             exr.display()
         );
     }

@@ -1,6 +1,8 @@
 //! `caustic trade summary DIR`: the summary tables and the plots rebuilt from the CSVs a ladder
 //! wrote, so that a scene or an integrator rerun on its own (after a new reference or a fix, say)
-//! joins the other rows without rerunning them all.
+//! joins the other rows without rerunning them all. Where the folder also holds every integrator's
+//! image at the longest budget (`<scene>-<integrator>-<budget>s.exr`, as `trade run` writes them),
+//! the error pictures `<scene>-errors.png` are redrawn from them and the scene's reference.
 
 use super::trade::{write_summary, Row, CSV_HEADER, SUITE};
 use anyhow::{bail, Context};
@@ -74,8 +76,35 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
     }
     for (name, _, rows) in &all {
         super::plot::error_vs_time(&a.dir.join(format!("{name}.svg")), name, rows, &integrators)?;
+        redraw_errors(a, name, rows, &integrators)?;
     }
     write_summary(&a.dir, &all, &integrators)
+}
+
+/// Redraws `<name>-errors.png` when the images of every integrator at the longest budget and the
+/// reference are at hand; says which is missing otherwise.
+fn redraw_errors(a: &SummaryArgs, name: &str, rows: &[Row], integrators: &[String]) -> anyhow::Result<()> {
+    let top = rows.iter().map(|r| r.budget).fold(0.0, f64::max);
+    let present: Vec<&String> = integrators.iter().filter(|i| rows.iter().any(|r| &r.integrator == *i)).collect();
+    let paths: Vec<PathBuf> = present.iter().map(|i| a.dir.join(format!("{name}-{i}-{top}s.exr"))).collect();
+    let reference = a.refs.iter().map(|d| d.join(format!("{name}.exr"))).find(|p| p.exists());
+    let (Some(reference), true) = (reference, paths.iter().all(|p| p.exists())) else {
+        println!("{name}: error pictures not redrawn (the reference or an image at {top} s is missing)");
+        return Ok(());
+    };
+    let read = |p: &PathBuf| pathspace::film::read_exr(p).map_err(anyhow::Error::msg);
+    let (w, h, reference) = read(&reference)?;
+    let mut images = Vec::new();
+    for p in &paths {
+        let (iw, ih, px) = read(p)?;
+        anyhow::ensure!((iw, ih) == (w, h), "{} is {iw}x{ih}, the reference {w}x{h}", p.display());
+        images.push(px);
+    }
+    let views: Vec<&[pathspace::color::Rgb]> = images.iter().map(|v| v.as_slice()).collect();
+    let out = a.dir.join(format!("{name}-errors.png"));
+    super::errors::write_side_by_side(&out, w, h, &reference, &views)?;
+    println!("{name}: redrew {}", out.display());
+    Ok(())
 }
 
 #[cfg(test)]

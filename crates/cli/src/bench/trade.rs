@@ -60,6 +60,9 @@ pub struct RunArgs {
     /// Output folder: `<scene>.csv`, `<scene>.svg`, `summary.md`.
     #[arg(long, default_value = "out/trade")]
     pub out_dir: PathBuf,
+    /// What the mlt integrator's chains explore, as `caustic render --mlt-target`.
+    #[arg(long, value_enum, default_value_t = crate::mlt::TargetArg::Multiplexed)]
+    pub mlt_target: crate::mlt::TargetArg,
 }
 
 /// The scene suite, in the order of scenes/README.md.
@@ -237,6 +240,7 @@ pub fn time_to_error(points: &[(f64, f64)], target: f64) -> Option<Reach> {
 fn render_for(
     scene: &pathspace::scene::Scene,
     integrator: &str,
+    mlt_target: metropolis::MltTarget,
     seconds: f64,
     seed: u64,
 ) -> anyhow::Result<(Vec<pathspace::color::Rgb>, f64)> {
@@ -248,7 +252,8 @@ fn render_for(
         "pt" => &pt,
         "bdpt" => &bdpt,
         _ => {
-            let run = super::mlt_for(scene, seconds, metropolis::MltSettings { seed, ..Default::default() })?;
+            let settings = metropolis::MltSettings { seed, ..Default::default() };
+            let run = super::mlt_for(scene, seconds, mlt_target, settings)?;
             return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
         }
     };
@@ -384,9 +389,10 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
         jobs.push((name, scene, ref_path, reference));
     }
     println!(
-        "caustic trade: budgets {budgets:?} s, {} seed(s), integrators {}, {} thread(s)",
+        "caustic trade: budgets {budgets:?} s, {} seed(s), integrators {} (mlt target {:?}), {} thread(s)",
         a.seeds,
         integrators.join(","),
+        a.mlt_target,
         rayon::current_num_threads()
     );
     let mut all_rows = Vec::new();
@@ -402,7 +408,7 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
                 for k in 0..a.seeds {
                     let seed = 1000 + k as u64;
                     let t = Instant::now();
-                    let (img, work) = render_for(scene, integ, budget, seed)?;
+                    let (img, work) = render_for(scene, integ, a.mlt_target.target(), budget, seed)?;
                     let seconds = t.elapsed().as_secs_f64();
                     let m = metrics::compare(&img, reference);
                     let row = Row {

@@ -31,6 +31,17 @@ pub enum TargetArg {
     Pt,
 }
 
+impl TargetArg {
+    /// The Metropolis target of this name.
+    pub fn target(self) -> MltTarget {
+        match self {
+            TargetArg::Multiplexed => MltTarget::Multiplexed,
+            TargetArg::Bdpt => MltTarget::Bdpt,
+            TargetArg::Pt => MltTarget::Pt,
+        }
+    }
+}
+
 /// Metropolis options of `caustic render`.
 #[derive(Debug, Args)]
 pub struct MltArgs {
@@ -145,11 +156,7 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     if job.time.is_none() && a.mutations_per_pixel == 0 {
         bail!("--mutations-per-pixel must be at least 1");
     }
-    let kind = match a.mlt_target {
-        TargetArg::Multiplexed => MltTarget::Multiplexed,
-        TargetArg::Bdpt => MltTarget::Bdpt,
-        TargetArg::Pt => MltTarget::Pt,
-    };
+    let kind = a.mlt_target.target();
     // Until the first round of chains has run there is nothing to save: a signal during the bootstrap
     // or the chains' start (neither of which can stop part-way) ends the process.
     job.interrupt.set_nothing_to_save(true);

@@ -12,7 +12,7 @@ pub mod pt;
 mod shading;
 
 pub use orchestrator::{render_pass, run_bands, Progress, BAND_HEIGHT};
-pub use path_class::{has_specular_prefix, PathClass};
+pub use path_class::{has_specular_prefix, is_specular, PathClass};
 pub use shading::ShadingPoint;
 
 use crate::color::Rgb;

@@ -2,8 +2,9 @@
 //! surfaces or not.
 //!
 //! A path x0 (lens), x1 ... x(k-1) (scattering vertices), xk (emitter) has a *specular prefix*
-//! when every scattering vertex but the last, x1 ... x(k-2), lies on a specular-like surface: a
-//! Dirac-delta material, or a microfacet material no rougher than the class's `max_roughness`.
+//! when every scattering vertex but the last, x1 ... x(k-2), lies on a specular surface: a material
+//! whose every lobe is a Dirac delta (mirrors, glass, and microfacet materials smooth enough to be
+//! treated as such).
 //! Emitters seen directly (k = 1), direct lighting (k = 2), emitters seen in mirrors and through
 //! glass, and direct lighting seen in them are such paths; a caustic on a diffuse floor is not (its
 //! diffuse vertex is not the last).
@@ -26,16 +27,10 @@ pub enum PathClass {
     /// Every path (the default).
     #[default]
     All,
-    /// Only paths with a specular prefix (surfaces up to `max_roughness` count as specular).
-    SpecularPrefix {
-        /// Roughest microfacet surface that counts as specular.
-        max_roughness: f32,
-    },
+    /// Only paths with a specular prefix.
+    SpecularPrefix,
     /// Only paths without a specular prefix.
-    Remainder {
-        /// Roughest microfacet surface that counts as specular.
-        max_roughness: f32,
-    },
+    Remainder,
 }
 
 impl PathClass {
@@ -44,8 +39,8 @@ impl PathClass {
     pub fn counts(&self, specular_prefix: bool) -> bool {
         match self {
             PathClass::All => true,
-            PathClass::SpecularPrefix { .. } => specular_prefix,
-            PathClass::Remainder { .. } => !specular_prefix,
+            PathClass::SpecularPrefix => specular_prefix,
+            PathClass::Remainder => !specular_prefix,
         }
     }
 
@@ -53,22 +48,18 @@ impl PathClass {
     /// stop there).
     #[inline]
     pub fn needs_specular_prefix(&self) -> bool {
-        matches!(self, PathClass::SpecularPrefix { .. })
-    }
-
-    /// True when a vertex on `material` keeps a prefix specular.
-    #[inline]
-    pub fn specular_like(&self, material: &Material) -> bool {
-        let max = match self {
-            PathClass::All => return material.is_delta(),
-            PathClass::SpecularPrefix { max_roughness } | PathClass::Remainder { max_roughness } => *max_roughness,
-        };
-        material.is_delta() || material.roughness().is_some_and(|r| r <= max)
+        matches!(self, PathClass::SpecularPrefix)
     }
 }
 
+/// True when a vertex on `material` keeps a prefix specular.
+#[inline]
+pub fn is_specular(material: &Material) -> bool {
+    material.is_delta()
+}
+
 /// Whether a path of `n` scattering vertices has a specular prefix, from whether each vertex (in
-/// order from the camera) is specular-like; the last vertex is not looked at.
+/// order from the camera) is specular; the last vertex is not looked at.
 pub fn has_specular_prefix(n: usize, specular: impl Iterator<Item = bool>) -> bool {
     specular.take(n.saturating_sub(1)).all(|s| s)
 }
@@ -92,14 +83,13 @@ mod tests {
 
     #[test]
     fn classes_are_complementary() {
-        let spec = PathClass::SpecularPrefix { max_roughness: 0.1 };
-        let rest = PathClass::Remainder { max_roughness: 0.1 };
+        let (spec, rest) = (PathClass::SpecularPrefix, PathClass::Remainder);
         for p in [false, true] {
             assert!(spec.counts(p) != rest.counts(p));
             assert!(PathClass::All.counts(p));
         }
         let mirror = Material::Mirror(Mirror { reflectance: Rgb::ONE });
         let diffuse = Material::Diffuse(Diffuse { albedo: Rgb::splat(0.5) });
-        assert!(spec.specular_like(&mirror) && !spec.specular_like(&diffuse));
+        assert!(is_specular(&mirror) && !is_specular(&diffuse));
     }
 }

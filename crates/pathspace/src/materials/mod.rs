@@ -124,15 +124,6 @@ impl Material {
         }
     }
 
-    /// The microfacet width (alpha) of a rough material; None for diffuse and smooth materials.
-    pub fn roughness(&self) -> Option<f32> {
-        match self {
-            Material::Diffuse(_) | Material::Mirror(_) | Material::Glass(_) => None,
-            Material::RoughConductor(m) => Some(m.distribution.alpha),
-            Material::RoughGlass(m) => Some(m.distribution.alpha),
-        }
-    }
-
     /// True when the material can transmit light to the other side.
     pub fn transmits(&self) -> bool {
         matches!(self, Material::Glass(_) | Material::RoughGlass(_))

@@ -3,7 +3,7 @@
 
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
 use crate::color::{luminance, Rgb};
-use crate::integrators::{has_specular_prefix, PathClass, PixelEstimator, RayStats, SampleOutput};
+use crate::integrators::{has_specular_prefix, is_specular, PathClass, PixelEstimator, RayStats, SampleOutput};
 use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
 use glam::Vec2;
@@ -97,7 +97,7 @@ impl Bdpt {
                 if (s == 1 && t == 1) || depth < min_depth as i64 || depth > max_depth as i64 {
                     continue;
                 }
-                if paths != PathClass::All && !paths.counts(specular_prefix(scene, paths, &p.light, &p.camera, s, t)) {
+                if paths != PathClass::All && !paths.counts(specular_prefix(scene, &p.light, &p.camera, s, t)) {
                     continue;
                 }
                 let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
@@ -252,7 +252,7 @@ pub fn evaluate_strategy(
     if light.len() != s {
         return out;
     }
-    if paths != PathClass::All && !paths.counts(specular_prefix(scene, paths, &light, &camera, s, t)) {
+    if paths != PathClass::All && !paths.counts(specular_prefix(scene, &light, &camera, s, t)) {
         return out;
     }
     sampler.start_stream(Stream::Connection);
@@ -267,11 +267,11 @@ pub fn evaluate_strategy(
 /// vertices, from the camera, are the camera subpath's surface vertices (all t - 1 of them, or t - 2
 /// for s = 0, whose last camera vertex is the emitter) and then the light subpath's vertices after
 /// its first, in reverse.
-fn specular_prefix(scene: &Scene, paths: PathClass, light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
+fn specular_prefix(scene: &Scene, light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
     let camera_end = if s == 0 { t.saturating_sub(1) } else { t };
     let camera_side = camera.get(1..camera_end).unwrap_or(&[]);
     let light_side = light.get(1..s).unwrap_or(&[]);
-    let specular = |v: &Vertex| v.hit().is_some_and(|h| paths.specular_like(scene.material(h)));
+    let specular = |v: &Vertex| v.hit().is_some_and(|h| is_specular(scene.material(h)));
     has_specular_prefix(
         camera_side.len() + light_side.len(),
         camera_side.iter().chain(light_side.iter().rev()).map(specular),

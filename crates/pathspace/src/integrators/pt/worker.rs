@@ -3,7 +3,7 @@
 use super::PtSettings;
 use crate::color::Rgb;
 use crate::geometry::Ray;
-use crate::integrators::{power_heuristic, PixelEstimator, RayStats, SampleOutput, ShadingPoint};
+use crate::integrators::{is_specular, power_heuristic, PixelEstimator, RayStats, SampleOutput, ShadingPoint};
 use crate::lights::Light;
 use crate::materials::TransportMode;
 use crate::sampling::{Sampler, Stream};
@@ -29,7 +29,7 @@ impl PathTracer {
         let mut prev_bsdf_pdf = 0.0f32;
         let mut bounces = 0u32;
         let paths = self.settings.paths;
-        // Whether the scattering vertices so far (x1 .. x_bounces) are all specular-like, and whether
+        // Whether the scattering vertices so far (x1 .. x_bounces) are all specular, and whether
         // all but the last are: the specular prefix of the path that direct lighting at the current
         // hit, and of the path that emission from it, would complete.
         let mut all_specular = true;
@@ -83,7 +83,7 @@ impl PathTracer {
                 break;
             }
             all_but_last_specular = all_specular;
-            all_specular &= paths.specular_like(sp.material);
+            all_specular &= is_specular(sp.material);
             if paths.needs_specular_prefix() && !all_but_last_specular {
                 // No path through here has a specular prefix any more.
                 break;

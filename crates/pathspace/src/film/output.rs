@@ -58,8 +58,11 @@ pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[Rgb]) -> Result
     });
     let image = Image::from_channels((width as usize, height as usize), channels);
     let mut buf = std::io::Cursor::new(Vec::new());
+    // One thread writes the chunks in increasing line order, so an image's file is a function of its
+    // pixels alone and two renders of one image can be compared with `cmp`.
     image
         .write()
+        .non_parallel()
         .to_buffered(&mut buf)
         .map_err(|e| OutputError::Encode { path: path.to_path_buf(), message: e.to_string() })?;
     write_atomic(path, buf.get_ref())

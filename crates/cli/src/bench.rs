@@ -12,15 +12,14 @@ mod plot;
 pub mod refs;
 mod resummarize;
 mod scenes;
+mod summary;
 pub mod trade;
 
+use crate::integrator::Integrator;
 use anyhow::Context;
 use glam::{Vec2, Vec3};
-use pathspace::film::Film;
 use pathspace::geometry::{Bounds, Geometry, Primitive, Ray, Triangle};
-use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
-use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{render_pass, PixelEstimator, Progress};
+use pathspace::integrators::{PassBudget, PassPlan, PassSize, Progress};
 use pathspace::sampling::{warp, IndependentSampler, Sampler};
 use pathspace::scene::Scene;
 use rayon::prelude::*;
@@ -223,20 +222,16 @@ fn bench_triangles(name: &str, tris: &[[Vec3; 3]], args: &BenchArgs) -> anyhow::
 pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let depth = scene.settings.max_depth;
-    let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
-    let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
-    let integrators: [(&str, &dyn PixelEstimator, u32); 2] =
-        [("path tracer", &pt, spp), ("bdpt", &bdpt, spp.div_ceil(4).max(1))];
-    for (name, est, spp) in integrators {
+    let integrators = [(Integrator::Pt, "path tracer", spp), (Integrator::Bdpt, "bdpt", spp.div_ceil(4).max(1))];
+    for (kind, name, spp) in integrators {
         println!("\n{name}: {w}x{h}, {spp} spp, max depth {depth}, {} primitives", scene.geometry.primitives().len());
         let mut rates = [0.0f64; 2];
         for (i, threads) in [1, 2].into_iter().enumerate() {
-            let mut film = Film::new(w, h);
-            let progress = Progress::default();
+            // One pass of the whole count.
+            let plan =
+                PassPlan { pass: PassSize::Fixed(spp), ..PassPlan::new(PassBudget::Samples(spp), scene.settings.seed) };
             let t = Instant::now();
-            let rays = pool(threads)?
-                .install(|| render_pass(scene, est, scene.settings.seed, 0, spp, &mut film, &progress))
-                .context("render cancelled")?;
+            let rays = pool(threads)?.install(|| kind.render_pixels(scene, plan))?.rays;
             let secs = t.elapsed().as_secs_f64();
             let samples = w as f64 * h as f64 * spp as f64;
             let traced = (rays.extension + rays.shadow) as f64;
@@ -321,15 +316,10 @@ pub fn bench_equal_time(
 ) -> anyhow::Result<()> {
     use pathspace::film::{metrics, read_exr, write_exr};
     let (w, h) = (scene.camera.width, scene.camera.height);
-    let depth = scene.settings.max_depth;
-    let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
-    let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
-    let run = |est: &dyn PixelEstimator, seed: u64, secs: f64| {
-        let progress = Progress::default();
-        let (film, done, _) =
-            crate::render::render_with(scene, est, seed, None, Some(Duration::from_secs_f64(secs)), &progress);
-        let s = 1.0 / done.max(1) as f64;
-        (film.image(s, s), done, film.dropped())
+    let run = |kind: Integrator, seed: u64, secs: f64| -> anyhow::Result<_> {
+        let plan = PassPlan::new(PassBudget::Time(Duration::from_secs_f64(secs)), seed);
+        let state = kind.render_pixels(scene, plan)?.state;
+        Ok((state.image(), state.done, state.film.dropped()))
     };
     let reference_image = match reference {
         Some(p) if p.exists() => {
@@ -340,7 +330,7 @@ pub fn bench_equal_time(
         }
         _ => {
             let t = Instant::now();
-            let (px, done, dropped) = run(&bdpt, scene.settings.seed ^ 0xbeef, reference_seconds);
+            let (px, done, dropped) = run(Integrator::Bdpt, scene.settings.seed ^ 0xbeef, reference_seconds)?;
             println!(
                 "\nequal time on {name}: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)",
                 t.elapsed().as_secs_f64()
@@ -356,8 +346,8 @@ pub fn bench_equal_time(
         }
     };
     let mut errors = Vec::new();
-    for (label, est) in [("path tracer", &pt as &dyn PixelEstimator), ("bdpt", &bdpt)] {
-        let (px, done, dropped) = run(est, scene.settings.seed, seconds);
+    for (label, kind) in [("path tracer", Integrator::Pt), ("bdpt", Integrator::Bdpt)] {
+        let (px, done, dropped) = run(kind, scene.settings.seed, seconds)?;
         let m = metrics::compare(&px, &reference_image);
         println!(
             "  {label:<12} {seconds:.0} s: {done:>7} spp, relative MSE {:.4e}, mean luminance {:.5} (reference {:.5}), {dropped} dropped",

@@ -140,6 +140,24 @@ pub struct Checkpoint {
     pub payload: Payload,
 }
 
+// The pixel passes' state (pt, bdpt) in the checkpoint: the film payload is the library's
+// `PassState`, converted here and nowhere else.
+impl From<pathspace::integrators::PassState> for Payload {
+    fn from(s: pathspace::integrators::PassState) -> Self {
+        Payload::Film { done: s.done, film: s.film }
+    }
+}
+
+impl Payload {
+    /// The pixel passes' state of a film payload; None for a Metropolis one.
+    pub fn into_passes(self) -> Option<pathspace::integrators::PassState> {
+        match self {
+            Payload::Film { done, film } => Some(pathspace::integrators::PassState { done, film }),
+            Payload::Mlt(_) => None,
+        }
+    }
+}
+
 use crate::mlt::shard::fnv1a;
 
 /// Writes `ckpt` to `path` atomically.

@@ -3,6 +3,7 @@
 mod bench;
 mod checkpoint;
 mod compare;
+mod integrator;
 mod interrupt;
 mod limits;
 mod merge;

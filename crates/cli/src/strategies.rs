@@ -12,17 +12,24 @@ use std::time::Instant;
 /// Deepest strategies written.
 const MAX_DEBUG_DEPTH: u32 = 5;
 
-/// Renders the strategy images and writes them, with their sum to `output`.
-pub fn run(
-    scene: &Scene,
-    bdpt: &Bdpt,
-    spp: u32,
-    seed: u64,
-    dir: &Path,
-    output: &Path,
-    exposure: f32,
-    pool: &rayon::ThreadPool,
-) -> Result<()> {
+/// What to render and where to write it.
+#[derive(Debug)]
+pub struct Outputs<'a> {
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Render seed.
+    pub seed: u64,
+    /// Folder of the strategy images.
+    pub dir: &'a Path,
+    /// The EXR of their sum (its PNG beside it).
+    pub output: &'a Path,
+    /// Exposure of the PNGs in stops.
+    pub exposure: f32,
+}
+
+/// Renders the strategy images and writes them into `out.dir`, with their sum to `out.output`.
+pub fn run(scene: &Scene, bdpt: &Bdpt, out: &Outputs, pool: &rayon::ThreadPool) -> Result<()> {
+    let Outputs { spp, seed, dir, output, exposure } = *out;
     let (w, h) = (scene.camera.width, scene.camera.height);
     let start = Instant::now();
     let progress = Progress::default();

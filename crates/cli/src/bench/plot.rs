@@ -1,21 +1,15 @@
 //! The log-log plot of relative MSE against render time of `caustic trade`, as SVG (plotters'
 //! SVG backend; text is written as SVG text, so no font library is needed).
 
-use super::trade::{curve, Row};
+use super::summary::curve;
+use super::trade::Row;
+use crate::integrator::Integrator;
 use plotters::prelude::*;
 use std::path::Path;
 
-fn color(integrator: &str) -> RGBColor {
-    match integrator {
-        "pt" => RGBColor(200, 60, 40),
-        "bdpt" => RGBColor(40, 100, 200),
-        _ => RGBColor(30, 150, 60),
-    }
-}
-
 /// Writes the mean relative MSE over seeds against mean render time, one line per integrator, with
 /// every single render as a faint dot.
-pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[String]) -> anyhow::Result<()> {
+pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Integrator]) -> anyhow::Result<()> {
     let pos: Vec<&Row> = rows.iter().filter(|r| r.rel_mse > 0.0 && r.seconds > 0.0).collect();
     anyhow::ensure!(!pos.is_empty(), "nothing to plot for {scene}");
     let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
@@ -42,18 +36,19 @@ pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Stri
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(err)?;
-    for integ in integrators {
-        let c = color(integ);
+    for &integ in integrators {
+        let (r, g, b) = integ.plot_color();
+        let c = RGBColor(r, g, b);
         let pts: Vec<(f64, f64)> = curve(rows, integ).iter().filter(|p| p.1 > 0.0).map(|p| (p.0, p.1)).collect();
         chart
             .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
             .map_err(err)?
-            .label(integ.as_str())
+            .label(integ.name())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled()))).map_err(err)?;
         let singles = pos
             .iter()
-            .filter(|r| r.integrator == *integ)
+            .filter(|r| r.integrator == integ)
             .map(|r| Circle::new((r.seconds, r.rel_mse), 2, c.mix(0.35).filled()));
         chart.draw_series(singles).map_err(err)?;
     }
@@ -68,12 +63,12 @@ mod tests {
 
     #[test]
     fn writes_an_svg_with_one_line_per_integrator() {
-        let rows: Vec<Row> = ["pt", "mlt"]
+        let rows: Vec<Row> = [Integrator::Pt, Integrator::Mlt]
             .iter()
-            .flat_map(|i| {
+            .flat_map(|&i| {
                 [1.0, 2.0, 4.0].map(|b| Row {
                     scene: "s".into(),
-                    integrator: (*i).into(),
+                    integrator: i,
                     budget: b,
                     seed: 0,
                     seconds: b,
@@ -85,12 +80,12 @@ mod tests {
             })
             .collect();
         let path = std::env::temp_dir().join(format!("caustic-trade-plot-{}.svg", std::process::id()));
-        error_vs_time(&path, "s", &rows, &["pt".into(), "mlt".into()]).unwrap();
+        error_vs_time(&path, "s", &rows, &[Integrator::Pt, Integrator::Mlt]).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
         assert!(svg.matches("<polyline").count() >= 2, "no lines in the plot");
         assert!(svg.contains("relative MSE"));
-        assert!(error_vs_time(&path, "s", &[], &["pt".into()]).is_err());
+        assert!(error_vs_time(&path, "s", &[], &[Integrator::Pt]).is_err());
     }
 }

@@ -5,12 +5,12 @@
 //! batches' sample variance over K. The estimate is reported in the reference's relative-MSE units
 //! (`pathspace::film::metrics`), i.e. the noise floor below which the benchmark cannot resolve error.
 
+use crate::integrator::Integrator;
 use anyhow::Context;
 use pathspace::color::{luminance, Rgb};
 use pathspace::film::{read_exr, write_exr};
-use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
-use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::integrators::{PixelEstimator, Progress};
+use pathspace::integrators::{PassBudget, PassPlan};
+use pathspace::scene::Scene;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -31,8 +31,8 @@ pub struct RefsArgs {
     #[arg(long, default_value_t = 8)]
     pub batches: u32,
     /// Integrator of the references (mlt batches are weighted by their mutations).
-    #[arg(long, default_value = "bdpt", value_parser = ["pt", "bdpt", "mlt"])]
-    pub integrator: String,
+    #[arg(long, value_enum, default_value_t = Integrator::Bdpt)]
+    pub integrator: Integrator,
     /// Image width in pixels (the height keeps the scene's aspect), as `caustic trade run --width`.
     #[arg(long, default_value_t = 128)]
     pub width: u32,
@@ -83,68 +83,90 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
         let scene = super::trade::load_at_width(path, a.width)?;
         let name = super::trade::scene_name(path);
         let (w, h) = (scene.camera.width, scene.camera.height);
-        let depth = scene.settings.max_depth;
-        let pt = PathTracer { settings: PtSettings { max_depth: depth, ..PtSettings::default() } };
-        let bdpt = Bdpt { settings: BdptSettings { max_depth: depth } };
-        let est: &dyn PixelEstimator = if a.integrator == "pt" { &pt } else { &bdpt };
-        let per_batch = a.time / a.batches as f64;
         let start = Instant::now();
-        let mut batches = Vec::new();
-        let mut dropped = 0;
-        for k in 0..a.batches {
-            let seed = 0x5eed_0000 + k as u64;
-            if a.integrator == "mlt" {
-                let settings = metropolis::MltSettings { seed, bootstrap: a.bootstrap, ..Default::default() };
-                let run = super::mlt_for(&scene, per_batch, metropolis::MltTarget::Multiplexed, settings)?;
-                let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
-                dropped += run.dropped;
-                batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));
-                continue;
-            }
-            let (film, done, _) = crate::render::render_with(
-                &scene,
-                est,
-                seed,
-                None,
-                Some(Duration::from_secs_f64(per_batch)),
-                &Progress::default(),
-            );
-            let s = 1.0 / done.max(1) as f64;
-            dropped += film.dropped();
-            batches.push((film.image(s, s), done));
-        }
+        let (batches, dropped) = render_batches(a, &scene)?;
         let wall = start.elapsed().as_secs_f64();
         let (mean, err) = combine_batches(&batches)?;
         let exr = a.out_dir.join(format!("{name}.exr"));
         write_exr(&exr, w, h, &mean)?;
-        let spp: Vec<String> = batches.iter().map(|(_, s)| s.to_string()).collect();
         let total: u64 = batches.iter().map(|(_, s)| *s as u64).sum();
-        let lum = mean.iter().map(|p| luminance(*p) as f64).sum::<f64>() / mean.len() as f64;
-        let mut t = String::new();
-        writeln!(t, "# reference of {} ({w}x{h})", path.display())?;
-        writeln!(t, "command = {}", std::env::args().collect::<Vec<_>>().join(" "))?;
-        writeln!(t, "integrator = {}", a.integrator)?;
-        writeln!(t, "max_depth = {depth}")?;
-        if a.integrator == "mlt" {
-            writeln!(t, "bootstrap = {} samples per target and batch", a.bootstrap)?;
-        }
-        writeln!(t, "threads = {}", rayon::current_num_threads())?;
-        writeln!(t, "batches = {} (seeds 0x5eed0000 + k), {per_batch:.1} s each", a.batches)?;
-        writeln!(t, "wall_seconds = {wall:.1}")?;
-        let unit = if a.integrator == "mlt" { "mutations_per_pixel" } else { "samples_per_pixel" };
-        writeln!(t, "{unit} = {total} (per batch: {})", spp.join(", "))?;
-        writeln!(t, "dropped_samples = {dropped}")?;
-        writeln!(t, "mean_luminance = {lum:.6}")?;
-        writeln!(t, "# relative MSE of the mean against the converged image, estimated from the batches' spread")?;
-        writeln!(t, "estimated_rel_mse = {err:.4e}")?;
-        std::fs::write(exr.with_extension("txt"), &t)?;
+        let record = Record { path, scene: &scene, batches: &batches, mean: &mean, err, wall, dropped };
+        std::fs::write(exr.with_extension("txt"), record.text(a)?)?;
         println!(
             "{name}: {total} {} in {wall:.1} s, estimated relative MSE {err:.3e}, {dropped} dropped -> {}",
-            if a.integrator == "mlt" { "mutations/pixel" } else { "spp" },
+            if a.integrator == Integrator::Mlt { "mutations/pixel" } else { "spp" },
             exr.display()
         );
     }
     Ok(())
+}
+
+/// One batch of a reference: its image and its samples (or mutations) per pixel.
+type Batch = (Vec<Rgb>, u32);
+
+/// The batches of one scene, and the samples dropped over all of them.
+fn render_batches(a: &RefsArgs, scene: &Scene) -> anyhow::Result<(Vec<Batch>, u64)> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let per_batch = a.time / a.batches as f64;
+    let mut batches = Vec::new();
+    let mut dropped = 0;
+    for k in 0..a.batches {
+        let seed = 0x5eed_0000 + k as u64;
+        if a.integrator == Integrator::Mlt {
+            let settings = metropolis::MltSettings { seed, bootstrap: a.bootstrap, ..Default::default() };
+            let run = super::mlt_for(scene, per_batch, metropolis::MltTarget::Multiplexed, settings)?;
+            let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
+            dropped += run.dropped;
+            batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));
+            continue;
+        }
+        let plan = PassPlan::new(PassBudget::Time(Duration::from_secs_f64(per_batch)), seed);
+        let state = a.integrator.render_pixels(scene, plan)?.state;
+        dropped += state.film.dropped();
+        batches.push((state.image(), state.done));
+    }
+    Ok((batches, dropped))
+}
+
+/// What a reference's `.txt` records.
+struct Record<'a> {
+    path: &'a Path,
+    scene: &'a Scene,
+    batches: &'a [Batch],
+    mean: &'a [Rgb],
+    err: f64,
+    wall: f64,
+    dropped: u64,
+}
+
+impl Record<'_> {
+    /// The `.txt` beside the reference: how it was made, and its estimated error.
+    fn text(&self, a: &RefsArgs) -> anyhow::Result<String> {
+        let (w, h) = (self.scene.camera.width, self.scene.camera.height);
+        let per_batch = a.time / a.batches as f64;
+        let spp: Vec<String> = self.batches.iter().map(|(_, s)| s.to_string()).collect();
+        let total: u64 = self.batches.iter().map(|(_, s)| *s as u64).sum();
+        let lum = self.mean.iter().map(|p| luminance(*p) as f64).sum::<f64>() / self.mean.len() as f64;
+        let mlt = a.integrator == Integrator::Mlt;
+        let mut t = String::new();
+        writeln!(t, "# reference of {} ({w}x{h})", self.path.display())?;
+        writeln!(t, "command = {}", std::env::args().collect::<Vec<_>>().join(" "))?;
+        writeln!(t, "integrator = {}", a.integrator)?;
+        writeln!(t, "max_depth = {}", self.scene.settings.max_depth)?;
+        if mlt {
+            writeln!(t, "bootstrap = {} samples per target and batch", a.bootstrap)?;
+        }
+        writeln!(t, "threads = {}", rayon::current_num_threads())?;
+        writeln!(t, "batches = {} (seeds 0x5eed0000 + k), {per_batch:.1} s each", a.batches)?;
+        writeln!(t, "wall_seconds = {:.1}", self.wall)?;
+        let unit = if mlt { "mutations_per_pixel" } else { "samples_per_pixel" };
+        writeln!(t, "{unit} = {total} (per batch: {})", spp.join(", "))?;
+        writeln!(t, "dropped_samples = {}", self.dropped)?;
+        writeln!(t, "mean_luminance = {lum:.6}")?;
+        writeln!(t, "# relative MSE of the mean against the converged image, estimated from the batches' spread")?;
+        writeln!(t, "estimated_rel_mse = {:.4e}", self.err)?;
+        Ok(t)
+    }
 }
 
 /// Reads a reference EXR of the scene's size.

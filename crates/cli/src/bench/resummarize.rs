@@ -4,7 +4,9 @@
 //! image at the longest budget (`<scene>-<integrator>-<budget>s.exr`, as `trade run` writes them),
 //! the error pictures `<scene>-errors.png` are redrawn from them and the scene's reference.
 
-use super::trade::{write_summary, Row, CSV_HEADER, SUITE};
+use super::summary::write_summary;
+use super::trade::{Row, CSV_HEADER, SUITE};
+use crate::integrator::Integrator;
 use anyhow::{bail, Context};
 use std::path::PathBuf;
 
@@ -36,7 +38,7 @@ pub fn parse_csv(text: &str) -> anyhow::Result<Vec<Row>> {
             let num = |k: usize| f[k].parse::<f64>().with_context(|| format!("line {}: field {}", i + 2, k + 1));
             Ok(Row {
                 scene: f[0].to_string(),
-                integrator: f[1].to_string(),
+                integrator: f[1].parse().with_context(|| format!("line {}: integrator", i + 2))?,
                 budget: num(2)?,
                 seed: f[3].parse().with_context(|| format!("line {}: seed", i + 2))?,
                 seconds: num(4)?,
@@ -59,13 +61,13 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
     let rank = |n: &String| SUITE.iter().position(|s| super::trade::scene_name(std::path::Path::new(s)) == *n);
     names.sort_by_key(|n| (rank(n).unwrap_or(usize::MAX), n.clone()));
     let mut all = Vec::new();
-    let mut integrators: Vec<String> = Vec::new();
+    let mut integrators: Vec<Integrator> = Vec::new();
     for name in names {
         let path = a.dir.join(format!("{name}.csv"));
         let rows = parse_csv(&std::fs::read_to_string(&path)?).with_context(|| format!("{}", path.display()))?;
         for r in &rows {
             if !integrators.contains(&r.integrator) {
-                integrators.push(r.integrator.clone());
+                integrators.push(r.integrator);
             }
         }
         let floor = a.refs.iter().find_map(|d| super::refs::recorded_error(&d.join(format!("{name}.exr"))));
@@ -83,9 +85,10 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
 
 /// Redraws `<name>-errors.png` when the images of every integrator at the longest budget and the
 /// reference are at hand; says which is missing otherwise.
-fn redraw_errors(a: &SummaryArgs, name: &str, rows: &[Row], integrators: &[String]) -> anyhow::Result<()> {
+fn redraw_errors(a: &SummaryArgs, name: &str, rows: &[Row], integrators: &[Integrator]) -> anyhow::Result<()> {
     let top = rows.iter().map(|r| r.budget).fold(0.0, f64::max);
-    let present: Vec<&String> = integrators.iter().filter(|i| rows.iter().any(|r| &r.integrator == *i)).collect();
+    let present: Vec<Integrator> =
+        integrators.iter().copied().filter(|i| rows.iter().any(|r| r.integrator == *i)).collect();
     let paths: Vec<PathBuf> = present.iter().map(|i| a.dir.join(format!("{name}-{i}-{top}s.exr"))).collect();
     let reference = a.refs.iter().map(|d| d.join(format!("{name}.exr"))).find(|p| p.exists());
     let (Some(reference), true) = (reference, paths.iter().all(|p| p.exists())) else {
@@ -116,7 +119,7 @@ mod tests {
     fn csv_reads_back_what_it_wrote() {
         let rows = vec![Row {
             scene: "s".into(),
-            integrator: "mlt".into(),
+            integrator: Integrator::Mlt,
             budget: 4.0,
             seed: 1001,
             seconds: 4.25,

@@ -11,6 +11,7 @@ pub use output::{read_exr, write_atomic, write_exr, write_png, OutputError};
 
 use crate::color::{is_finite, Rgb};
 use glam::{DVec3, Vec2};
+use serde::{Deserialize, Serialize};
 
 /// Row-major index of the pixel holding raster position `p` on a `width` x `height` image (box
 /// filter), or None off the image (NaN positions included).
@@ -23,8 +24,10 @@ pub fn pixel_index(p: Vec2, width: u32, height: u32) -> Option<usize> {
     (x < width && y < height).then(|| y as usize * width as usize + x as usize)
 }
 
-/// Accumulated image.
-#[derive(Clone, Debug)]
+/// Accumulated image. Serialised as its size, raw f64 sums and dropped count (exactly: a checkpoint
+/// continues from it bit for bit); a film whose sums do not fit its size is refused on reading.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(try_from = "FilmParts")]
 pub struct Film {
     /// Width in pixels.
     pub width: u32,
@@ -33,6 +36,26 @@ pub struct Film {
     samples: Vec<DVec3>,
     splats: Vec<DVec3>,
     dropped: u64,
+}
+
+/// A film as read, before its sizes are checked.
+#[derive(Deserialize)]
+struct FilmParts {
+    width: u32,
+    height: u32,
+    samples: Vec<DVec3>,
+    splats: Vec<DVec3>,
+    dropped: u64,
+}
+
+impl TryFrom<FilmParts> for Film {
+    type Error = String;
+
+    fn try_from(p: FilmParts) -> Result<Self, String> {
+        let (w, h) = (p.width, p.height);
+        Film::from_parts(w, h, p.samples, p.splats, p.dropped)
+            .ok_or_else(|| format!("a {w}x{h} film needs {} sample and splat sums", w as usize * h as usize))
+    }
 }
 
 impl Film {

@@ -3,15 +3,18 @@
 //!
 //! A worker ([`PixelEstimator`]) computes one sample of one pixel from a sampler and never touches
 //! threads; [`render_pass`] runs a worker over tiles in parallel and merges their results in a fixed
-//! order, so the image is the same bit for bit at any thread count.
+//! order, so the image is the same bit for bit at any thread count; [`render_passes`] runs pass after
+//! pass to a sample count or a time budget, stoppable and resumable.
 
 pub mod bdpt;
 mod orchestrator;
+mod passes;
 mod path_class;
 pub mod pt;
 mod shading;
 
 pub use orchestrator::{render_pass, run_bands, Progress, BAND_HEIGHT};
+pub use passes::{pass_size, render_passes, PassBudget, PassOutcome, PassPlan, PassSize, PassState, ResumeError};
 pub use path_class::{has_specular_prefix, is_specular, PathClass};
 pub use shading::ShadingPoint;
 

@@ -1,0 +1,125 @@
+//! The integrator kinds, one type for every command (`render --integrator`, `trade run
+//! --integrators`, `trade refs --integrator`, the trade CSVs, plots and summaries, `bench`): parsed
+//! once, named, coloured and turned into a pixel estimator here. Metropolis's target is its own
+//! option (`--mlt-target`).
+
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
+use pathspace::integrators::pt::{PathTracer, PtSettings};
+use pathspace::integrators::{render_passes, PassOutcome, PassPlan, PixelEstimator, Progress};
+use pathspace::scene::Scene;
+
+/// Which integrator renders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Integrator {
+    /// Unidirectional path tracing with next-event estimation and MIS: the unbiased baseline.
+    Pt,
+    /// Bidirectional path tracing: every connection strategy, MIS-weighted.
+    Bdpt,
+    /// Primary-sample-space Metropolis over bidirectional paths, calibrated to the path tracer.
+    Mlt,
+}
+
+impl Integrator {
+    /// Every kind, in the order of the tables.
+    pub const ALL: [Integrator; 3] = [Integrator::Pt, Integrator::Bdpt, Integrator::Mlt];
+
+    /// The name on the command line and in CSVs, file names and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Pt => "pt",
+            Integrator::Bdpt => "bdpt",
+            Integrator::Mlt => "mlt",
+        }
+    }
+
+    /// What its work per pixel counts, as the trade CSV's `work_unit` column says it.
+    pub fn work_unit(self) -> &'static str {
+        match self {
+            Integrator::Mlt => "mutations",
+            Integrator::Pt | Integrator::Bdpt => "spp",
+        }
+    }
+
+    /// Its line's colour in the error-versus-time plots (red, blue, green), as RGB.
+    pub fn plot_color(self) -> (u8, u8, u8) {
+        match self {
+            Integrator::Pt => (200, 60, 40),
+            Integrator::Bdpt => (40, 100, 200),
+            Integrator::Mlt => (30, 150, 60),
+        }
+    }
+
+    /// The pixel estimator of `pt` or `bdpt` with paths of at most `max_depth` bounces; None for
+    /// `mlt`, which renders through its chains.
+    pub fn pixel_estimator(self, max_depth: u32) -> Option<Box<dyn PixelEstimator>> {
+        match self {
+            Integrator::Pt => {
+                Some(Box::new(PathTracer { settings: PtSettings { max_depth, ..PtSettings::default() } }))
+            }
+            Integrator::Bdpt => Some(Box::new(Bdpt { settings: BdptSettings { max_depth } })),
+            Integrator::Mlt => None,
+        }
+    }
+
+    /// Renders `scene` with the pixel estimator of `pt` or `bdpt` (paths as long as the scene's
+    /// `max_depth`) as `plan` says, on rayon's current pool, with nothing watching: the benchmarks'
+    /// renders. Fails for `mlt`.
+    pub fn render_pixels(self, scene: &Scene, plan: PassPlan) -> anyhow::Result<PassOutcome> {
+        let estimator = self
+            .pixel_estimator(scene.settings.max_depth)
+            .ok_or_else(|| anyhow::anyhow!("{self} does not render by pixel passes"))?;
+        Ok(render_passes(scene, estimator.as_ref(), plan, &Progress::default(), &mut |_| {})?)
+    }
+
+    /// A comma-separated list (`pt, BDPT,mlt`: spaces and case ignored), in the order given; at least
+    /// one.
+    pub fn parse_list(text: &str) -> anyhow::Result<Vec<Integrator>> {
+        let v = text
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(str::parse)
+            .collect::<anyhow::Result<Vec<Integrator>>>()?;
+        anyhow::ensure!(!v.is_empty(), "no integrators in {text:?}");
+        Ok(v)
+    }
+}
+
+impl std::fmt::Display for Integrator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl std::str::FromStr for Integrator {
+    type Err = anyhow::Error;
+
+    /// A name, in any case and with spaces around it ignored.
+    fn from_str(s: &str) -> anyhow::Result<Self> {
+        let name = s.trim().to_lowercase();
+        Integrator::ALL
+            .into_iter()
+            .find(|i| i.name() == name)
+            .ok_or_else(|| anyhow::anyhow!("unknown integrator {name:?} (pt, bdpt, mlt)"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::ValueEnum;
+
+    #[test]
+    fn names_parse_back_and_match_the_command_line() {
+        for i in Integrator::ALL {
+            assert_eq!(i.to_string().parse::<Integrator>().unwrap(), i);
+            assert_eq!(i.to_possible_value().unwrap().get_name(), i.name());
+        }
+        assert_eq!(" BDPT ".parse::<Integrator>().unwrap(), Integrator::Bdpt);
+        assert!("vcm".parse::<Integrator>().is_err());
+        assert_eq!(Integrator::parse_list("PT, mlt").unwrap(), vec![Integrator::Pt, Integrator::Mlt]);
+        assert!(Integrator::parse_list("pt,vcm").is_err());
+        assert!(Integrator::parse_list(" , ").is_err());
+        assert!(Integrator::Mlt.pixel_estimator(4).is_none() && Integrator::Pt.pixel_estimator(4).is_some());
+    }
+}

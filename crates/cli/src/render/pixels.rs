@@ -1,0 +1,217 @@
+//! `caustic render --integrator pt|bdpt`: the pixel passes
+//! ([`pathspace::integrators::render_passes`]) on the worker threads while this thread moves the
+//! progress bar and turns a signal into a stop; the periodic and final checkpoints, the images and
+//! the report.
+
+use super::{png_path, Outcome, RenderArgs, Setup};
+use crate::checkpoint::{self, Checkpoint, Fingerprint, Payload};
+use crate::interrupt::Interrupt;
+use anyhow::{bail, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use pathspace::film::{write_exr, write_png};
+use pathspace::integrators::{render_passes, PassOutcome, PassPlan, PassState, PixelEstimator, Progress, ResumeError};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+/// Renders with the path tracer or BDPT and writes the images and, short of the total, the
+/// checkpoint.
+pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Result<Outcome> {
+    if a.mlt.shard.is_some() {
+        bail!("--shard belongs to --integrator mlt");
+    }
+    let checkpoint_every = match a.mlt.snapshot_every {
+        Some(s) if !(s.is_finite() && s > 0.0) => {
+            bail!("--snapshot-every must be a positive number of seconds, got {s}")
+        }
+        s => s.map(Duration::from_secs_f64),
+    };
+    let plan = plan(&mut s)?;
+    let estimator = a.integrator.pixel_estimator(s.settings.max_depth).expect("pt and bdpt render by pixel passes");
+    let progress = Progress::default();
+    let interrupt = Interrupt::install();
+    let pixels = s.scene.camera.width as u64 * s.scene.camera.height as u64;
+    let watch = Watch {
+        progress: &progress,
+        interrupt: &interrupt,
+        bar: progress_bar(a.quiet, pixels, s.spp, s.time),
+        counted: s.spp.is_some(),
+        pixels,
+        start: Instant::now(),
+    };
+    let saver = Saver { path: &s.ckpt_path, scene: a.scene.display().to_string(), fingerprint: &s.print };
+    let mut last_save = Instant::now();
+    let spp = s.spp;
+    let mut periodic = |state: &PassState| {
+        let due = checkpoint_every.is_some_and(|e| last_save.elapsed() >= e);
+        if due && spp.is_none_or(|n| state.done < n) {
+            if let Err(e) = saver.save(state) {
+                eprintln!("warning: {e:#}");
+            }
+            last_save = Instant::now();
+        }
+    };
+    let out = drive(&s, estimator.as_ref(), plan, pool, &watch, &mut periodic)?;
+    watch.bar.finish_and_clear();
+    let elapsed = watch.start.elapsed().as_secs_f64();
+    let interrupted = progress.cancel.load(Ordering::Relaxed);
+    if interrupted && out.state.done == 0 {
+        eprintln!("interrupted before the first pass finished: no sample completed, no image written");
+        return Ok(Outcome::Interrupted);
+    }
+    let png = write_outputs(a, spp, &saver, &out.state)?;
+    let threads = pool.current_num_threads();
+    report(&out, pixels, elapsed, threads, interrupted);
+    eprintln!("wrote {} and {}", a.output.display(), png.display());
+    Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
+}
+
+/// The passes to run: to the sample count or for the time, from the checkpoint's state with
+/// `--resume` (refused when it cannot be continued exactly).
+fn plan(s: &mut Setup) -> Result<PassPlan> {
+    let path = s.ckpt_path.display();
+    let resume = match s.resumed.take() {
+        Some(Payload::Mlt(_)) => bail!("{path} is a Metropolis checkpoint"),
+        Some(p) => p.into_passes(),
+        None => None,
+    };
+    let resumed_at = resume.as_ref().map(|r| r.done);
+    let plan = PassPlan { resume, ..PassPlan::new(s.pass_budget(), s.settings.seed) };
+    let (w, h) = (s.scene.camera.width, s.scene.camera.height);
+    match plan.check(w, h) {
+        Ok(()) => {}
+        Err(ResumeError::Size { film: (fw, fh), .. }) => bail!("{path} holds a {fw}x{fh} film, the scene is {w}x{h}"),
+        Err(ResumeError::Beyond { done, total }) => bail!("{path} already holds {done} spp, more than --spp {total}"),
+        Err(ResumeError::Partial { done, pass }) => {
+            bail!("{path} holds {done} spp, not a whole number of passes of {pass}: it cannot be continued exactly")
+        }
+    }
+    if let Some(done) = resumed_at {
+        eprintln!("resuming from {path} at {done} spp");
+    }
+    Ok(plan)
+}
+
+/// The bar: pixel samples towards the total, or tenths of a second towards `--time`.
+fn progress_bar(quiet: bool, pixels: u64, spp: Option<u32>, time: Option<Duration>) -> ProgressBar {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else if let Some(s) = spp {
+        ProgressBar::new(pixels * s as u64)
+    } else {
+        ProgressBar::new((time.unwrap_or_default().as_secs_f64() * 10.0) as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent:>3}% {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// What the watching thread needs while the passes run.
+struct Watch<'a> {
+    progress: &'a Progress,
+    interrupt: &'a Interrupt,
+    bar: ProgressBar,
+    /// The bar counts samples (a sample count), not time.
+    counted: bool,
+    pixels: u64,
+    start: Instant,
+}
+
+impl Watch<'_> {
+    /// Passes a signal on as a stop and moves the bar; `resumed_at` samples per pixel were done before.
+    fn tick(&self, resumed_at: u32) {
+        if self.interrupt.requested() {
+            self.progress.cancel.store(true, Ordering::Relaxed);
+        }
+        let samples = self.progress.samples.load(Ordering::Relaxed) + self.pixels * resumed_at as u64;
+        if self.counted {
+            self.bar.set_position(samples);
+        } else {
+            self.bar.set_position((self.start.elapsed().as_secs_f64() * 10.0) as u64);
+        }
+        self.bar.set_message(format!("{:.1} spp", samples as f64 / self.pixels as f64));
+    }
+}
+
+/// Runs the passes on `pool` while this thread watches them.
+fn drive(
+    s: &Setup,
+    estimator: &dyn PixelEstimator,
+    plan: PassPlan,
+    pool: &rayon::ThreadPool,
+    watch: &Watch,
+    after_pass: &mut (dyn FnMut(&PassState) + Send),
+) -> Result<PassOutcome> {
+    let resumed_at = plan.resume.as_ref().map_or(0, |r| r.done);
+    let out = std::thread::scope(|scope| {
+        let worker =
+            scope.spawn(|| pool.install(|| render_passes(&s.scene, estimator, plan, watch.progress, after_pass)));
+        while !worker.is_finished() {
+            watch.tick(resumed_at);
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        worker.join().expect("render thread panicked")
+    });
+    Ok(out?)
+}
+
+/// Writes the checkpoints of this render.
+struct Saver<'a> {
+    path: &'a Path,
+    scene: String,
+    fingerprint: &'a Fingerprint,
+}
+
+impl Saver<'_> {
+    fn save(&self, state: &PassState) -> Result<()> {
+        let payload = Payload::from(state.clone());
+        let c = Checkpoint { scene: self.scene.clone(), fingerprint: self.fingerprint.clone(), payload };
+        checkpoint::write(self.path, &c)
+    }
+}
+
+/// Writes the EXR and the PNG (returned), and the checkpoint of a render short of its total; a
+/// complete one removes any stale checkpoint of this output.
+fn write_outputs(a: &RenderArgs, spp: Option<u32>, saver: &Saver, state: &PassState) -> Result<PathBuf> {
+    let (w, h, done) = (state.film.width, state.film.height, state.done);
+    let image = state.image();
+    write_exr(&a.output, w, h, &image)?;
+    let png = png_path(&a.output);
+    write_png(&png, w, h, &image, a.exposure)?;
+    if spp.is_some_and(|n| done >= n) {
+        let _ = std::fs::remove_file(saver.path);
+    } else {
+        saver.save(state)?;
+        eprintln!("wrote checkpoint {} at {done} spp (continue with --resume)", saver.path.display());
+    }
+    Ok(png)
+}
+
+/// Prints what was rendered, how fast, and the samples dropped.
+fn report(out: &PassOutcome, pixels: u64, elapsed: f64, threads: usize, interrupted: bool) {
+    let (done, done0, rays) = (out.state.done, out.resumed_at, out.rays);
+    let samples = pixels * (done - done0) as u64;
+    let total_rays = rays.extension + rays.shadow;
+    if interrupted {
+        eprintln!("interrupted: completed {done} spp (the pass under way was discarded); the image is the mean of those {done} samples per pixel");
+    }
+    if done0 > 0 {
+        eprintln!(
+            "rendered {} spp after the checkpoint's {done0} in {elapsed:.2} s on {threads} threads",
+            done - done0
+        );
+    } else {
+        eprintln!("rendered {done} spp in {elapsed:.2} s on {threads} threads");
+    }
+    eprintln!(
+        "  {:.3} M samples/s, {:.3} M rays/s ({} extension, {} shadow)",
+        samples as f64 / elapsed / 1e6,
+        total_rays as f64 / elapsed / 1e6,
+        rays.extension,
+        rays.shadow
+    );
+    eprintln!("  dropped non-finite samples: {}", out.state.film.dropped());
+}

@@ -339,7 +339,7 @@ pub fn t_inflation(a: &PixelStats, b: &PixelStats) -> f64 {
 /// Image mean of channel-weighted luminance with its standard error (pixels are independent; the
 /// channels of one pixel are bounded as fully correlated).
 pub fn mean_luminance(a: &PixelStats) -> (f64, f64) {
-    let wts = DVec3::new(0.2126, 0.7152, 0.0722);
+    let wts = pathspace::color::LUMINANCE_WEIGHTS;
     let n = a.mean.len() as f64;
     let m = a.mean.iter().map(|v| v.dot(wts)).sum::<f64>() / n;
     let var = a

@@ -21,7 +21,7 @@ pub struct SummaryArgs {
     pub refs: Vec<PathBuf>,
 }
 
-/// Rows of a CSV written by [`csv`].
+/// Rows of a CSV written by [`super::trade::csv`].
 pub fn parse_csv(text: &str) -> anyhow::Result<Vec<Row>> {
     let mut lines = text.lines();
     if lines.next() != Some(CSV_HEADER) {

@@ -7,7 +7,6 @@
 //! integrator's error lies (dark, middle, bright third of the pixels) and writes
 //! `<scene>-errors.png`: the reference and each integrator's image, and each one's error map below
 //! (the images themselves as `<scene>-<integrator>-<budget>s.exr`).
-
 //!
 //! This file holds the ladder (the renders over the budgets and seeds, and their CSV rows);
 //! [`super::summary`] makes the tables of `summary.md` from the rows.

@@ -1,10 +1,17 @@
-//! Area lights: any shape with `emission` set emits that constant radiance from its front side (the
-//! triangle winding's side, a sphere's outside, a rect's +z side), or from both sides with
-//! `two_sided_emission: true`. Points are sampled uniformly by area over the shape's primitives.
+//! Area lights: any shape with non-black `emission` emits that constant radiance from its front side
+//! (the triangle winding's side, a sphere's outside, a rect's +z side), or from both sides with
+//! `two_sided_emission: true`. Points are sampled uniformly by area over the shape's primitives, and
+//! emitted directions by the cosine about the emitting side's normal.
 //!
-//! ```ron
+//! Parameters: an area light has no description of its own; they are fields of the shape
+//! ([`ShapeDesc`](crate::scene::desc::ShapeDesc)): `emission` (RGB radiance, >= 0, default black: no
+//! light; for a `Mesh` without `material`, default the MTL's `Ke`) and `two_sided_emission` (default
+//! `false`).
+//!
+//! ```ron shapes
 //! Rect(transform: [Translate((0, 1.98, 0)), RotateX(90), Scale((0.5, 0.5, 1))], material: "white",
 //!      emission: (17, 12, 4)),
+//! Sphere(center: (0, 1, 0), radius: 0.1, material: "white", emission: (5, 5, 5), two_sided_emission: true),
 //! ```
 
 use super::LightSample;
@@ -126,14 +133,19 @@ impl AreaLight {
             n,
             dir,
             le: self.le(n, dir),
-            pdf_pos: self.pdf_area(),
+            pdf_pos: self.pdf_emission_position(),
             pdf_dir: PdfSolidAngle(pdf_dir),
         })
     }
 
+    /// Density per unit area of the emitted ray's origin under [`AreaLight::sample_le`].
+    pub fn pdf_emission_position(&self) -> PdfArea {
+        self.pdf_area()
+    }
+
     /// Density per solid angle of [`AreaLight::sample_le`] choosing direction `dir` at a point with
     /// normal `n`.
-    pub fn pdf_le_dir(&self, n: Vec3, dir: Vec3) -> PdfSolidAngle {
+    pub fn pdf_emission_direction(&self, n: Vec3, dir: Vec3) -> PdfSolidAngle {
         let c = n.dot(dir);
         let p = if self.two_sided { 0.5 * c.abs() / PI } else { c.max(0.0) / PI };
         PdfSolidAngle(p)

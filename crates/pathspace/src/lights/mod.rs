@@ -2,21 +2,28 @@
 //!
 //! One enum, [`Light`], and the record of a sampled incident direction, [`LightSample`]. A scene picks
 //! a light in proportion to its emitted power (see [`crate::scene::Scene::light_distribution`]).
+//! Each light gives its own densities: of a point seen from elsewhere ([`Light::sample_li`]) and of an
+//! emitted ray, position and direction ([`Light::pdf_emission_position`],
+//! [`Light::pdf_emission_direction`]), so integrators never ask which kind of light they hold.
+//!
+//! Each model lives in its own file; point and spot lights beside their description in the scene
+//! format (`PointDesc`, `SpotDesc`), which [`LightDesc`](crate::scene::desc::LightDesc) wraps. Area
+//! lights are emissive shapes.
 
 mod area;
 mod point;
 mod spot;
 
 pub use area::AreaLight;
-pub use point::PointLight;
-pub use spot::SpotLight;
+pub use point::{PointDesc, PointLight};
+pub use spot::{SpotDesc, SpotLight};
 
 #[cfg(test)]
 mod tests;
 
 use crate::color::Rgb;
 use crate::geometry::Geometry;
-use crate::measure::PdfSolidAngle;
+use crate::measure::{PdfArea, PdfSolidAngle};
 use glam::{Vec2, Vec3};
 
 /// Light arriving at a reference point from a sampled point on a light.
@@ -54,7 +61,7 @@ pub struct EmissionSample {
     /// Emitted radiance (area lights) or intensity (point and spot lights) along `dir`.
     pub le: Rgb,
     /// Density of `p` per unit area; 1 for a point position (a delta).
-    pub pdf_pos: crate::measure::PdfArea,
+    pub pdf_pos: PdfArea,
     /// Density of `dir` per unit solid angle.
     pub pdf_dir: PdfSolidAngle,
 }
@@ -87,6 +94,26 @@ impl Light {
             Light::Area(l) => l.sample_le(geometry, uc, u_pos, u_dir),
             Light::Point(l) => l.sample_le(u_dir),
             Light::Spot(l) => l.sample_le(u_dir),
+        }
+    }
+
+    /// Density per unit area of the origin of a ray emitted by [`Light::sample_le`]: 1 for a point
+    /// position (a delta).
+    pub fn pdf_emission_position(&self) -> PdfArea {
+        match self {
+            Light::Area(l) => l.pdf_emission_position(),
+            Light::Point(l) => l.pdf_emission_position(),
+            Light::Spot(l) => l.pdf_emission_position(),
+        }
+    }
+
+    /// Density per solid angle of [`Light::sample_le`] emitting the unit direction `dir` from a point
+    /// with geometric normal `n` (ignored by point and spot lights).
+    pub fn pdf_emission_direction(&self, n: Vec3, dir: Vec3) -> PdfSolidAngle {
+        match self {
+            Light::Area(l) => l.pdf_emission_direction(n, dir),
+            Light::Point(l) => l.pdf_emission_direction(dir),
+            Light::Spot(l) => l.pdf_emission_direction(dir),
         }
     }
 

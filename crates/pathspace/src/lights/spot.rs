@@ -1,19 +1,27 @@
 //! Spot light: a point light restricted to a cone, with a smooth falloff at its edge.
 //!
-//! Parameters: `position`, `direction` (the cone axis; the light points from position along it),
-//! `cone_angle` (half-angle in degrees where the light ends, default 30), `falloff_start` (half-angle in
-//! degrees where the falloff begins, default 25), `intensity` (RGB W/sr on the axis). Between the two
-//! angles the intensity follows a smoothstep in the cosine.
+//! Parameters ([`SpotDesc`]): `position` (required); the cone axis, from `direction` (the light points
+//! from position along it, default `(0, -1, 0)`) or from `look_at` (a point on the axis), not both;
+//! `cone_angle` (half-angle in degrees where the light ends, in (0, 180], default 30); `falloff_start`
+//! (half-angle in degrees where the falloff begins, in [0, cone_angle], default 25, or `cone_angle`
+//! when that is smaller); `intensity` (RGB W/sr on the axis, >= 0, required). Between the two angles
+//! the intensity follows a smoothstep in the cosine. Emitted rays are uniform in the cone.
 //!
-//! ```ron
+//! ```ron lights
 //! Spot(position: (0, 1.9, 0), direction: (0, -1, 0), cone_angle: 20, falloff_start: 15,
 //!      intensity: (50, 50, 50)),
+//! Spot(position: (2, 3, 2), look_at: (0, 0, 0), intensity: (30, 30, 30)),
 //! ```
 
 use super::point::delta_sample;
 use super::LightSample;
 use crate::color::{luminance, Rgb};
-use glam::Vec3;
+use crate::measure::{PdfArea, PdfSolidAngle};
+use crate::scene::check::{Check, Checked};
+use crate::scene::desc::{rgb, V3};
+use crate::scene::transform::Xf;
+use glam::{DVec3, Vec3};
+use serde::Deserialize;
 use std::f32::consts::PI;
 
 /// Spot light.
@@ -64,15 +72,114 @@ impl SpotLight {
             n: dir,
             dir,
             le: self.intensity_towards(dir),
-            pdf_pos: crate::measure::PdfArea(1.0),
-            pdf_dir: crate::measure::PdfSolidAngle(crate::sampling::warp::pdf_uniform_cone(local, self.cos_end)),
+            pdf_pos: self.pdf_emission_position(),
+            pdf_dir: PdfSolidAngle(crate::sampling::warp::pdf_uniform_cone(local, self.cos_end)),
         })
+    }
+
+    /// Density of the emitted ray's origin: 1, the position being a delta.
+    pub fn pdf_emission_position(&self) -> PdfArea {
+        PdfArea(1.0)
+    }
+
+    /// Density per solid angle of [`SpotLight::sample_le`] choosing the unit direction `dir`: uniform in
+    /// the cone, zero outside it.
+    pub fn pdf_emission_direction(&self, dir: Vec3) -> PdfSolidAngle {
+        let local = crate::geometry::Frame::from_normal(self.direction).to_local(dir);
+        PdfSolidAngle(crate::sampling::warp::pdf_uniform_cone(local, self.cos_end))
     }
 
     /// The light as seen from `p_ref`.
     pub fn sample_li(&self, p_ref: Vec3) -> Option<LightSample> {
         let s = delta_sample(self.position, p_ref, |w| self.intensity_towards(w))?;
         (s.li != Rgb::ZERO).then_some(s)
+    }
+}
+
+fn default_cone_angle() -> f64 {
+    SpotDesc::DEFAULT_CONE_ANGLE
+}
+
+/// The scene format's `Spot(position, direction | look_at, cone_angle, falloff_start, intensity)`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "Spot", deny_unknown_fields)]
+pub struct SpotDesc {
+    /// Position. Required.
+    pub position: V3,
+    /// Cone axis. Default (0, -1, 0) unless `look_at` is given; not both.
+    pub direction: Option<V3>,
+    /// Point on the cone axis, instead of `direction`.
+    pub look_at: Option<V3>,
+    /// Half-angle in degrees where the light ends, in (0, 180]. Default [`SpotDesc::DEFAULT_CONE_ANGLE`].
+    #[serde(default = "default_cone_angle")]
+    pub cone_angle: f64,
+    /// Half-angle in degrees where the falloff begins, in [0, cone_angle]. Default
+    /// [`SpotDesc::DEFAULT_FALLOFF_START`] (or cone_angle when that is smaller).
+    pub falloff_start: Option<f64>,
+    /// Intensity on the axis (RGB, W/sr), >= 0. Required.
+    pub intensity: V3,
+}
+
+impl SpotDesc {
+    /// Default [`SpotDesc::cone_angle`], degrees.
+    pub const DEFAULT_CONE_ANGLE: f64 = 30.0;
+    /// Default [`SpotDesc::falloff_start`], degrees (or the cone angle when that is smaller).
+    pub const DEFAULT_FALLOFF_START: f64 = 25.0;
+
+    /// Checks the fields of the light named by `field`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        let (position, cone_angle) = (self.position, self.cone_angle);
+        c.v3(&format!("{field}.position"), position)?;
+        c.emission(&format!("{field}.intensity"), self.intensity)?;
+        let axis = match (self.direction, self.look_at) {
+            (Some(_), Some(_)) => {
+                return c.err(&format!("{field}.look_at"), "replaces direction: give one or the other".into())
+            }
+            (Some(d), None) => {
+                c.v3(&format!("{field}.direction"), d)?;
+                DVec3::from(d)
+            }
+            (None, Some(t)) => {
+                c.v3(&format!("{field}.look_at"), t)?;
+                DVec3::from(t) - DVec3::from(position)
+            }
+            (None, None) => DVec3::NEG_Y,
+        };
+        if axis.length_squared() == 0.0 {
+            return c.err(&format!("{field}.direction"), "must not be zero (or look_at equals position)".into());
+        }
+        let cf = format!("{field}.cone_angle");
+        c.num(&cf, cone_angle)?;
+        if !(cone_angle > 0.0 && cone_angle <= 180.0) {
+            return c.err(&cf, format!("must be in (0, 180] degrees, got {cone_angle:?}"));
+        }
+        if let Some(f) = self.falloff_start {
+            let ff = format!("{field}.falloff_start");
+            c.num(&ff, f)?;
+            if !(f >= 0.0 && f <= cone_angle) {
+                return c.err(&ff, format!("must be in [0, cone_angle = {cone_angle:?}] degrees, got {f:?}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The light under the world transform `world`, its intensity multiplied by `s2` (the square of
+    /// the world's scale, so irradiance is unchanged).
+    pub fn build(&self, world: &Xf, s2: f32) -> SpotLight {
+        let p = DVec3::from(self.position);
+        let axis = match (self.direction, self.look_at) {
+            (_, Some(t)) => world.point(t.into()) - world.point(p),
+            (Some(dir), None) => world.vector(dir.into()),
+            (None, None) => world.vector(DVec3::NEG_Y),
+        };
+        let start = self.falloff_start.unwrap_or(Self::DEFAULT_FALLOFF_START.min(self.cone_angle));
+        SpotLight {
+            position: world.point(p).as_vec3(),
+            direction: axis.normalize().as_vec3(),
+            cos_end: self.cone_angle.to_radians().cos() as f32,
+            cos_start: start.to_radians().cos() as f32,
+            intensity: rgb(self.intensity) * s2,
+        }
     }
 }
 

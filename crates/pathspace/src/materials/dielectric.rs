@@ -1,19 +1,26 @@
 //! Smooth dielectric (glass, water): specular reflection and refraction weighted by the exact
 //! unpolarised Fresnel equations, with total internal reflection.
 //!
-//! Parameters: `ior` (index of refraction inside over outside, default 1.5; the side the surface normal
-//! points to is outside), `tint` (RGB factor applied to each transmission, default white). Radiance is
-//! scaled by 1/eta² on refraction; importance is not. A Dirac delta BSDF: it is only ever sampled.
+//! Radiance is scaled by 1/eta² on refraction; importance is not. A Dirac delta BSDF: it is only ever
+//! sampled.
 //!
-//! ```ron
+//! Parameters ([`GlassDesc`]), both optional: `ior`, the index of refraction inside over outside (the
+//! side the surface normal points to is outside), > 0, default 1.5; `tint`, the RGB factor in [0, 1]
+//! applied to each transmission, default `(1, 1, 1)`.
+//!
+//! ```ron materials
 //! "glass": Glass(ior: 1.5),
 //! "water": Glass(ior: 1.33, tint: (0.9, 0.97, 1.0)),
+//! "default": Glass(),
 //! ```
 
 use super::{fresnel_dielectric, refract, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
+use crate::scene::check::{Check, Checked};
+use crate::scene::desc::{rgb, V3};
 use glam::Vec3;
+use serde::Deserialize;
 
 /// Smooth dielectric interface.
 #[derive(Clone, Copy, Debug)]
@@ -54,5 +61,43 @@ impl Glass {
             f /= eta * eta;
         }
         Some(BsdfSample { wi, f, pdf: PdfSolidAngle(t), delta: true, eta })
+    }
+}
+
+fn default_ior() -> f64 {
+    GlassDesc::DEFAULT_IOR
+}
+
+fn default_tint() -> V3 {
+    GlassDesc::DEFAULT_TINT
+}
+
+/// The scene format's `Glass(ior: 1.5, tint: (r, g, b))`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "Glass", deny_unknown_fields)]
+pub struct GlassDesc {
+    /// Index of refraction (inside over outside), > 0. Default [`GlassDesc::DEFAULT_IOR`].
+    #[serde(default = "default_ior")]
+    pub ior: f64,
+    /// Factor on transmitted light per channel, in [0, 1]. Default [`GlassDesc::DEFAULT_TINT`].
+    #[serde(default = "default_tint")]
+    pub tint: V3,
+}
+
+impl GlassDesc {
+    /// Default [`GlassDesc::ior`].
+    pub const DEFAULT_IOR: f64 = 1.5;
+    /// Default [`GlassDesc::tint`]: white.
+    pub const DEFAULT_TINT: V3 = [1.0; 3];
+
+    /// Checks the fields of the material named by `field`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        c.ior(&format!("{field}.ior"), self.ior)?;
+        c.reflectance(&format!("{field}.tint"), self.tint)
+    }
+
+    /// The material.
+    pub fn build(&self) -> Glass {
+        Glass { ior: self.ior as f32, tint: rgb(self.tint) }
     }
 }

@@ -1,9 +1,12 @@
 //! Lambertian (ideal diffuse) reflection.
 //!
 //! f = albedo / pi on the side of the incoming light's direction, zero across the surface; sampled by the
-//! cosine-weighted hemisphere. Parameter: `albedo` (RGB in [0, 1], default 0.8 grey).
+//! cosine-weighted hemisphere.
 //!
-//! ```ron
+//! Parameters ([`DiffuseDesc`]): `albedo`, the reflectance per channel (RGB in [0, 1]), required: there
+//! is no default.
+//!
+//! ```ron materials
 //! "white": Diffuse(albedo: (0.73, 0.73, 0.73)),
 //! ```
 
@@ -11,7 +14,10 @@ use super::{same_hemisphere, BsdfSample};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
 use crate::sampling::warp;
+use crate::scene::check::{Check, Checked};
+use crate::scene::desc::{rgb, V3};
 use glam::{Vec2, Vec3};
+use serde::Deserialize;
 use std::f32::consts::FRAC_1_PI;
 
 /// Lambertian reflector.
@@ -54,5 +60,25 @@ impl Diffuse {
             return None;
         }
         Some(BsdfSample { wi, f: self.eval(wo, wi), pdf, delta: false, eta: 1.0 })
+    }
+}
+
+/// The scene format's `Diffuse(albedo: (r, g, b))`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "Diffuse", deny_unknown_fields)]
+pub struct DiffuseDesc {
+    /// Reflectance per channel, in [0, 1]. Required.
+    pub albedo: V3,
+}
+
+impl DiffuseDesc {
+    /// Checks the fields of the material named by `field`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        c.reflectance(&format!("{field}.albedo"), self.albedo)
+    }
+
+    /// The material.
+    pub fn build(&self) -> Diffuse {
+        Diffuse { albedo: rgb(self.albedo) }
     }
 }

@@ -1,7 +1,9 @@
 //! Materials: how a surface scatters light.
 //!
 //! One enum, [`Material`], and the record of a sampled direction, [`BsdfSample`]. Every model lives in
-//! its own file. All directions are unit vectors in the local shading frame (z is the shading normal),
+//! its own file, beside its description in the scene format (`DiffuseDesc`, ...: the fields, their
+//! defaults, their checks and the build into the model), which
+//! [`MaterialDesc`](crate::scene::desc::MaterialDesc) wraps. All directions are unit vectors in the local shading frame (z is the shading normal),
 //! both pointing away from the surface: `wo` towards where the light goes (the camera side when tracing
 //! from the camera) and `wi` towards where it comes from. Values exclude the cosine factor.
 //!
@@ -17,13 +19,13 @@ mod rough_dielectric;
 #[cfg(test)]
 mod tests;
 
-pub use conductor::Mirror;
-pub use dielectric::Glass;
-pub use diffuse::Diffuse;
+pub use conductor::{Mirror, MirrorDesc};
+pub use dielectric::{Glass, GlassDesc};
+pub use diffuse::{Diffuse, DiffuseDesc};
 pub use fresnel::{fresnel_dielectric, fresnel_dielectric_polarized, fresnel_schlick, refract};
 pub use microfacet::Ggx;
-pub use rough_conductor::RoughConductor;
-pub use rough_dielectric::RoughGlass;
+pub use rough_conductor::{RoughConductor, RoughConductorDesc};
+pub use rough_dielectric::{RoughGlass, RoughGlassDesc};
 
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;

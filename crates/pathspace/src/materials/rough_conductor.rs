@@ -7,8 +7,9 @@
 //! F = F0 + (1 - F0)(1 - |wo·wm|)^5 per channel. This is a deliberate simplification: a scene gives an
 //! artist-friendly colour instead of a complex index of refraction per channel.
 //!
-//! Parameters: `roughness` (GGX alpha, used directly: alpha = roughness, in [0, 1], default 0.1) and
-//! `reflectance` (F0 per channel in [0, 1], default 0.9 grey). The surface is two-sided: seen from below
+//! Parameters ([`RoughConductorDesc`]): `roughness` (GGX alpha, used directly: alpha = roughness, not
+//! squared; in [0, 1]; required, there is no default) and `reflectance` (F0 per channel in [0, 1],
+//! default `(1, 1, 1)`). The surface is two-sided: seen from below
 //! it behaves like its mirror image from above. Sampling draws normals visible from wo, so the weight
 //! f |cos| / pdf is F G / G1(wo) ≤ 1. Single scattering only: energy reflected more than once between
 //! microfacets is lost, so rough surfaces come out slightly darker than reality.
@@ -16,14 +17,18 @@
 //! When roughness is below 1e-3 ([`Ggx::effectively_smooth`]) the material is a Dirac delta: a perfect
 //! reflection weighted by Schlick's Fresnel at the incident angle, only ever sampled.
 //!
-//! ```ron
+//! ```ron materials
 //! "brushed_gold": RoughConductor(roughness: 0.2, reflectance: (1.0, 0.78, 0.34)),
+//! "satin_white": RoughConductor(roughness: 0.3),
 //! ```
 
 use super::{fresnel::fresnel_schlick, BsdfSample, Ggx};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
+use crate::scene::check::{Check, Checked};
+use crate::scene::desc::{rgb, V3};
 use glam::{Vec2, Vec3};
+use serde::Deserialize;
 
 /// Rough conductor.
 #[derive(Clone, Copy, Debug)]
@@ -104,5 +109,37 @@ impl RoughConductor {
             return None;
         }
         Some(BsdfSample { wi, f: self.eval(wo, wi), pdf, delta: false, eta: 1.0 })
+    }
+}
+
+fn default_reflectance() -> V3 {
+    RoughConductorDesc::DEFAULT_REFLECTANCE
+}
+
+/// The scene format's `RoughConductor(roughness: a, reflectance: (r, g, b))`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "RoughConductor", deny_unknown_fields)]
+pub struct RoughConductorDesc {
+    /// GGX alpha in [0, 1], used directly (not squared). Required.
+    pub roughness: f64,
+    /// Reflectance at normal incidence (Schlick's F0) per channel, in [0, 1]. Default
+    /// [`RoughConductorDesc::DEFAULT_REFLECTANCE`].
+    #[serde(default = "default_reflectance")]
+    pub reflectance: V3,
+}
+
+impl RoughConductorDesc {
+    /// Default [`RoughConductorDesc::reflectance`]: white.
+    pub const DEFAULT_REFLECTANCE: V3 = [1.0; 3];
+
+    /// Checks the fields of the material named by `field`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        c.unit(&format!("{field}.roughness"), self.roughness)?;
+        c.reflectance(&format!("{field}.reflectance"), self.reflectance)
+    }
+
+    /// The material (the roughness taken as alpha as it is, already checked to lie in [0, 1]).
+    pub fn build(&self) -> RoughConductor {
+        RoughConductor { distribution: Ggx { alpha: self.roughness as f32 }, reflectance: rgb(self.reflectance) }
     }
 }

@@ -17,20 +17,25 @@
 //! probability F(wo·wm) and refracts otherwise; [`RoughGlass::pdf`] is the density of that whole
 //! procedure, lobe probability included.
 //!
-//! Parameters: `roughness` (GGX alpha, used directly: alpha = roughness, in [0, 1], default 0.1) and
-//! `ior` (inside over outside, default 1.5, must differ from 1; the side the normal points to is
-//! outside). Below roughness 1e-3 ([`Ggx::effectively_smooth`]) the material is the smooth [`Glass`]
+//! Parameters ([`RoughGlassDesc`]): `roughness` (GGX alpha, used directly: alpha = roughness, not
+//! squared; in [0, 1]; required, there is no default) and `ior` (inside over outside, > 0, default 1.5;
+//! the side the normal points to is outside). An `ior` of exactly 1 is accepted but has no refraction
+//! to roughen: the refracted direction is -wo, its half vector is undefined, and the transmitted light
+//! is lost, so use [`Glass`] or a different index. Below roughness 1e-3 ([`Ggx::effectively_smooth`]) the material is the smooth [`Glass`]
 //! (untinted), a Dirac delta that is only ever sampled. Single scattering only: light that would
 //! scatter between microfacets more than once is lost.
 //!
-//! ```ron
+//! ```ron materials
 //! "frosted": RoughGlass(roughness: 0.2, ior: 1.5),
+//! "etched": RoughGlass(roughness: 0.05),
 //! ```
 
 use super::{fresnel_dielectric, refract, BsdfSample, Ggx, Glass, TransportMode};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
+use crate::scene::check::{Check, Checked};
 use glam::{Vec2, Vec3};
+use serde::Deserialize;
 
 /// Rough dielectric.
 #[derive(Clone, Copy, Debug)]
@@ -166,5 +171,36 @@ impl RoughGlass {
             return None;
         }
         Some(BsdfSample { wi, f: Rgb::splat(f), pdf: PdfSolidAngle(pdf), delta: false, eta: etap })
+    }
+}
+
+fn default_ior() -> f64 {
+    RoughGlassDesc::DEFAULT_IOR
+}
+
+/// The scene format's `RoughGlass(roughness: a, ior: 1.5)`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename = "RoughGlass", deny_unknown_fields)]
+pub struct RoughGlassDesc {
+    /// GGX alpha in [0, 1], used directly (not squared). Required.
+    pub roughness: f64,
+    /// Index of refraction (inside over outside), > 0. Default [`RoughGlassDesc::DEFAULT_IOR`].
+    #[serde(default = "default_ior")]
+    pub ior: f64,
+}
+
+impl RoughGlassDesc {
+    /// Default [`RoughGlassDesc::ior`].
+    pub const DEFAULT_IOR: f64 = 1.5;
+
+    /// Checks the fields of the material named by `field`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        c.unit(&format!("{field}.roughness"), self.roughness)?;
+        c.ior(&format!("{field}.ior"), self.ior)
+    }
+
+    /// The material (the roughness taken as alpha as it is, already checked to lie in [0, 1]).
+    pub fn build(&self) -> RoughGlass {
+        RoughGlass { distribution: Ggx { alpha: self.roughness as f32 }, ior: self.ior as f32 }
     }
 }

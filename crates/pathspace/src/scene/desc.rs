@@ -4,7 +4,14 @@
 //! fields, so a typo is an error with its line and column rather than a silently ignored setting.
 //! Numbers are read as f64 and checked (finite, in range) by `validate` before anything is built.
 
+use super::check::{Check, Checked};
+use super::transform::Xf;
+use super::variants::described_enum;
 use super::RenderSettings;
+use crate::color::Rgb;
+use crate::lights::{Light, PointDesc, SpotDesc};
+use crate::materials::{DiffuseDesc, GlassDesc, Material, MirrorDesc, RoughConductorDesc, RoughGlassDesc};
+use serde::de::DeserializeOwned;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -35,6 +42,10 @@ pub struct SceneDesc {
 }
 
 /// A pinhole or thin-lens camera, placed either by `position`/`look_at`/`up` or by `to_world`.
+///
+/// ```ron camera
+/// (position: (0, 1, 3.6), look_at: (0, 1, 0), fov: 40, resolution: (320, 240), aperture_radius: 0.02)
+/// ```
 #[derive(Clone, Debug, Deserialize)]
 #[serde(rename = "Camera", deny_unknown_fields)]
 pub struct CameraDesc {
@@ -71,54 +82,45 @@ fn default_resolution() -> (u32, u32) {
     (256, 256)
 }
 
-fn one3() -> V3 {
-    [1.0; 3]
+described_enum! {
+    /// A named material: `Diffuse(albedo: (0.73, 0.73, 0.73))`. Each variant's fields, their defaults and
+    /// their checks are those of its description type, in the model's own file.
+    pub enum MaterialDesc as "Material" {
+        /// Lambertian ([`DiffuseDesc`]).
+        Diffuse(DiffuseDesc),
+        /// Perfect mirror ([`MirrorDesc`]).
+        Mirror(MirrorDesc),
+        /// Smooth dielectric ([`GlassDesc`]).
+        Glass(GlassDesc),
+        /// GGX conductor ([`RoughConductorDesc`]).
+        RoughConductor(RoughConductorDesc),
+        /// GGX dielectric ([`RoughGlassDesc`]).
+        RoughGlass(RoughGlassDesc),
+    }
 }
 
-fn default_ior() -> f64 {
-    1.5
-}
+impl MaterialDesc {
+    /// Checks every field; `field` names the material, e.g. `materials["glass"]`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        match self {
+            Self::Diffuse(m) => m.validate(c, field),
+            Self::Mirror(m) => m.validate(c, field),
+            Self::Glass(m) => m.validate(c, field),
+            Self::RoughConductor(m) => m.validate(c, field),
+            Self::RoughGlass(m) => m.validate(c, field),
+        }
+    }
 
-/// A named material.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(rename = "Material", deny_unknown_fields)]
-pub enum MaterialDesc {
-    /// Lambertian: `Diffuse(albedo: (r, g, b))`, each in [0, 1].
-    Diffuse {
-        /// Reflectance per channel.
-        albedo: V3,
-    },
-    /// Perfect mirror: `Mirror()` or `Mirror(reflectance: (r, g, b))`. Default reflectance (1, 1, 1).
-    Mirror {
-        /// Reflectance per channel in [0, 1].
-        #[serde(default = "one3")]
-        reflectance: V3,
-    },
-    /// Smooth dielectric: `Glass(ior: 1.5, tint: (1, 1, 1))`, both optional.
-    Glass {
-        /// Index of refraction, > 0. Default 1.5.
-        #[serde(default = "default_ior")]
-        ior: f64,
-        /// Factor on transmitted light, in [0, 1]. Default (1, 1, 1).
-        #[serde(default = "one3")]
-        tint: V3,
-    },
-    /// GGX conductor: `RoughConductor(roughness: 0.2, reflectance: (0.9, 0.6, 0.2))`.
-    RoughConductor {
-        /// GGX alpha, in [0, 1] (used directly, not squared).
-        roughness: f64,
-        /// Reflectance at normal incidence in [0, 1]. Default (1, 1, 1).
-        #[serde(default = "one3")]
-        reflectance: V3,
-    },
-    /// GGX dielectric: `RoughGlass(roughness: 0.1, ior: 1.5)`.
-    RoughGlass {
-        /// GGX alpha, in [0, 1].
-        roughness: f64,
-        /// Index of refraction, > 0. Default 1.5.
-        #[serde(default = "default_ior")]
-        ior: f64,
-    },
+    /// The material a validated description describes.
+    pub fn build(&self) -> Material {
+        match self {
+            Self::Diffuse(m) => Material::Diffuse(m.build()),
+            Self::Mirror(m) => Material::Mirror(m.build()),
+            Self::Glass(m) => Material::Glass(m.build()),
+            Self::RoughConductor(m) => Material::RoughConductor(m.build()),
+            Self::RoughGlass(m) => Material::RoughGlass(m.build()),
+        }
+    }
 }
 
 /// One step of a transform. A transform is a list of steps applied to the shape in the order written:
@@ -184,6 +186,13 @@ impl<'de> Deserialize<'de> for ScaleBy {
 }
 
 /// A shape. Emission defaults to black; only the front side emits unless `two_sided_emission: true`.
+///
+/// ```ron shapes
+/// Sphere(center: (0.5, 0.35, 0.2), radius: 0.35, material: "glass"),
+/// Rect(transform: [Scale(3), RotateX(-90)], material: "white"),
+/// Cuboid(transform: [Scale((0.3, 0.6, 0.3)), RotateY(20), Translate((-0.5, 0.6, -0.3))], material: "gold"),
+/// Mesh(path: "meshes/CornellBox-Original.obj", transform: [Translate((0, 0, -3))], smooth_normals: true),
+/// ```
 #[derive(Clone, Debug, Deserialize)]
 #[serde(rename = "Shape", deny_unknown_fields)]
 pub enum ShapeDesc {
@@ -250,44 +259,42 @@ pub enum ShapeDesc {
     },
 }
 
-/// A point or spot light.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(rename = "Light", deny_unknown_fields)]
-pub enum LightDesc {
-    /// Isotropic point light: `Point(position: (0, 1.9, 0), intensity: (5, 5, 5))`, intensity in W/sr.
-    Point {
-        /// Position.
-        position: V3,
-        /// Radiant intensity (RGB, W/sr), >= 0.
-        intensity: V3,
-    },
-    /// Spot light.
-    Spot {
-        /// Position.
-        position: V3,
-        /// Cone axis. Default (0, -1, 0) unless `look_at` is given; not both.
-        direction: Option<V3>,
-        /// Point on the cone axis, instead of `direction`.
-        look_at: Option<V3>,
-        /// Half-angle in degrees where the light ends, in (0, 180]. Default 30.
-        #[serde(default = "default_cone")]
-        cone_angle: f64,
-        /// Half-angle in degrees where the falloff begins, in [0, cone_angle]. Default 25 (or
-        /// cone_angle when that is smaller).
-        falloff_start: Option<f64>,
-        /// Intensity on the axis (RGB, W/sr), >= 0.
-        intensity: V3,
-    },
+described_enum! {
+    /// A point or spot light: `Point(position: (0, 1.9, 0), intensity: (5, 5, 5))`. Each variant's
+    /// fields, defaults and checks are those of its description type, in the light's own file.
+    /// (Emissive shapes are lights too: see [`ShapeDesc`]'s `emission`.)
+    pub enum LightDesc as "Light" {
+        /// Isotropic point light ([`PointDesc`]).
+        Point(PointDesc),
+        /// Spot light ([`SpotDesc`]).
+        Spot(SpotDesc),
+    }
 }
 
-fn default_cone() -> f64 {
-    30.0
-}
+impl LightDesc {
+    /// Checks every field; `field` names the light, e.g. `lights[0]`.
+    pub fn validate(&self, c: &Check, field: &str) -> Checked {
+        match self {
+            Self::Point(l) => l.validate(c, field),
+            Self::Spot(l) => l.validate(c, field),
+        }
+    }
 
-/// Default spot falloff start, degrees.
-pub const DEFAULT_FALLOFF_START: f64 = 25.0;
+    /// The light a validated description describes, under the world transform `world`; `s2` (the
+    /// square of the world's scale) multiplies intensities so that irradiance is unchanged.
+    pub fn build(&self, world: &Xf, s2: f32) -> Light {
+        match self {
+            Self::Point(l) => Light::Point(l.build(world, s2)),
+            Self::Spot(l) => Light::Spot(l.build(world, s2)),
+        }
+    }
+}
 
 /// Render settings; the command line overrides them.
+///
+/// ```ron render
+/// (max_depth: 8, spp: 256, seed: 3)
+/// ```
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(rename = "Render", deny_unknown_fields, default)]
 pub struct RenderDesc {
@@ -312,8 +319,19 @@ impl From<RenderDesc> for RenderSettings {
     }
 }
 
+/// A colour or vector of the file as the f32 triple the renderer uses.
+pub fn rgb(v: V3) -> Rgb {
+    glam::DVec3::from(v).as_vec3()
+}
+
 /// Parses a scene description. Errors carry ron's line and column. Optional fields are written
 /// plainly (`up: (0, 0, 1)`; `Some(...)` is accepted too).
 pub fn parse(text: &str) -> Result<SceneDesc, ron::error::SpannedError> {
+    parse_part(text)
+}
+
+/// Parses any part of a scene description (a [`MaterialDesc`], a list of [`ShapeDesc`], ...) with
+/// the options of [`parse`].
+pub fn parse_part<T: DeserializeOwned>(text: &str) -> Result<T, ron::error::SpannedError> {
     ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME).from_str(text)
 }

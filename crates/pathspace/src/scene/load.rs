@@ -4,15 +4,13 @@
 //! rendered image does not change (point and spot intensities are scaled by the square of the scale
 //! so their irradiance is unchanged; radiance needs no change).
 
-use super::desc::{self, CameraDesc, LightDesc, MaterialDesc, SceneDesc, ShapeDesc};
+use super::desc::{self, rgb, CameraDesc, SceneDesc, ShapeDesc};
 use super::mesh::{self, Origin};
 use super::transform::{self, Xf};
 use super::validate::validate;
 use super::{Scene, SceneBuilder, SceneError};
 use crate::camera::Camera;
 use crate::color::Rgb;
-use crate::lights::{Light, PointLight, SpotLight};
-use crate::materials::{Diffuse, Ggx, Glass, Material, Mirror, RoughConductor, RoughGlass};
 use glam::{DMat3, DMat4, DVec3, Mat4};
 use std::collections::HashMap;
 use std::path::Path;
@@ -87,25 +85,6 @@ pub fn parse_scene_str(text: &str, name_for_errors: &str) -> Result<SceneDesc, S
     Ok(d)
 }
 
-fn rgb(v: [f64; 3]) -> Rgb {
-    DVec3::from(v).as_vec3()
-}
-
-fn material(m: &MaterialDesc) -> Material {
-    match *m {
-        MaterialDesc::Diffuse { albedo } => Material::Diffuse(Diffuse { albedo: rgb(albedo) }),
-        MaterialDesc::Mirror { reflectance } => Material::Mirror(Mirror { reflectance: rgb(reflectance) }),
-        MaterialDesc::Glass { ior, tint } => Material::Glass(Glass { ior: ior as f32, tint: rgb(tint) }),
-        MaterialDesc::RoughConductor { roughness, reflectance } => Material::RoughConductor(RoughConductor {
-            distribution: Ggx { alpha: roughness as f32 },
-            reflectance: rgb(reflectance),
-        }),
-        MaterialDesc::RoughGlass { roughness, ior } => {
-            Material::RoughGlass(RoughGlass { distribution: Ggx { alpha: roughness as f32 }, ior: ior as f32 })
-        }
-    }
-}
-
 /// Builds a validated description (see [`parse_scene_str`]).
 pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOptions) -> Result<Scene, SceneError> {
     let world = transform::from_mat4(&options.world_transform);
@@ -130,7 +109,7 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
         triangles_left: options.max_triangles,
         max_triangles: options.max_triangles,
     };
-    let ids: HashMap<&str, u32> = d.materials.iter().map(|(k, m)| (k.as_str(), b.add_material(material(m)))).collect();
+    let ids: HashMap<&str, u32> = d.materials.iter().map(|(k, m)| (k.as_str(), b.add_material(m.build()))).collect();
     let id = |name: &str| ids.get(name).copied().unwrap_or(0); // names were validated
 
     for (i, s) in d.shapes.iter().enumerate() {
@@ -184,34 +163,10 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
 
     let s2 = (scale * scale) as f32;
     for l in &d.lights {
-        b.add_light(light(l, &wx, s2));
+        b.add_light(l.build(&wx, s2));
     }
     let camera = camera(&d.camera, &world).map_err(|m| SceneError::invalid(file, "camera", m))?;
     Ok(b.build(camera, d.render.into()))
-}
-
-fn light(l: &LightDesc, wx: &Xf, s2: f32) -> Light {
-    match *l {
-        LightDesc::Point { position, intensity } => {
-            Light::Point(PointLight { position: wx.point(position.into()).as_vec3(), intensity: rgb(intensity) * s2 })
-        }
-        LightDesc::Spot { position, direction, look_at, cone_angle, falloff_start, intensity } => {
-            let p = DVec3::from(position);
-            let axis = match (direction, look_at) {
-                (_, Some(t)) => wx.point(t.into()) - wx.point(p),
-                (Some(dir), None) => wx.vector(dir.into()),
-                (None, None) => wx.vector(DVec3::NEG_Y),
-            };
-            let start = falloff_start.unwrap_or(desc::DEFAULT_FALLOFF_START.min(cone_angle));
-            Light::Spot(SpotLight {
-                position: wx.point(p).as_vec3(),
-                direction: axis.normalize().as_vec3(),
-                cos_end: cone_angle.to_radians().cos() as f32,
-                cos_start: start.to_radians().cos() as f32,
-                intensity: rgb(intensity) * s2,
-            })
-        }
-    }
 }
 
 /// Right-handed frame (right, up, back) looking along `forward`; None when degenerate.

@@ -2,6 +2,7 @@
 //! camera ready to render.
 
 mod build;
+pub mod check;
 pub mod desc;
 mod error;
 mod load;
@@ -11,6 +12,7 @@ mod paths;
 mod tests;
 pub mod transform;
 pub mod validate;
+pub mod variants;
 
 pub use build::SceneBuilder;
 pub use desc::SceneDesc;

@@ -1,7 +1,9 @@
 //! Checks a parsed scene before anything is built: ranges, NaN and infinity, degenerate transforms and
 //! cameras, and material names. The first problem found is reported, naming the field of the item.
 
-use super::desc::{CameraDesc, LightDesc, MaterialDesc, SceneDesc, ShapeDesc, Step, V3};
+pub use super::check::fmt_v3;
+use super::check::{Check, Checked};
+use super::desc::{CameraDesc, SceneDesc, ShapeDesc, Step};
 use super::transform;
 use super::SceneError;
 use glam::DVec3;
@@ -12,92 +14,11 @@ pub const MAX_SIDE: u32 = 16384;
 /// buffers at ~64 bytes per pixel).
 pub const MAX_PIXELS: u64 = 1 << 26;
 
-type R = Result<(), SceneError>;
+type R = Checked;
 
-/// `(x, y, z)` the way the file writes it.
-pub fn fmt_v3(v: V3) -> String {
-    format!("({:?}, {:?}, {:?})", v[0], v[1], v[2])
-}
-
-struct Check<'a> {
-    file: &'a str,
-}
-
+// The checks of the parts that belong to the scene itself (camera, shapes, transforms); materials
+// and lights check themselves (`MaterialDesc::validate`, `LightDesc::validate`).
 impl Check<'_> {
-    fn err(&self, field: &str, message: String) -> R {
-        Err(SceneError::invalid(self.file, field, message))
-    }
-
-    /// Finite in f64 and still finite once rounded to f32.
-    fn num(&self, field: &str, x: f64) -> R {
-        if x.is_finite() && (x as f32).is_finite() {
-            Ok(())
-        } else {
-            self.err(field, format!("must be a finite number, got {x:?}"))
-        }
-    }
-
-    fn v3(&self, field: &str, v: V3) -> R {
-        if v.iter().all(|x| x.is_finite() && (*x as f32).is_finite()) {
-            Ok(())
-        } else {
-            self.err(field, format!("must be finite, got {}", fmt_v3(v)))
-        }
-    }
-
-    /// Every component in [lo, hi].
-    fn rgb(&self, field: &str, v: V3, lo: f64, hi: f64) -> R {
-        self.v3(field, v)?;
-        if let Some(x) = v.iter().find(|x| **x < lo) {
-            return self.err(field, format!("must be >= {lo:?} in every channel, got {} ({x:?} < {lo:?})", fmt_v3(v)));
-        }
-        if let Some(x) = v.iter().find(|x| **x > hi) {
-            return self.err(field, format!("must be <= {hi:?} in every channel, got {} ({x:?} > {hi:?})", fmt_v3(v)));
-        }
-        Ok(())
-    }
-
-    fn emission(&self, field: &str, v: V3) -> R {
-        self.rgb(field, v, 0.0, f64::INFINITY)
-    }
-
-    fn ior(&self, field: &str, ior: f64) -> R {
-        self.num(field, ior)?;
-        if ior > 0.0 {
-            Ok(())
-        } else {
-            self.err(field, format!("must be > 0, got {ior:?}"))
-        }
-    }
-
-    fn unit(&self, field: &str, x: f64) -> R {
-        self.num(field, x)?;
-        if (0.0..=1.0).contains(&x) {
-            Ok(())
-        } else {
-            self.err(field, format!("must be in [0, 1], got {x:?}"))
-        }
-    }
-
-    fn material(&self, field: &str, m: &MaterialDesc) -> R {
-        match m {
-            MaterialDesc::Diffuse { albedo } => self.rgb(&format!("{field}.albedo"), *albedo, 0.0, 1.0),
-            MaterialDesc::Mirror { reflectance } => self.rgb(&format!("{field}.reflectance"), *reflectance, 0.0, 1.0),
-            MaterialDesc::Glass { ior, tint } => {
-                self.ior(&format!("{field}.ior"), *ior)?;
-                self.rgb(&format!("{field}.tint"), *tint, 0.0, 1.0)
-            }
-            MaterialDesc::RoughConductor { roughness, reflectance } => {
-                self.unit(&format!("{field}.roughness"), *roughness)?;
-                self.rgb(&format!("{field}.reflectance"), *reflectance, 0.0, 1.0)
-            }
-            MaterialDesc::RoughGlass { roughness, ior } => {
-                self.unit(&format!("{field}.roughness"), *roughness)?;
-                self.ior(&format!("{field}.ior"), *ior)
-            }
-        }
-    }
-
     fn transform(&self, field: &str, steps: &[Step]) -> R {
         for (i, s) in steps.iter().enumerate() {
             let f = format!("{field}[{i}]");
@@ -141,7 +62,7 @@ impl Check<'_> {
         }
         let known: Vec<String> = desc.materials.keys().map(|k| format!("\"{k}\"")).collect();
         Err(SceneError::UnknownMaterial {
-            file: self.file.to_owned(),
+            file: self.file().to_owned(),
             field: field.to_owned(),
             name: name.to_owned(),
             known: if known.is_empty() { "none".into() } else { known.join(", ") },
@@ -251,66 +172,20 @@ impl Check<'_> {
             (None, Some(_), None) => self.err("camera.look_at", "is required with position".into()),
         }
     }
-
-    fn light(&self, field: &str, l: &LightDesc) -> R {
-        match l {
-            LightDesc::Point { position, intensity } => {
-                self.v3(&format!("{field}.position"), *position)?;
-                self.emission(&format!("{field}.intensity"), *intensity)
-            }
-            LightDesc::Spot { position, direction, look_at, cone_angle, falloff_start, intensity } => {
-                self.v3(&format!("{field}.position"), *position)?;
-                self.emission(&format!("{field}.intensity"), *intensity)?;
-                let axis = match (direction, look_at) {
-                    (Some(_), Some(_)) => {
-                        return self
-                            .err(&format!("{field}.look_at"), "replaces direction: give one or the other".into())
-                    }
-                    (Some(d), None) => {
-                        self.v3(&format!("{field}.direction"), *d)?;
-                        DVec3::from(*d)
-                    }
-                    (None, Some(t)) => {
-                        self.v3(&format!("{field}.look_at"), *t)?;
-                        DVec3::from(*t) - DVec3::from(*position)
-                    }
-                    (None, None) => DVec3::NEG_Y,
-                };
-                if axis.length_squared() == 0.0 {
-                    return self
-                        .err(&format!("{field}.direction"), "must not be zero (or look_at equals position)".into());
-                }
-                let cf = format!("{field}.cone_angle");
-                self.num(&cf, *cone_angle)?;
-                if !(*cone_angle > 0.0 && *cone_angle <= 180.0) {
-                    return self.err(&cf, format!("must be in (0, 180] degrees, got {cone_angle:?}"));
-                }
-                if let Some(f) = falloff_start {
-                    let ff = format!("{field}.falloff_start");
-                    self.num(&ff, *f)?;
-                    if !(*f >= 0.0 && f <= cone_angle) {
-                        return self
-                            .err(&ff, format!("must be in [0, cone_angle = {cone_angle:?}] degrees, got {f:?}"));
-                    }
-                }
-                Ok(())
-            }
-        }
-    }
 }
 
 /// Checks everything; `file` names the scene in messages.
 pub fn validate(desc: &SceneDesc, file: &str) -> R {
-    let c = Check { file };
+    let c = Check::new(file);
     c.camera(&desc.camera)?;
     for (name, m) in &desc.materials {
-        c.material(&format!("materials[\"{name}\"]"), m)?;
+        m.validate(&c, &format!("materials[\"{name}\"]"))?;
     }
     for (i, s) in desc.shapes.iter().enumerate() {
         c.shape(desc, &format!("shapes[{i}]"), s)?;
     }
     for (i, l) in desc.lights.iter().enumerate() {
-        c.light(&format!("lights[{i}]"), l)?;
+        l.validate(&c, &format!("lights[{i}]"))?;
     }
     if desc.render.max_depth == 0 {
         return c.err("render.max_depth", "must be >= 1 (1 = direct lighting only), got 0".into());

@@ -7,9 +7,10 @@
 //! heuristic (see [`mis`]). Subpaths are not ended by Russian roulette: they run to `max_depth`, so the
 //! stored densities are exactly the densities of the walk.
 //!
-//! Settings (all optional):
+//! Settings ([`BdptSettings`]) are not part of the scene format: their one field, the path length,
+//! comes from the scene's `render:` block (the command line's `--max-depth` overrides it):
 //!
-//! ```ron
+//! ```ron render
 //! (max_depth: 16)
 //! ```
 //!

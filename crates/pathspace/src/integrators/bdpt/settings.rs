@@ -2,7 +2,8 @@
 
 use serde::Deserialize;
 
-/// Bidirectional path tracing settings.
+/// Bidirectional path tracing settings. Not read from a scene file: `max_depth` is copied by the
+/// caller from the scene's `render:` block (or the command line).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct BdptSettings {

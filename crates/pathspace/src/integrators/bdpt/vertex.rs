@@ -4,10 +4,8 @@
 use crate::color::Rgb;
 use crate::geometry::SurfaceHit;
 use crate::integrators::ShadingPoint;
-use crate::lights::Light;
 use crate::materials::TransportMode;
 use crate::measure::{PdfArea, PdfSolidAngle};
-use crate::sampling::warp;
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -195,14 +193,7 @@ impl Vertex {
             return PdfArea(0.0);
         };
         let w = (next.p - self.p).normalize_or_zero();
-        let pdf_dir = match &scene.lights[li as usize] {
-            Light::Area(a) => a.pdf_le_dir(self.ng, w),
-            Light::Point(_) => PdfSolidAngle(warp::pdf_uniform_sphere()),
-            Light::Spot(s) => {
-                let local = crate::geometry::Frame::from_normal(s.direction).to_local(w);
-                PdfSolidAngle(warp::pdf_uniform_cone(local, s.cos_end))
-            }
-        };
+        let pdf_dir = scene.lights[li as usize].pdf_emission_direction(self.ng, w);
         self.convert_density(pdf_dir, next)
     }
 
@@ -213,10 +204,7 @@ impl Vertex {
             return PdfArea(0.0);
         };
         let pmf = scene.light_distribution.pmf(li as usize);
-        let pos = match &scene.lights[li as usize] {
-            Light::Area(a) => a.pdf_area().0,
-            Light::Point(_) | Light::Spot(_) => 1.0,
-        };
+        let pos = scene.lights[li as usize].pdf_emission_position().0;
         PdfArea(pmf * pos)
     }
 }

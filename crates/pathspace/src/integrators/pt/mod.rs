@@ -4,10 +4,12 @@
 //! ways of finding the same light by the power heuristic. Delta BSDFs (mirror, glass) and delta lights
 //! (point, spot) take part without MIS. Russian roulette starts after `rr_depth` bounces.
 //!
-//! Settings (all optional):
+//! Settings ([`PtSettings`]) are not part of the scene format. A scene file gives only the path
+//! length, in its `render:` block (the command line's `--max-depth` overrides it); the other fields
+//! keep their defaults unless code sets them (the Metropolis direct pass sets `paths`):
 //!
-//! ```ron
-//! (max_depth: 16, rr_depth: 3)
+//! ```ron render
+//! (max_depth: 16)
 //! ```
 
 mod settings;

@@ -3,7 +3,8 @@
 use crate::integrators::PathClass;
 use serde::Deserialize;
 
-/// Path tracer settings.
+/// Path tracer settings. Not read from a scene file: only `max_depth` has a scene-file counterpart,
+/// the `render:` block's `max_depth`, which the caller copies here.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct PtSettings {

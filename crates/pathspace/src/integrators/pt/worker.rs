@@ -4,7 +4,6 @@ use super::PtSettings;
 use crate::color::Rgb;
 use crate::geometry::Ray;
 use crate::integrators::{is_specular, power_heuristic, PixelEstimator, RayStats, SampleOutput, ShadingPoint};
-use crate::lights::Light;
 use crate::materials::TransportMode;
 use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
@@ -140,11 +139,7 @@ impl PathTracer {
             return Rgb::ZERO;
         }
         let pdf_light = p_light * ls.pdf.0;
-        let w = if ls.delta || matches!(light, Light::Point(_) | Light::Spot(_)) {
-            1.0
-        } else {
-            power_heuristic(pdf_light, pdf_bsdf.0)
-        };
+        let w = if ls.delta || light.is_delta() { 1.0 } else { power_heuristic(pdf_light, pdf_bsdf.0) };
         f * ls.li * (w / pdf_light)
     }
 }

@@ -1,6 +1,8 @@
-//! Tests of the scene loader: shipped scenes, bad inputs, OBJ stress files, transforms.
+//! Tests of the scene loader: shipped scenes, bad inputs, OBJ stress files, transforms, and the RON
+//! examples of the docs.
 
 mod bad_inputs;
+mod doc_examples;
 mod shipped;
 mod stress;
 mod transforms;

@@ -9,6 +9,11 @@
 //! Each model lives in its own file; point and spot lights beside their description in the scene
 //! format (`PointDesc`, `SpotDesc`), which [`LightDesc`](crate::scene::desc::LightDesc) wraps. Area
 //! lights are emissive shapes.
+//!
+//! Adding a light touches: its own file here (the model, its densities and its description, opening
+//! with a `//!` doc of its parameters, their defaults and a ```` ```ron lights ```` example); this file
+//! (the module, a [`Light`] variant and its arms); `scene/desc.rs` (a `LightDesc` variant and its arms
+//! in `validate` and `build`); the lights table of `scenes/README.md`; and its tests.
 
 mod area;
 mod point;

@@ -8,6 +8,12 @@
 //! from the camera) and `wi` towards where it comes from. Values exclude the cosine factor.
 //!
 //! Surfaces scatter on both sides. Dielectrics take the side the shading normal points to as outside.
+//!
+//! Adding a material touches: its own file here (the model and its description, opening with a `//!`
+//! doc of its parameters, their defaults and a ```` ```ron materials ```` example); this file (the
+//! module, a [`Material`] variant and its arms); `scene/desc.rs` (a `MaterialDesc` variant and its
+//! arms in `validate` and `build`); the materials table of `scenes/README.md`; and its tests
+//! (`materials/tests`). The test of the docs' RON examples fails until the new kind has an example.
 
 mod conductor;
 mod dielectric;

@@ -1,11 +1,19 @@
 //! Materials: how a surface scatters light.
 //!
 //! One enum, [`Material`], and the record of a sampled direction, [`BsdfSample`]. Every model lives in
-//! its own file. All directions are unit vectors in the local shading frame (z is the shading normal),
+//! its own file, beside its description in the scene format (`DiffuseDesc`, ...: the fields, their
+//! defaults, their checks and the build into the model), which
+//! [`MaterialDesc`](crate::scene::desc::MaterialDesc) wraps. All directions are unit vectors in the local shading frame (z is the shading normal),
 //! both pointing away from the surface: `wo` towards where the light goes (the camera side when tracing
 //! from the camera) and `wi` towards where it comes from. Values exclude the cosine factor.
 //!
 //! Surfaces scatter on both sides. Dielectrics take the side the shading normal points to as outside.
+//!
+//! Adding a material touches: its own file here (the model and its description, opening with a `//!`
+//! doc of its parameters, their defaults and a ```` ```ron materials ```` example); this file (the
+//! module, a [`Material`] variant and its arms); `scene/desc.rs` (a `MaterialDesc` variant and its
+//! arms in `validate` and `build`); the materials table of `scenes/README.md`; and its tests
+//! (`materials/tests`). The test of the docs' RON examples fails until the new kind has an example.
 
 mod conductor;
 mod dielectric;
@@ -17,13 +25,13 @@ mod rough_dielectric;
 #[cfg(test)]
 mod tests;
 
-pub use conductor::Mirror;
-pub use dielectric::Glass;
-pub use diffuse::Diffuse;
+pub use conductor::{Mirror, MirrorDesc};
+pub use dielectric::{Glass, GlassDesc};
+pub use diffuse::{Diffuse, DiffuseDesc};
 pub use fresnel::{fresnel_dielectric, fresnel_dielectric_polarized, fresnel_schlick, refract};
 pub use microfacet::Ggx;
-pub use rough_conductor::RoughConductor;
-pub use rough_dielectric::RoughGlass;
+pub use rough_conductor::{RoughConductor, RoughConductorDesc};
+pub use rough_dielectric::{RoughGlass, RoughGlassDesc};
 
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;

@@ -10,21 +10,33 @@ use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
 use glam::Vec2;
 
-/// Extends `path` (which holds its first vertex) by tracing `ray` and sampling BSDFs until it holds
-/// `max_vertices` vertices, the path leaves the scene, or it is absorbed. Each bounce reads three
-/// numbers from the sampler's current stream. Returns false when the walk ended on a non-finite
+/// How a walk leaves its first vertex: the ray, the throughput it carries, the solid-angle density
+/// the ray's direction was sampled with, and what the walk transports.
+#[derive(Clone, Copy, Debug)]
+pub struct WalkStart {
+    /// The first ray.
+    pub ray: Ray,
+    /// Throughput at the first vertex.
+    pub beta: Rgb,
+    /// Density of the first ray's direction.
+    pub pdf_dir: PdfSolidAngle,
+    /// Radiance (camera subpaths) or importance (light subpaths).
+    pub mode: TransportMode,
+}
+
+/// Extends `path` (which holds its first vertex) by tracing the start's ray and sampling BSDFs until
+/// it holds `max_vertices` vertices, the path leaves the scene, or it is absorbed. Each bounce reads
+/// three numbers from the sampler's current stream. Returns false when the walk ended on a non-finite
 /// throughput (a material returned NaN or infinity): the caller drops the sample and counts it.
 pub fn random_walk(
     scene: &Scene,
-    mut ray: Ray,
+    start: WalkStart,
     sampler: &mut dyn Sampler,
-    mut beta: Rgb,
-    pdf_dir: PdfSolidAngle,
     max_vertices: usize,
-    mode: TransportMode,
     path: &mut Vec<Vertex>,
     rays: &mut RayStats,
 ) -> bool {
+    let WalkStart { mut ray, mut beta, pdf_dir, mode } = start;
     let mut pdf_fwd = pdf_dir;
     while path.len() < max_vertices {
         rays.extension += 1;
@@ -87,7 +99,8 @@ pub fn camera_subpath(
     // Camera rays are generated with density We, so the lens vertex starts with unit throughput.
     path.push(Vertex::camera(ray.origin, Rgb::ONE));
     let (_, pdf_dir) = scene.camera.pdf_we(ray.dir);
-    random_walk(scene, ray, sampler, Rgb::ONE, pdf_dir, max_vertices, TransportMode::Radiance, path, rays)
+    let start = WalkStart { ray, beta: Rgb::ONE, pdf_dir, mode: TransportMode::Radiance };
+    random_walk(scene, start, sampler, max_vertices, path, rays)
 }
 
 /// The light subpath: a light chosen in proportion to power, a point and direction on it, then each
@@ -125,15 +138,6 @@ pub fn light_subpath(
     let cos = if delta { 1.0 } else { e.n.dot(e.dir).abs() };
     let beta = e.le * (cos / (pdf_origin.0 * e.pdf_dir.0));
     let origin = crate::geometry::offset_ray_origin(e.p, e.p_error, e.n, e.dir);
-    random_walk(
-        scene,
-        Ray::new(origin, e.dir),
-        sampler,
-        beta,
-        e.pdf_dir,
-        max_vertices,
-        TransportMode::Importance,
-        path,
-        rays,
-    )
+    let start = WalkStart { ray: Ray::new(origin, e.dir), beta, pdf_dir: e.pdf_dir, mode: TransportMode::Importance };
+    random_walk(scene, start, sampler, max_vertices, path, rays)
 }

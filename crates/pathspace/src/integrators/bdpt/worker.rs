@@ -66,21 +66,29 @@ struct Paths {
     light: Vec<Vertex>,
 }
 
+/// Where one sample's camera subpath starts and which of its paths it counts: those of at least
+/// `min_depth` scattering events and of class `paths`.
+#[derive(Clone, Copy, Debug)]
+struct SampleAt {
+    raster: Vec2,
+    min_depth: u32,
+    paths: PathClass,
+}
+
 impl Bdpt {
-    /// All strategies of one camera subpath through `raster` and one light subpath. `emit` receives
-    /// each weighted contribution with its raster position when it is light tracing (t = 1), or None
-    /// when it belongs to `raster`. `record` sees each strategy when given.
+    /// All strategies of one camera subpath through `at.raster` and one light subpath. `emit`
+    /// receives each weighted contribution with its raster position when it is light tracing (t = 1),
+    /// or None when it belongs to the sample's raster position. `record` sees each strategy when given.
     fn sample(
         &self,
         scene: &Scene,
-        min_depth: u32,
-        paths: PathClass,
-        raster: Vec2,
+        at: SampleAt,
         sampler: &mut dyn Sampler,
         rays: &mut RayStats,
         mut emit: impl FnMut(Option<Vec2>, Rgb),
         mut record: Option<&mut dyn FnMut(StrategyRecord)>,
     ) {
+        let SampleAt { raster, min_depth, paths } = at;
         let max_depth = self.settings.max_depth as usize;
         let mut p = Paths::default();
         let camera_ok = camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
@@ -140,9 +148,7 @@ impl Bdpt {
         let mut rays = RayStats::default();
         self.sample(
             scene,
-            0,
-            PathClass::All,
-            raster,
+            SampleAt { raster, min_depth: 0, paths: PathClass::All },
             sampler,
             &mut rays,
             |at, v| match at {
@@ -192,9 +198,7 @@ pub fn evaluate_full_from(
     let mut splats = Vec::new();
     bdpt.sample(
         scene,
-        min_depth,
-        paths,
-        raster,
+        SampleAt { raster, min_depth, paths },
         sampler,
         &mut out.rays,
         |at, v| splats.push((at.unwrap_or(raster), v)),

@@ -8,11 +8,14 @@
 //! some (not all) of the noise of a shared machine.
 
 mod errors;
+mod mlt;
 mod plot;
 pub mod refs;
 mod resummarize;
 mod scenes;
 pub mod trade;
+
+pub use mlt::{mlt_for, MltRun};
 
 use anyhow::Context;
 use glam::{Vec2, Vec3};
@@ -258,58 +261,6 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// What [`mlt_for`] gives: the calibrated image, the mutations run, the acceptance counts, the
-/// bootstrap time and the dropped splats and samples.
-pub struct MltRun {
-    /// Calibrated image (chains plus direct pass).
-    pub image: Vec<pathspace::color::Rgb>,
-    /// Mutations run.
-    pub mutations: u64,
-    /// Acceptance counts.
-    pub stats: metropolis::ChainStats,
-    /// Seconds of the bootstrap.
-    pub bootstrap_seconds: f64,
-    /// Non-finite splats and direct samples dropped.
-    pub dropped: u64,
-}
-
-/// Metropolis (multiplexed, default settings) for `seconds`, its bootstrap included.
-pub fn mlt_for(
-    scene: &Scene,
-    seconds: f64,
-    target: metropolis::MltTarget,
-    settings: metropolis::MltSettings,
-) -> anyhow::Result<MltRun> {
-    use metropolis::{direct_spp_for, render_targets, Bootstrap, ChainSet, ChainsResult, DirectPass};
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    let pixels = w as u64 * h as u64;
-    let seed = settings.seed;
-    let depth = scene.settings.max_depth;
-    let targets = render_targets(scene, target, depth);
-    let t = Instant::now();
-    // The bootstrap counts against the budget, as it would for a user.
-    let bootstrap = Bootstrap::new(&targets, &settings)?;
-    let boot = t.elapsed().as_secs_f64();
-    let mut set = ChainSet::start(&targets, &bootstrap, &settings, 0..settings.chains)?;
-    let mut total = ChainsResult::new(w, h);
-    let mut direct = DirectPass::new(scene, seed, depth);
-    // Rounds of one mutation per pixel, each followed by the direct pass's share, as `caustic render`.
-    while t.elapsed().as_secs_f64() < seconds || total.mutations == 0 {
-        total.merge(&set.run(&targets, &settings, pixels, w, h));
-        let spp = direct_spp_for(settings.direct_ratio, total.mutations, pixels);
-        direct.advance_to(scene, spp, &Progress::default());
-    }
-    let image =
-        total.image(bootstrap.b.mean, total.mutations).iter().zip(&direct.image()).map(|(a, d)| *a + *d).collect();
-    Ok(MltRun {
-        image,
-        mutations: total.mutations,
-        stats: total.total_stats(),
-        bootstrap_seconds: boot,
-        dropped: total.sums.dropped() + direct.dropped(),
-    })
-}
-
 /// Relative MSE of the path tracer, BDPT and MLT after `seconds` each (all threads), against a BDPT
 /// reference rendered for `reference_seconds` with another seed (or read from `reference`).
 pub fn bench_equal_time(
@@ -368,7 +319,8 @@ pub fn bench_equal_time(
     let MltRun { image: px, mutations, stats, bootstrap_seconds: boot, .. } = pool(rayon::current_num_threads())?
         .install(|| {
             let settings = metropolis::MltSettings { seed: scene.settings.seed, ..Default::default() };
-            mlt_for(scene, seconds, metropolis::MltTarget::Multiplexed, settings)
+            let budget = metropolis::render::Budget::Time(Duration::from_secs_f64(seconds));
+            mlt_for(scene, budget, metropolis::MltTarget::Multiplexed, settings)
         })?;
     let m = metrics::compare(&px, &reference_image);
     let rate = |a: u64, p: u64| if p > 0 { a as f64 / p as f64 } else { 0.0 };

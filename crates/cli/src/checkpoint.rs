@@ -14,26 +14,23 @@
 //!   with any of them different is refused, naming each difference;
 //! - the payload: tag 1, path tracing or BDPT: samples per pixel done (u32), dropped count (u64),
 //!   then the film's f64 sample sums and splat sums (3 f64 per pixel each, row-major); tag 2,
-//!   Metropolis: see [`MltState`] (chain groups with their exact splat sums, zigzag-LEB128 i128, their
-//!   statistics and convergence series, every chain's full state, and the direct pass's sample
-//!   count and exact sums);
+//!   Metropolis: the session's own state ([`metropolis::render::SessionState`]: chain groups with
+//!   their exact splat sums, statistics and convergence series, every chain's full state, the direct
+//!   pass's sample count and exact sums) encoded with postcard, to the end of the payload;
 //! - FNV-1a 64 of everything before it (u64): a truncated or corrupt file is refused.
 //!
-//! The bootstrap is a deterministic function of the scene and the settings, so it is recomputed on
-//! resume rather than stored; the recomputed b is checked against the stored one.
+//! The Metropolis state's layout is the metropolis crate's (serde); this file only frames it. The
+//! bootstrap is recomputed on resume rather than stored, and the recomputed b is checked against the
+//! stored one.
 
 use anyhow::{bail, Context, Result};
-use glam::{DVec3, Vec2};
-use metropolis::{
-    ChainState, ChainStats, ChainsResult, Coordinate, Evaluation, SampleSnapshot, SampleState, SplatSums,
-};
-use pathspace::color::Rgb;
+use glam::DVec3;
+use metropolis::render::SessionState;
 use pathspace::film::Film;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-/// Version of the format written.
-pub const VERSION: u32 = 2;
+/// Version of the format written (3: the Metropolis payload is the session's serde state).
+pub const VERSION: u32 = 3;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.
@@ -74,47 +71,6 @@ impl Fingerprint {
     }
 }
 
-/// Where the Metropolis rounds run so far came from, which decides how a resumed render goes on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Schedule {
-    /// The first `rounds` rounds of the schedule of this total number of mutations.
-    Count(u64),
-    /// Rounds of one mutation per pixel (`--time`).
-    Time,
-    /// Anything else (a render resumed under another schedule): only each chain's step count counts.
-    Mixed,
-}
-
-/// One group of Metropolis chains.
-#[derive(Clone, Debug)]
-pub struct GroupState {
-    /// Chain indices.
-    pub range: Range<usize>,
-    /// Exact splat sums, statistics (one entry per chain) and mutations of the rounds run.
-    pub result: ChainsResult,
-    /// Convergence statistics after each round.
-    pub series: Vec<[f64; 5]>,
-    /// Every chain, in index order.
-    pub chains: Vec<ChainState>,
-}
-
-/// A Metropolis render between rounds.
-#[derive(Clone, Debug)]
-pub struct MltState {
-    /// How the rounds run were scheduled.
-    pub schedule: Schedule,
-    /// Rounds run.
-    pub rounds: u64,
-    /// Mutations run over every chain of the render (shards included).
-    pub all_mutations: u64,
-    /// The bootstrap's b (recomputed on resume and checked against this).
-    pub b: f64,
-    /// The chain groups.
-    pub groups: Vec<GroupState>,
-    /// The direct pass's samples per pixel and exact sums.
-    pub direct: Option<(u32, SplatSums)>,
-}
-
 /// What was done.
 #[derive(Clone, Debug)]
 pub enum Payload {
@@ -125,8 +81,8 @@ pub enum Payload {
         /// The film.
         film: Film,
     },
-    /// Metropolis.
-    Mlt(Box<MltState>),
+    /// Metropolis: the session's state.
+    Mlt(Box<SessionState>),
 }
 
 /// A checkpoint.
@@ -156,17 +112,12 @@ pub fn write(path: &Path, ckpt: &Checkpoint) -> Result<()> {
     match &ckpt.payload {
         Payload::Film { done, film } => {
             w.u8(1);
-            w.u32(film.width);
-            w.u32(film.height);
-            w.u32(*done);
-            w.u64(film.dropped());
-            for v in film.sample_sums().iter().chain(film.splat_sums()) {
-                w.dvec3(*v);
-            }
+            write_film(&mut w, *done, film);
         }
         Payload::Mlt(m) => {
             w.u8(2);
-            write_mlt(&mut w, m);
+            let bytes = postcard::to_stdvec(m.as_ref()).context("encoding the Metropolis state")?;
+            w.0.extend_from_slice(&bytes);
         }
     }
     let sum = fnv1a(&w.0);
@@ -210,18 +161,13 @@ fn parse(bytes: &[u8]) -> Result<Checkpoint> {
         fingerprint.0.push((r.str()?, r.str()?));
     }
     let payload = match r.u8()? {
-        1 => {
-            let (width, height, done, dropped) = (r.u32()?, r.u32()?, r.u32()?, r.u64()?);
-            let n = width as usize * height as usize;
-            if n.saturating_mul(48) != r.remaining() {
-                bail!("the checkpoint's film does not hold {width}x{height} pixels");
-            }
-            let samples = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
-            let splats = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
-            let film = Film::from_parts(width, height, samples, splats, dropped).context("film of the wrong size")?;
-            Payload::Film { done, film }
+        1 => read_film(&mut r)?,
+        2 => {
+            let m: SessionState =
+                postcard::from_bytes(&r.bytes[r.at..]).context("the checkpoint's Metropolis state is malformed")?;
+            r.at = r.bytes.len();
+            Payload::Mlt(Box::new(m))
         }
-        2 => Payload::Mlt(Box::new(read_mlt(&mut r)?)),
         t => bail!("unknown checkpoint payload {t}"),
     };
     if r.remaining() != 0 {
@@ -230,174 +176,31 @@ fn parse(bytes: &[u8]) -> Result<Checkpoint> {
     Ok(Checkpoint { scene, fingerprint, payload })
 }
 
-fn write_mlt(w: &mut Writer, m: &MltState) {
-    match m.schedule {
-        Schedule::Count(t) => {
-            w.u8(1);
-            w.u64(t);
-        }
-        Schedule::Time => w.u8(2),
-        Schedule::Mixed => w.u8(3),
-    }
-    w.u64(m.rounds);
-    w.u64(m.all_mutations);
-    w.f64(m.b);
-    w.u32(m.groups.len() as u32);
-    for g in &m.groups {
-        w.u64(g.range.start as u64);
-        w.u64(g.range.end as u64);
-        w.u64(g.result.mutations);
-        write_sums(w, &g.result.sums);
-        w.u32(g.result.stats.len() as u32);
-        for (i, s) in &g.result.stats {
-            w.u64(*i as u64);
-            w.stats(s);
-        }
-        w.u32(g.series.len() as u32);
-        for s in &g.series {
-            s.iter().for_each(|v| w.f64(*v));
-        }
-        w.u32(g.chains.len() as u32);
-        for c in &g.chains {
-            write_chain(w, c);
-        }
-    }
-    match &m.direct {
-        Some((spp, sums)) => {
-            w.u8(1);
-            w.u32(*spp);
-            write_sums(w, sums);
-        }
-        None => w.u8(0),
+// The path-tracing and BDPT film payload.
+
+fn write_film(w: &mut Writer, done: u32, film: &Film) {
+    w.u32(film.width);
+    w.u32(film.height);
+    w.u32(done);
+    w.u64(film.dropped());
+    for v in film.sample_sums().iter().chain(film.splat_sums()) {
+        w.dvec3(*v);
     }
 }
 
-/// Exact splat sums: size, dropped count, then each fixed-point value as a zigzag varint.
-fn write_sums(w: &mut Writer, sums: &SplatSums) {
-    w.u32(sums.width());
-    w.u32(sums.height());
-    w.u64(sums.dropped());
-    for v in sums.fixed_values() {
-        w.varint(((v << 1) ^ (v >> 127)) as u128);
+fn read_film(r: &mut Reader) -> Result<Payload> {
+    let (width, height, done, dropped) = (r.u32()?, r.u32()?, r.u32()?, r.u64()?);
+    let n = width as usize * height as usize;
+    if n.saturating_mul(48) != r.remaining() {
+        bail!("the checkpoint's film does not hold {width}x{height} pixels");
     }
+    let samples = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
+    let splats = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
+    let film = Film::from_parts(width, height, samples, splats, dropped).context("film of the wrong size")?;
+    Ok(Payload::Film { done, film })
 }
 
-fn read_sums(r: &mut Reader) -> Result<SplatSums> {
-    let (width, height, dropped) = (r.u32()?, r.u32()?, r.u64()?);
-    let count = (width as usize).saturating_mul(height as usize).saturating_mul(3);
-    if count > r.remaining() {
-        bail!("the checkpoint's splat sums are truncated");
-    }
-    let values = (0..count)
-        .map(|_| {
-            let z = r.varint()?;
-            Ok((z >> 1) as i128 ^ -((z & 1) as i128))
-        })
-        .collect::<Result<Vec<i128>>>()?;
-    SplatSums::from_fixed(width, height, &values, dropped).context("splat sums of the wrong size")
-}
-
-fn read_mlt(r: &mut Reader) -> Result<MltState> {
-    let schedule = match r.u8()? {
-        1 => Schedule::Count(r.u64()?),
-        2 => Schedule::Time,
-        3 => Schedule::Mixed,
-        t => bail!("unknown Metropolis schedule {t}"),
-    };
-    let (rounds, all_mutations, b) = (r.u64()?, r.u64()?, r.f64()?);
-    let n = r.len(16)?;
-    let mut groups = Vec::with_capacity(n);
-    for _ in 0..n {
-        let range = r.usize()?..r.usize()?;
-        let mutations = r.u64()?;
-        let sums = read_sums(r)?;
-        let k = r.len(48)?;
-        let stats = (0..k).map(|_| Ok((r.usize()?, r.stats()?))).collect::<Result<Vec<_>>>()?;
-        let k = r.len(40)?;
-        let series = (0..k)
-            .map(|_| Ok([r.f64()?, r.f64()?, r.f64()?, r.f64()?, r.f64()?]))
-            .collect::<Result<Vec<[f64; 5]>>>()?;
-        let k = r.len(64)?;
-        let chains = (0..k).map(|_| read_chain(r)).collect::<Result<Vec<_>>>()?;
-        groups.push(GroupState { range, result: ChainsResult { sums, stats, mutations }, series, chains });
-    }
-    let direct = match r.u8()? {
-        0 => None,
-        1 => {
-            let spp = r.u32()?;
-            Some((spp, read_sums(r)?))
-        }
-        k => bail!("unknown direct-pass marker {k} in the checkpoint"),
-    };
-    Ok(MltState { schedule, rounds, all_mutations, b, groups, direct })
-}
-
-fn write_chain(w: &mut Writer, c: &ChainState) {
-    for v in [c.index, c.target, c.start.0, c.start.1] {
-        w.u64(v as u64);
-    }
-    w.u64(c.steps);
-    w.stats(&c.stats);
-    w.f32(c.current.f);
-    w.u32(c.current.splats.len() as u32);
-    for (p, v) in &c.current.splats {
-        for x in [p.x, p.y, v.x, v.y, v.z] {
-            w.f32(x);
-        }
-    }
-    let s = &c.sample;
-    w.u32(s.state.coords.len() as u32);
-    for co in &s.state.coords {
-        w.f64(co.value);
-        w.u64(co.modified as u64);
-    }
-    w.u64(s.state.iteration as u64);
-    w.u64(s.state.last_large_step as u64);
-    w.f64(s.sigma);
-    w.u8(u8::from(s.large));
-    w.u64(s.stream as u64);
-    s.counters.iter().for_each(|k| w.u64(*k as u64));
-    w.str(&ron::to_string(&s.rng).expect("a generator serialises"));
-    w.str(&ron::to_string(&c.rng).expect("a generator serialises"));
-}
-
-fn read_chain(r: &mut Reader) -> Result<ChainState> {
-    let (index, target, s0, s1) = (r.usize()?, r.usize()?, r.usize()?, r.usize()?);
-    let (steps, stats) = (r.u64()?, r.stats()?);
-    let f = r.f32()?;
-    let n = r.len(20)?;
-    let splats = (0..n)
-        .map(|_| Ok((Vec2::new(r.f32()?, r.f32()?), Rgb::new(r.f32()?, r.f32()?, r.f32()?))))
-        .collect::<Result<Vec<_>>>()?;
-    let n = r.len(16)?;
-    let coords =
-        (0..n).map(|_| Ok(Coordinate { value: r.f64()?, modified: r.u64()? as i64 })).collect::<Result<Vec<_>>>()?;
-    let (iteration, last_large_step) = (r.u64()? as i64, r.u64()? as i64);
-    let (sigma, large, stream) = (r.f64()?, r.u8()? != 0, r.usize()?);
-    let mut counters = [0usize; metropolis::STREAMS];
-    for k in &mut counters {
-        *k = r.usize()?;
-    }
-    let sample_rng = ron::from_str(&r.str()?).context("a chain's generator is unreadable")?;
-    let rng = ron::from_str(&r.str()?).context("a chain's generator is unreadable")?;
-    Ok(ChainState {
-        index,
-        target,
-        start: (s0, s1),
-        sample: SampleSnapshot {
-            state: SampleState { coords, iteration, last_large_step },
-            sigma,
-            large,
-            rng: sample_rng,
-            stream,
-            counters,
-        },
-        current: Evaluation { f, splats },
-        rng,
-        steps,
-        stats,
-    })
-}
+// The framing's byte writer and reader.
 
 struct Writer(Vec<u8>);
 
@@ -411,9 +214,6 @@ impl Writer {
     fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn f32(&mut self, v: f32) {
-        self.u32(v.to_bits());
-    }
     fn f64(&mut self, v: f64) {
         self.u64(v.to_bits());
     }
@@ -423,18 +223,6 @@ impl Writer {
     fn str(&mut self, s: &str) {
         self.u32(s.len() as u32);
         self.0.extend_from_slice(s.as_bytes());
-    }
-    fn varint(&mut self, mut v: u128) {
-        while v >= 0x80 {
-            self.0.push(v as u8 | 0x80);
-            v >>= 7;
-        }
-        self.0.push(v as u8);
-    }
-    fn stats(&mut self, s: &ChainStats) {
-        for v in [s.small_proposed, s.small_accepted, s.large_proposed, s.large_accepted, s.invalid] {
-            self.u64(v);
-        }
     }
 }
 
@@ -464,12 +252,6 @@ impl Reader<'_> {
     fn u64(&mut self) -> Result<u64> {
         Ok(u64::from_le_bytes(self.take()?))
     }
-    fn usize(&mut self) -> Result<usize> {
-        usize::try_from(self.u64()?).context("an index out of range")
-    }
-    fn f32(&mut self) -> Result<f32> {
-        Ok(f32::from_bits(self.u32()?))
-    }
     fn f64(&mut self) -> Result<f64> {
         Ok(f64::from_bits(self.u64()?))
     }
@@ -490,31 +272,13 @@ impl Reader<'_> {
         self.at += n;
         Ok(s.to_string())
     }
-    fn varint(&mut self) -> Result<u128> {
-        let mut v = 0u128;
-        for shift in (0..128).step_by(7) {
-            let b = self.u8()?;
-            v |= ((b & 0x7f) as u128) << shift;
-            if b < 0x80 {
-                return Ok(v);
-            }
-        }
-        bail!("a splat sum is malformed")
-    }
-    fn stats(&mut self) -> Result<ChainStats> {
-        Ok(ChainStats {
-            small_proposed: self.u64()?,
-            small_accepted: self.u64()?,
-            large_proposed: self.u64()?,
-            large_accepted: self.u64()?,
-            invalid: self.u64()?,
-        })
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
+    use pathspace::color::Rgb;
 
     #[test]
     fn film_round_trips_and_damage_is_refused() {
@@ -552,20 +316,5 @@ mod tests {
         let e = format!("{:#}", other.check(&back.fingerprint, &p).unwrap_err());
         assert!(e.contains("seed is 4 here but 3 in the checkpoint"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn zigzag_varints_round_trip_extreme_sums() {
-        let mut w = Writer(Vec::new());
-        let values = [0i128, 1, -1, i128::MAX, i128::MIN, 1 << 80, -(1 << 100) + 3];
-        for v in values {
-            w.varint(((v << 1) ^ (v >> 127)) as u128);
-        }
-        let mut r = Reader { bytes: &w.0, at: 0 };
-        for v in values {
-            let z = r.varint().unwrap();
-            assert_eq!((z >> 1) as i128 ^ -((z & 1) as i128), v);
-        }
-        assert_eq!(r.remaining(), 0);
     }
 }

@@ -6,17 +6,15 @@
 //! buffers that grow with the image, the chains and the bootstrap:
 //! - path tracing and BDPT: [`FILM_BYTES_PER_PIXEL`] per pixel (film sums and splats in f64, a pass's
 //!   band sums, the image and the PNG);
-//! - Metropolis: [`MLT_BYTES_PER_PIXEL`] per pixel (fixed-point splat sums of every chain group and
-//!   their merge, the group images, error and direct-pass images), plus [`chain_bytes`] per chain and
-//!   8 bytes per bootstrap sample and target (plus the targets themselves).
+//! - Metropolis: the session's own estimate ([`SessionConfig::memory`]): [`MLT_BYTES_PER_PIXEL`] per
+//!   pixel, a bound per chain and 8 bytes per bootstrap sample and target (plus the targets).
 
 use anyhow::{bail, Result};
+use metropolis::render::{SessionConfig, MLT_BYTES_PER_PIXEL};
 use pathspace::scene::Scene;
 
 /// Bytes per pixel of a path-tracing or BDPT render (upper bound).
 pub const FILM_BYTES_PER_PIXEL: u64 = 128;
-/// Bytes per pixel of a Metropolis render (upper bound).
-pub const MLT_BYTES_PER_PIXEL: u64 = 768;
 /// Budget when the machine's memory cannot be read: 8 GiB.
 pub const FALLBACK_BUDGET: u64 = 8 << 30;
 
@@ -62,31 +60,23 @@ pub fn check_film(scene: &Scene, budget: u64) -> Result<()> {
     Ok(())
 }
 
-/// Upper bound of one Markov chain's state (primary sample coordinates and their backup) at
-/// `max_depth` bounces; depths past 64 are as rare as Russian roulette makes them and grow on demand.
-pub fn chain_bytes(max_depth: u32) -> u64 {
-    512 + 2 * 32 * 16 * (max_depth.min(64) as u64 + 2)
-}
-
-/// Refuses a Metropolis render whose image buffers, chains or bootstrap exceed `budget` bytes.
-pub fn check_mlt(scene: &Scene, a: &crate::mlt::MltArgs, max_depth: u32, budget: u64) -> Result<()> {
-    let image = pixels(scene).saturating_mul(MLT_BYTES_PER_PIXEL);
-    let chains = (a.chains as u64).saturating_mul(chain_bytes(max_depth));
-    let targets = if a.mlt_target == crate::mlt::TargetArg::Multiplexed { max_depth as u64 } else { 1 };
-    let bootstrap =
-        (a.bootstrap as u64).saturating_mul(targets).saturating_mul(8).saturating_add(targets.saturating_mul(64));
-    let need = image.saturating_add(chains).saturating_add(bootstrap);
+/// Refuses a Metropolis render whose image buffers, chains or bootstrap (the session's own estimate,
+/// [`SessionConfig::memory`]) exceed `budget` bytes.
+pub fn check_mlt(scene: &Scene, config: &SessionConfig, budget: u64) -> Result<()> {
+    let m = config.memory(pixels(scene));
+    let need = m.total();
     if need > budget {
         bail!(
-            "this Metropolis render needs about {} MiB ({} MiB for the {}x{} image at {MLT_BYTES_PER_PIXEL} bytes per pixel, {} MiB for {} chains, {} MiB for {} bootstrap samples x {targets} targets), over the memory budget of {} MiB; lower the resolution, --chains, --bootstrap or --max-depth, or raise --max-memory-mib",
+            "this Metropolis render needs about {} MiB ({} MiB for the {}x{} image at {MLT_BYTES_PER_PIXEL} bytes per pixel, {} MiB for {} chains, {} MiB for {} bootstrap samples x {} targets), over the memory budget of {} MiB; lower the resolution, --chains, --bootstrap or --max-depth, or raise --max-memory-mib",
             mib(need),
-            mib(image),
+            mib(m.image),
             scene.camera.width,
             scene.camera.height,
-            mib(chains),
-            a.chains,
-            mib(bootstrap),
-            a.bootstrap,
+            mib(m.chains),
+            config.settings.chains,
+            mib(m.bootstrap),
+            config.settings.bootstrap,
+            m.targets,
             mib(budget)
         );
     }
@@ -102,11 +92,5 @@ mod tests {
         assert_eq!(memory_budget(Some(3)).unwrap(), 3 * MIB);
         assert!(memory_budget(Some(0)).is_err());
         assert!(memory_budget(None).unwrap() >= MIB);
-    }
-
-    #[test]
-    fn chain_state_is_bounded_for_unlimited_depth() {
-        assert_eq!(chain_bytes(u32::MAX), chain_bytes(64));
-        assert!(chain_bytes(1) < chain_bytes(16));
     }
 }

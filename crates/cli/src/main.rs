@@ -1,16 +1,6 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
-mod bench;
-mod checkpoint;
-mod compare;
-mod interrupt;
-mod limits;
-mod merge;
-mod mlt;
-mod precision;
-mod render;
-mod strategies;
-
+use caustic::{bench, compare, interrupt, merge, render};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 

@@ -1,9 +1,11 @@
 //! `caustic merge parts... -o image.exr`: adds Metropolis shards into the image the single-process
-//! render gives, bit for bit, after checking that they belong to one render.
+//! render gives, bit for bit, after checking that they belong to one render. The calibration itself
+//! is metropolis's ([`metropolis::render::calibrate`]), the same as `caustic render`'s.
 
 use crate::mlt::shard;
 use anyhow::{bail, Result};
 use clap::Args;
+use metropolis::render::calibrate;
 use metropolis::ChainsResult;
 use pathspace::film::{write_exr, write_png};
 use std::path::PathBuf;
@@ -55,21 +57,21 @@ pub fn run(a: &MergeArgs) -> Result<()> {
         total.sums.merge(sums);
         total.mutations += rec.mutations;
     }
-    let chains = total.image(first.b, total.mutations);
-    let image = match parts.iter().find(|(_, (rec, _))| rec.shard.0 == 0) {
+    let direct = match parts.iter().find(|(_, (rec, _))| rec.shard.0 == 0) {
         Some((p, _)) => {
             let direct_path = shard::direct_path(&p.with_extension("exr"));
             let (dw, dh, direct) = pathspace::film::read_exr(&direct_path).map_err(anyhow::Error::msg)?;
             if (dw, dh) != (first.width, first.height) {
                 bail!("{} is {dw}x{dh}, the shards are {}x{}", direct_path.display(), first.width, first.height);
             }
-            crate::mlt::add_images(&chains, &direct)
+            Some(direct)
         }
         None => {
             eprintln!("warning: shard 0, which carries the direct pass (emitters seen directly and direct lighting), is missing");
-            chains
+            None
         }
     };
+    let image = calibrate(&total.sums, first.b, total.mutations, direct.as_deref());
     write_exr(&a.output, first.width, first.height, &image)?;
     write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;
     eprintln!(

@@ -198,8 +198,7 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         return f;
     }
     let m = &a.mlt;
-    let target = m.mlt_target.to_possible_value().map_or(String::new(), |v| v.get_name().to_string());
-    f.with("mlt target", target)
+    f.with("mlt target", m.mlt_target)
         .with("chains", m.chains)
         .with("bootstrap", m.bootstrap)
         .with("large step probability", m.large_step_prob)
@@ -294,7 +293,6 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         if a.spp.is_some() {
             bail!("--integrator mlt takes --mutations-per-pixel (or --time), not --spp");
         }
-        crate::limits::check_mlt(&scene, &a.mlt, settings.max_depth, budget)?;
         let interrupt = Interrupt::install();
         let resume = match resumed {
             Some(Payload::Mlt(m)) => Some(m),
@@ -311,7 +309,8 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
             exposure: a.exposure,
             quiet: a.quiet,
             interrupt: &interrupt,
-            checkpoint: crate::mlt::resume::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
+            memory_budget: budget,
+            checkpoint: crate::mlt::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
         };
         return crate::mlt::run(&job, &a.mlt, &pool);
     }

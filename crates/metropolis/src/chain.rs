@@ -25,10 +25,10 @@ use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
 use rand_pcg::Pcg32;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Counts of one chain (or, merged, of many).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ChainStats {
     /// Small-step proposals.
     pub small_proposed: u64,
@@ -78,7 +78,7 @@ impl ChainStats {
 /// A chain between steps, as plain data (for checkpoints): [`Chain::state`] and
 /// [`Chain::from_state`] round-trip it exactly, so a restored chain continues bit for bit as the
 /// original would have.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ChainState {
     /// Chain index.
     pub index: usize,

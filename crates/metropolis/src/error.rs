@@ -51,4 +51,8 @@ pub enum MltError {
         /// Chains in the settings.
         chains: usize,
     },
+    /// A resumed state does not fit the render resuming it (another bootstrap, other chain groups,
+    /// another image size, or chains past the schedule asked for).
+    #[error("{0}")]
+    StateMismatch(String),
 }

@@ -13,8 +13,9 @@
 //!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
 //!
 //! [`render`] is the one module that knows pathspace's evaluators: it adapts them into targets (one
-//! per depth for the multiplexed chains), and the image is [`ChainsResult::image`]`(bootstrap.b.mean,
-//! total_mutations)`.
+//! per depth for the multiplexed chains) and runs whole renders ([`render::Session`]: bootstrap,
+//! chain groups, rounds, the direct pass, diagnostics, resumable state); the image is
+//! [`render::calibrate`] of the chains' sums plus the direct pass.
 //!
 //! Every random number derives from [`MltSettings::seed`] and a chain or bootstrap index, so results
 //! are bit-identical at any thread count and under any split of the chains into shards.
@@ -45,7 +46,7 @@ pub use run::{
     ChainsResult,
 };
 pub use settings::MltSettings;
-pub use splat_sums::{SplatSums, FRAC_BITS};
+pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};
 
 #[cfg(test)]

@@ -20,6 +20,7 @@ use crate::mutation::{small_step, uniform_f64};
 use crate::seeds::pcg;
 use pathspace::sampling::{Sampler, Stream};
 use rand_pcg::Pcg32;
+use serde::{Deserialize, Serialize};
 
 /// Number of interleaved streams.
 pub const STREAMS: usize = 3;
@@ -28,7 +29,7 @@ pub const STREAMS: usize = 3;
 const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// One coordinate of the primary sample.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Coordinate {
     /// The value as of iteration `modified`, in [0, 1).
     pub value: f64,
@@ -37,7 +38,7 @@ pub struct Coordinate {
 }
 
 /// Everything that defines the state of a primary sample apart from its generator.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SampleState {
     /// The coordinates, by index `stream + 3 k`.
     pub coords: Vec<Coordinate>,
@@ -50,7 +51,7 @@ pub struct SampleState {
 /// A primary sample between iterations, as plain data (for checkpoints): [`PrimarySample::snapshot`]
 /// and [`PrimarySample::from_snapshot`] round-trip it exactly. Between iterations nothing is backed
 /// up and the vector's length is its length when the next iteration starts, so these fields are all.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SampleSnapshot {
     /// Coordinates and counters.
     pub state: SampleState,

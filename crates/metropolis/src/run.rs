@@ -38,7 +38,7 @@ pub fn calibration_scale(b: f64, pixels: u64, total_mutations: u64) -> f64 {
 }
 
 /// Splat sums and statistics of some chains over some rounds.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ChainsResult {
     /// Exact splat sums.
     pub sums: SplatSums,
@@ -78,8 +78,7 @@ impl ChainsResult {
 
     /// The calibrated image for normalisation `b` and `total_mutations` over the whole render.
     pub fn image(&self, b: f64, total_mutations: u64) -> Vec<Rgb> {
-        let pixels = self.sums.width() as u64 * self.sums.height() as u64;
-        self.sums.image(calibration_scale(b, pixels, total_mutations))
+        crate::render::calibrate::chains_image(&self.sums, b, total_mutations)
     }
 }
 

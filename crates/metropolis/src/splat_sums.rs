@@ -22,8 +22,10 @@ pub const FRAC_BITS: i32 = 72;
 /// Largest magnitude a single splat component may have.
 const MAX_SPLAT: f64 = (1u64 << 54) as f64;
 
-/// Per-pixel RGB splat sums in 128-bit fixed point.
-#[derive(Debug)]
+/// Per-pixel RGB splat sums in 128-bit fixed point; serialised as their exact values
+/// ([`FixedSums`]).
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "FixedSums", into = "FixedSums")]
 pub struct SplatSums {
     width: u32,
     height: u32,
@@ -36,6 +38,31 @@ impl Clone for SplatSums {
     fn clone(&self) -> Self {
         let words = self.words.iter().map(|w| AtomicU64::new(w.load(Ordering::Relaxed))).collect();
         Self { width: self.width, height: self.height, words, dropped: AtomicU64::new(self.dropped()) }
+    }
+}
+
+/// The serialised form of [`SplatSums`]: size, dropped count and the exact fixed-point values
+/// (row-major, three channels per pixel).
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct FixedSums {
+    width: u32,
+    height: u32,
+    dropped: u64,
+    values: Vec<i128>,
+}
+
+impl From<SplatSums> for FixedSums {
+    fn from(s: SplatSums) -> Self {
+        Self { width: s.width, height: s.height, dropped: s.dropped(), values: s.fixed_values() }
+    }
+}
+
+impl TryFrom<FixedSums> for SplatSums {
+    type Error = String;
+
+    fn try_from(f: FixedSums) -> Result<Self, String> {
+        SplatSums::from_fixed(f.width, f.height, &f.values, f.dropped)
+            .ok_or_else(|| format!("{} splat sums do not fit a {}x{} image", f.values.len(), f.width, f.height))
     }
 }
 

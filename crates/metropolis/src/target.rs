@@ -15,7 +15,7 @@ use pathspace::color::Rgb;
 use pathspace::sampling::Sampler;
 
 /// The value of one primary-sample state.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Evaluation {
     /// Scalar contribution (the chain's unnormalised density); must be finite and non-negative.
     pub f: f32,

@@ -95,7 +95,8 @@ pub fn run(a: &RefsArgs) -> anyhow::Result<()> {
             let seed = 0x5eed_0000 + k as u64;
             if a.integrator == "mlt" {
                 let settings = metropolis::MltSettings { seed, bootstrap: a.bootstrap, ..Default::default() };
-                let run = super::mlt_for(&scene, per_batch, metropolis::MltTarget::Multiplexed, settings)?;
+                let budget = metropolis::render::Budget::Time(Duration::from_secs_f64(per_batch));
+                let run = super::mlt_for(&scene, budget, metropolis::MltTarget::Multiplexed, settings)?;
                 let per_pixel = run.mutations / (w as u64 * h as u64).max(1);
                 dropped += run.dropped;
                 batches.push((run.image, per_pixel.min(u32::MAX as u64) as u32));

@@ -61,8 +61,8 @@ pub struct RunArgs {
     #[arg(long, default_value = "out/trade")]
     pub out_dir: PathBuf,
     /// What the mlt integrator's chains explore, as `caustic render --mlt-target`.
-    #[arg(long, value_enum, default_value_t = crate::mlt::TargetArg::Multiplexed)]
-    pub mlt_target: crate::mlt::TargetArg,
+    #[arg(long, default_value_t = metropolis::MltTarget::default(), value_parser = crate::mlt::target_parser())]
+    pub mlt_target: metropolis::MltTarget,
 }
 
 /// The scene suite, in the order of scenes/README.md.
@@ -253,7 +253,8 @@ fn render_for(
         "bdpt" => &bdpt,
         _ => {
             let settings = metropolis::MltSettings { seed, ..Default::default() };
-            let run = super::mlt_for(scene, seconds, mlt_target, settings)?;
+            let budget = metropolis::render::Budget::Time(std::time::Duration::from_secs_f64(seconds));
+            let run = super::mlt_for(scene, budget, mlt_target, settings)?;
             return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
         }
     };
@@ -408,7 +409,7 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
                 for k in 0..a.seeds {
                     let seed = 1000 + k as u64;
                     let t = Instant::now();
-                    let (img, work) = render_for(scene, integ, a.mlt_target.target(), budget, seed)?;
+                    let (img, work) = render_for(scene, integ, a.mlt_target, budget, seed)?;
                     let seconds = t.elapsed().as_secs_f64();
                     let m = metrics::compare(&img, reference);
                     let row = Row {

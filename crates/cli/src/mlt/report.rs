@@ -1,88 +1,161 @@
-//! The report written beside every Metropolis image: normalisation, acceptance, rejected proposals,
-//! timings, and a convergence check over independent groups of chains.
-//!
-//! The chains are split into groups that share nothing. Each group's image is an estimate on its own,
-//! so the spread of the group images estimates the error of their mean (written as an error image),
-//! and the potential scale reduction R-hat (Gelman and Rubin) compares, for a few image statistics,
-//! the spread between groups with the spread of each group over the rounds of the render. R-hat near 1
-//! says the groups agree; well above 1 (say 1.1) says the chains have not mixed.
+//! The report written beside every Metropolis image (`out.report.txt`, also printed): normalisation,
+//! acceptance, rejected proposals, the direct pass, timings, and the convergence check over
+//! independent groups of chains (R-hat and the error image, computed by
+//! [`metropolis::render::diagnostics`]).
 
-use glam::DVec3;
-use metropolis::SplatSums;
+use super::Job;
+use anyhow::Result;
+use metropolis::render::diagnostics::STATISTICS;
+use metropolis::render::Session;
+use metropolis::ChainStats;
+use std::fmt::Write as _;
 
-/// Statistics of an image used by the convergence check: mean luminance of the whole image and of its
-/// four quadrants.
-pub fn statistics(sums: &SplatSums, scale: f64) -> [f64; 5] {
-    let (w, h) = (sums.width() as usize, sums.height() as usize);
-    let lum = DVec3::new(0.2126, 0.7152, 0.0722);
-    let mut out = [0.0; 5];
-    let mut counts = [0usize; 5];
-    for (i, s) in sums.sums().iter().enumerate() {
-        let (x, y) = (i % w, i / w);
-        let v = s.dot(lum) * scale;
-        let q = 1 + (x * 2 / w.max(1)) + 2 * (y * 2 / h.max(1));
-        out[0] += v;
-        counts[0] += 1;
-        out[q] += v;
-        counts[q] += 1;
+fn rate(a: u64, p: u64) -> f64 {
+    if p > 0 {
+        a as f64 / p as f64
+    } else {
+        0.0
     }
-    for k in 0..5 {
-        out[k] /= counts[k].max(1) as f64;
-    }
-    out
 }
 
-/// Gelman–Rubin R-hat of one statistic: `series[g][r]` is group g's value in round r. None with fewer
-/// than two groups or two rounds, or no variance at all.
-pub fn r_hat(series: &[Vec<f64>]) -> Option<f64> {
-    let m = series.len();
-    let n = series.iter().map(|s| s.len()).min()?;
-    if m < 2 || n < 2 {
-        return None;
+/// Writes the error image and the report of a finished session.
+pub fn write(job: &Job, session: &Session) -> Result<()> {
+    let diagnostics = session.diagnostics();
+    let error_path = job.output.with_extension("error.exr");
+    job.write_image(&error_path, &diagnostics.error)?;
+    let mut text = String::new();
+    chains(&mut text, job, session);
+    direct(&mut text, session);
+    let pixels = job.pixels();
+    let _ = writeln!(
+        text,
+        "time             bootstrap {:.2} s, chains {:.2} s",
+        session.bootstrap_time().as_secs_f64(),
+        session.chain_time().as_secs_f64()
+    );
+    let _ = writeln!(
+        text,
+        "convergence      {} independent groups of chains, {} rounds",
+        diagnostics.groups, diagnostics.rounds
+    );
+    // The whole image's mean luminance is b in every round by construction, so only the quadrants
+    // say anything about mixing.
+    for (name, rh) in STATISTICS.iter().zip(&diagnostics.r_hat).skip(1) {
+        let _ = match rh {
+            Some(rh) => writeln!(text, "  R-hat {name:<22} {rh:.4}"),
+            None => writeln!(text, "  R-hat {name:<22} n/a (too few groups or rounds)"),
+        };
     }
-    let means: Vec<f64> = series.iter().map(|s| s[..n].iter().sum::<f64>() / n as f64).collect();
-    let grand = means.iter().sum::<f64>() / m as f64;
-    let between = n as f64 / (m as f64 - 1.0) * means.iter().map(|x| (x - grand).powi(2)).sum::<f64>();
-    let within = series
-        .iter()
-        .zip(&means)
-        .map(|(s, mu)| s[..n].iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (n as f64 - 1.0))
-        .sum::<f64>()
-        / m as f64;
-    if within <= 0.0 {
-        return None;
-    }
-    let var = (n as f64 - 1.0) / n as f64 * within + between / n as f64;
-    Some((var / within).sqrt())
+    let mean_err =
+        diagnostics.error.iter().map(|e| pathspace::color::luminance(*e) as f64).sum::<f64>() / pixels as f64;
+    let _ = writeln!(
+        text,
+        "error image      {} (mean luminance of the per-pixel standard error: {mean_err:.4e})",
+        error_path.display()
+    );
+    let report_path = job.output.with_extension("report.txt");
+    pathspace::film::write_atomic(&report_path, text.as_bytes())?;
+    eprint!("{text}");
+    eprintln!(
+        "wrote {} and {}{}",
+        job.output.display(),
+        job.output.with_extension("png").display(),
+        if session.config().shard.is_some() { " (shard: merge with `caustic merge`)" } else { "" }
+    );
+    Ok(())
 }
 
-/// Per-pixel standard error of the mean of the group images.
-pub fn error_image(groups: &[Vec<glam::Vec3>]) -> Vec<glam::Vec3> {
-    let g = groups.len();
-    if g < 2 {
-        return vec![glam::Vec3::ZERO; groups.first().map_or(0, |v| v.len())];
+/// The scene, target, b, mutations and acceptance lines.
+fn chains(text: &mut String, job: &Job, session: &Session) {
+    let (config, targets) = (session.config(), session.targets());
+    let (settings, range) = (&config.settings, config.chain_range());
+    let bootstrap = session.bootstrap().expect("a report of a render with light");
+    let total = session.chains_result();
+    let pixels = job.pixels();
+    let st = total.total_stats();
+    let _ = writeln!(text, "scene            {}", job.scene_path.display());
+    let _ = writeln!(
+        text,
+        "target           {:?}, max depth {}, {} chains ({}..{}), seed {}",
+        config.target, config.max_depth, settings.chains, range.start, range.end, settings.seed
+    );
+    let _ = writeln!(
+        text,
+        "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
+        bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
+    );
+    for (t, e) in targets.iter().zip(&bootstrap.per_target) {
+        if let (Some(d), true) = (t.depth(), targets.len() > 1) {
+            let _ = writeln!(text, "  b[depth {d:>2}]    {:.6e} +- {:.2e}", e.mean, e.std_error);
+        }
     }
-    (0..groups[0].len())
-        .map(|i| {
-            let mean = groups.iter().map(|im| im[i].as_dvec3()).sum::<DVec3>() / g as f64;
-            let var = groups.iter().map(|im| (im[i].as_dvec3() - mean).powf(2.0)).sum::<DVec3>() / (g as f64 - 1.0);
-            (var / g as f64).powf(0.5).as_vec3()
-        })
-        .collect()
+    let _ = writeln!(
+        text,
+        "mutations        {} ({:.1} per pixel), {:.3} M/s",
+        total.mutations,
+        total.mutations as f64 / pixels as f64,
+        total.mutations as f64 / session.chain_time().as_secs_f64() / 1e6
+    );
+    let _ = writeln!(
+        text,
+        "acceptance       {:.4} overall, {:.4} small steps, {:.4} large steps",
+        rate(st.accepted(), st.proposed()),
+        rate(st.small_accepted, st.small_proposed),
+        rate(st.large_accepted, st.large_proposed)
+    );
+    if targets.len() > 1 {
+        depths(text, session, &session.stats_per_target());
+    }
+    let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// The per-depth lines of a multiplexed render.
+fn depths(text: &mut String, session: &Session, per: &[ChainStats]) {
+    let (settings, bootstrap) = (&session.config().settings, session.bootstrap().expect("light"));
+    let counts = metropolis::chains_per_target(bootstrap, settings);
+    let weights = metropolis::target_weights(bootstrap, settings);
+    let _ = writeln!(text, "chains per depth {counts:?}");
+    let _ = writeln!(
+        text,
+        "depth weights    {:?} ((b_d / b) / (chain share); they calibrate each depth by its own b_d)",
+        weights.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>()
+    );
+    let lost = metropolis::lost_share(bootstrap, settings);
+    if lost > 0.0 {
+        let _ = writeln!(text, "warning          depths without any chain carry {:.3e} of b, which is missing from the image; use more chains", lost);
+    }
+    for (t, s) in session.targets().iter().zip(per) {
+        if let (Some(d), true) = (t.depth(), s.proposed() > 0) {
+            let _ = writeln!(
+                text,
+                "  depth {d:>2}       acceptance {:.4} over {} proposals",
+                rate(s.accepted(), s.proposed()),
+                s.proposed()
+            );
+        }
+    }
+}
 
-    #[test]
-    fn r_hat_is_one_for_agreeing_groups_and_large_for_disagreeing_ones() {
-        let noise = |k: usize| ((k as f64 * 12.9898).sin() * 43758.5453).fract() - 0.5;
-        let agree: Vec<Vec<f64>> = (0..4).map(|g| (0..50).map(|r| 1.0 + noise(g * 50 + r)).collect()).collect();
-        let r = r_hat(&agree).unwrap();
-        assert!(r < 1.05, "{r}");
-        let apart: Vec<Vec<f64>> = (0..4).map(|g| (0..50).map(|r| g as f64 + noise(g * 50 + r)).collect()).collect();
-        assert!(r_hat(&apart).unwrap() > 2.0);
-        assert!(r_hat(&agree[..1]).is_none());
+/// The direct pass, dropped splats and interruption lines.
+fn direct(text: &mut String, session: &Session) {
+    let (config, direct) = (session.config(), session.direct());
+    let image = direct.image();
+    if config.runs_direct() {
+        let _ = writeln!(
+            text,
+            "direct pass      specular-prefix paths per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
+            direct.spp(),
+            config.settings.direct_ratio,
+            session.direct_rays() as f64 / 1e6,
+            image.iter().map(|p| pathspace::color::luminance(*p) as f64).sum::<f64>() / image.len() as f64,
+            direct.dropped()
+        );
+    } else {
+        let _ = writeln!(text, "direct pass      run by shard 0");
+    }
+    let _ = writeln!(text, "dropped splats   {}", session.chains_result().sums.dropped());
+    if session.interrupted() {
+        let (r, all) = (session.rounds_done(), session.all_mutations());
+        let _ = writeln!(text, "interrupted      after {r} rounds; calibrated by the {all} mutations run");
     }
 }

@@ -5,6 +5,7 @@
 //! `out.sums` (the fixed-point sums: three little-endian i128 per pixel, row-major).
 
 use anyhow::{bail, Context, Result};
+use metropolis::render::Session;
 use metropolis::{MltSettings, MltTarget, SplatSums};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -85,6 +86,45 @@ pub fn write(image: &Path, record: &ShardRecord, sums: &SplatSums) -> Result<()>
         bytes.extend_from_slice(&v.to_le_bytes());
     }
     pathspace::film::write_atomic(&bin, &bytes)?;
+    Ok(())
+}
+
+/// The shard files of a finished session: for a complete shard its record and sums (and, for shard
+/// 0, the direct pass's image); an interrupted shard removes those an earlier render left.
+pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
+    let Some(s) = session.config().shard else { return Ok(()) };
+    if session.interrupted() {
+        // A record and sums left by an earlier render of this output do not describe this image.
+        let (rec, sums) = paths(job.output);
+        let _ = (std::fs::remove_file(rec), std::fs::remove_file(sums));
+        eprintln!("an interrupted shard writes its own preview and a checkpoint but not its record and sums: merged with complete shards it would be weighted wrongly; complete it with --resume");
+        return Ok(());
+    }
+    let (config, bootstrap) = (session.config(), session.bootstrap().context("a shard without light")?);
+    let total = session.chains_result();
+    let range = config.chain_range();
+    let record = ShardRecord {
+        scene: job.scene_path.display().to_string(),
+        scene_hash: fnv1a(&std::fs::read(job.scene_path).unwrap_or_default()),
+        width: job.scene.camera.width,
+        height: job.scene.camera.height,
+        settings: config.settings,
+        target: config.target,
+        max_depth: config.max_depth,
+        b: bootstrap.b.mean,
+        b_std_error: bootstrap.b.std_error,
+        bootstrap_samples: bootstrap.samples,
+        shard: (s.index, s.count),
+        chains: (range.start, range.end),
+        mutations: total.mutations,
+        dropped: total.sums.dropped(),
+        direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
+    };
+    write(job.output, &record, &total.sums)?;
+    // The direct pass belongs to the render once: shard 0 carries it.
+    if s.index == 0 {
+        job.write_image(&direct_path(job.output), &session.direct().image())?;
+    }
     Ok(())
 }
 

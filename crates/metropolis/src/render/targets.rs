@@ -23,17 +23,57 @@ use pathspace::integrators::bdpt::{evaluate_full_from, evaluate_strategy, BdptSe
 use pathspace::integrators::pt::{self, PtSettings};
 use pathspace::sampling::Sampler;
 use pathspace::scene::Scene;
-use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Which evaluator the chains explore.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+/// Which evaluator the chains explore; parsed from and shown as its command-line name.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum MltTarget {
     /// One depth per chain, one strategy per state (the default).
+    #[default]
     Multiplexed,
     /// Full bidirectional samples.
     Bdpt,
     /// Unidirectional path tracing.
     Pt,
+}
+
+impl MltTarget {
+    /// Every target, in the order of their names.
+    pub const ALL: [MltTarget; 3] = [MltTarget::Multiplexed, MltTarget::Bdpt, MltTarget::Pt];
+
+    /// The command-line name: `multiplexed`, `bdpt` or `pt`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MltTarget::Multiplexed => "multiplexed",
+            MltTarget::Bdpt => "bdpt",
+            MltTarget::Pt => "pt",
+        }
+    }
+
+    /// Number of targets [`render_targets`] makes at `max_depth` for the memory estimate: one per
+    /// depth up to `max_depth` for the multiplexed target (an upper bound), else one.
+    pub fn target_count(self, max_depth: u32) -> u64 {
+        match self {
+            MltTarget::Multiplexed => max_depth as u64,
+            _ => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for MltTarget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for MltTarget {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        MltTarget::ALL.into_iter().find(|t| t.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = MltTarget::ALL.iter().map(|t| t.name()).collect();
+            format!("unknown Metropolis target {s:?} (expected one of {})", names.join(", "))
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -43,20 +83,14 @@ enum Kind {
     Unidirectional(PtSettings),
 }
 
-/// One rendering target; counts the rays its evaluations trace.
+/// One rendering target.
 #[derive(Debug)]
 pub struct RenderTarget<'a> {
     scene: &'a Scene,
     kind: Kind,
-    rays: AtomicU64,
 }
 
-impl<'a> RenderTarget<'a> {
-    /// Rays traced by this target's evaluations so far.
-    pub fn rays(&self) -> u64 {
-        self.rays.load(Ordering::Relaxed)
-    }
-
+impl RenderTarget<'_> {
     /// The path depth of a multiplexed target.
     pub fn depth(&self) -> Option<u32> {
         match self.kind {
@@ -70,7 +104,7 @@ impl<'a> RenderTarget<'a> {
 /// events: one per depth for the multiplexed target, else one. Empty when `max_depth` is below
 /// [`CHAIN_MIN_DEPTH`].
 pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<RenderTarget<'_>> {
-    let make = |kind| RenderTarget { scene, kind, rays: AtomicU64::new(0) };
+    let make = |kind| RenderTarget { scene, kind };
     if max_depth < CHAIN_MIN_DEPTH {
         return Vec::new();
     }
@@ -93,7 +127,6 @@ impl Target for RenderTarget<'_> {
             Kind::Full(settings) => evaluate_full_from(self.scene, &settings, CHAIN_MIN_DEPTH, CHAIN_PATHS, sampler),
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
         };
-        self.rays.fetch_add(c.rays.extension + c.rays.shadow, Ordering::Relaxed);
         Evaluation { f: c.contribution, splats: c.splats }
     }
 }

@@ -1,0 +1,46 @@
+//! Metropolis as `caustic bench` and `caustic trade` run it: the same render session and calibration
+//! as `caustic render` ([`metropolis::render::Session`]), so what they measure is the product.
+
+use metropolis::render::{Budget, Session, SessionConfig, Unobserved};
+use metropolis::{ChainStats, MltSettings, MltTarget};
+use pathspace::scene::Scene;
+use std::time::Instant;
+
+/// What [`mlt_for`] gives: the calibrated image, the mutations run, the acceptance counts, the
+/// bootstrap time and the dropped splats and samples.
+pub struct MltRun {
+    /// Calibrated image (chains plus direct pass).
+    pub image: Vec<pathspace::color::Rgb>,
+    /// Mutations run.
+    pub mutations: u64,
+    /// Acceptance counts.
+    pub stats: ChainStats,
+    /// Seconds of the bootstrap.
+    pub bootstrap_seconds: f64,
+    /// Non-finite splats and direct samples dropped.
+    pub dropped: u64,
+}
+
+/// Metropolis on `scene` (its max depth) with `target` and `settings`, unsharded, to `budget`: a
+/// mutation count gives the image of `caustic render --mutations-per-pixel` with the same seed, bit
+/// for bit; a time budget counts the bootstrap against it, as it would for a user.
+pub fn mlt_for(scene: &Scene, budget: Budget, target: MltTarget, settings: MltSettings) -> anyhow::Result<MltRun> {
+    let config = SessionConfig { settings, target, max_depth: scene.settings.max_depth, shard: None };
+    let t = Instant::now();
+    let mut session = Session::new(scene, config)?;
+    let boot = t.elapsed();
+    let budget = match budget {
+        Budget::Time(d) => Budget::Time(d.saturating_sub(boot)),
+        b => b,
+    };
+    session.start(budget, None)?;
+    let Ok(()) = session.run(&mut Unobserved);
+    let total = session.chains_result();
+    Ok(MltRun {
+        image: session.image(),
+        mutations: total.mutations,
+        stats: total.total_stats(),
+        bootstrap_seconds: boot.as_secs_f64(),
+        dropped: total.sums.dropped() + session.direct().dropped(),
+    })
+}

@@ -1,0 +1,14 @@
+//! The `caustic` command line as a library: each subcommand's arguments and driver, so the binary
+//! (`main.rs`) stays a thin dispatcher and tests can call the paths the commands take (for example
+//! [`bench::mlt_for`], the Metropolis render `caustic bench` and `caustic trade` measure).
+
+pub mod bench;
+pub mod checkpoint;
+pub mod compare;
+pub mod interrupt;
+pub mod limits;
+pub mod merge;
+pub mod mlt;
+pub mod precision;
+pub mod render;
+pub mod strategies;

@@ -1,0 +1,127 @@
+//! What a Metropolis render session is built from: the settings, the target, the longest path and
+//! the shard (the range of chains this process runs), with the chain groups and the memory estimate
+//! they imply.
+
+use super::targets::MltTarget;
+use crate::settings::MltSettings;
+use std::ops::Range;
+
+/// Independent groups of chains of a render (or of a shard), for R-hat and the error image.
+pub const GROUPS: usize = 8;
+
+/// Upper bound of a render's per-pixel buffers in bytes: fixed-point splat sums of every chain group
+/// and their merge, the group images, the error and direct-pass images.
+pub const MLT_BYTES_PER_PIXEL: u64 = 768;
+
+/// Shard `index` of `count`: the chains split into `count` contiguous ranges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which range, from 0.
+    pub index: usize,
+    /// How many ranges.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The chains of this shard out of `chains`.
+    pub fn chains(&self, chains: usize) -> Range<usize> {
+        (self.index * chains / self.count)..((self.index + 1) * chains / self.count)
+    }
+}
+
+/// What a session is built from (besides the scene).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SessionConfig {
+    /// Metropolis settings, the seed included.
+    pub settings: MltSettings,
+    /// What the chains explore.
+    pub target: MltTarget,
+    /// Longest path, in scattering events.
+    pub max_depth: u32,
+    /// The chains this process runs (None: all).
+    pub shard: Option<Shard>,
+}
+
+/// The bytes a render needs, by buffer (upper bounds).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// Per-pixel buffers ([`MLT_BYTES_PER_PIXEL`] per pixel).
+    pub image: u64,
+    /// Every chain's state.
+    pub chains: u64,
+    /// The bootstrap's values (8 bytes per sample and target) and the targets.
+    pub bootstrap: u64,
+    /// Number of targets counted.
+    pub targets: u64,
+}
+
+impl MemoryEstimate {
+    /// All of it.
+    pub fn total(&self) -> u64 {
+        self.image.saturating_add(self.chains).saturating_add(self.bootstrap)
+    }
+}
+
+/// Upper bound of one Markov chain's state (primary sample coordinates and their backup) at
+/// `max_depth` bounces; depths past 64 are as rare as Russian roulette makes them and grow on demand.
+pub fn chain_bytes(max_depth: u32) -> u64 {
+    512 + 2 * 32 * 16 * (max_depth.min(64) as u64 + 2)
+}
+
+impl SessionConfig {
+    /// A render of `settings` on the default target, to depth `max_depth`, unsharded.
+    pub fn new(settings: MltSettings, max_depth: u32) -> Self {
+        Self { settings, target: MltTarget::default(), max_depth, shard: None }
+    }
+
+    /// The chains this process runs.
+    pub fn chain_range(&self) -> Range<usize> {
+        self.shard.map_or(0..self.settings.chains, |s| s.chains(self.settings.chains))
+    }
+
+    /// Whether this process runs the direct pass: it belongs to the render once, to shard 0 (or to
+    /// an unsharded render).
+    pub fn runs_direct(&self) -> bool {
+        self.shard.is_none_or(|s| s.index == 0)
+    }
+
+    /// The chain groups: up to [`GROUPS`] contiguous, non-empty ranges of [`chain_range`](Self::chain_range).
+    pub fn group_ranges(&self) -> Vec<Range<usize>> {
+        let range = self.chain_range();
+        let n = range.len();
+        let k = GROUPS.min(n.max(1));
+        (0..k).map(|g| (range.start + g * n / k)..(range.start + (g + 1) * n / k)).filter(|r| !r.is_empty()).collect()
+    }
+
+    /// The memory a render of a `pixels`-pixel image needs.
+    pub fn memory(&self, pixels: u64) -> MemoryEstimate {
+        let s = &self.settings;
+        let targets = self.target.target_count(self.max_depth);
+        MemoryEstimate {
+            image: pixels.saturating_mul(MLT_BYTES_PER_PIXEL),
+            chains: (s.chains as u64).saturating_mul(chain_bytes(self.max_depth)),
+            bootstrap: (s.bootstrap as u64)
+                .saturating_mul(targets)
+                .saturating_mul(8)
+                .saturating_add(targets.saturating_mul(64)),
+            targets,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_and_groups_cover_the_chains_and_chain_state_is_bounded() {
+        let mut c = SessionConfig::new(MltSettings { chains: 10, ..MltSettings::default() }, 5);
+        assert_eq!(c.group_ranges().iter().map(|r| r.len()).sum::<usize>(), 10);
+        assert_eq!(c.group_ranges().len(), GROUPS);
+        c.shard = Some(Shard { index: 2, count: 3 });
+        assert_eq!(c.chain_range(), 6..10);
+        assert!(!c.runs_direct());
+        assert_eq!(chain_bytes(u32::MAX), chain_bytes(64));
+        assert!(chain_bytes(1) < chain_bytes(16));
+    }
+}

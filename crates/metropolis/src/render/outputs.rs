@@ -1,0 +1,133 @@
+//! What a session has made so far: the calibrated image, the merged chains' sums, the resumable
+//! state, the diagnostics, and the figures a report prints.
+
+use super::calibrate::calibrate;
+use super::config::SessionConfig;
+use super::diagnostics::Diagnostics;
+use super::session::Session;
+use super::state::SessionState;
+use super::targets::RenderTarget;
+use crate::bootstrap::Bootstrap;
+use crate::chain::ChainStats;
+use crate::direct::DirectPass;
+use crate::run::ChainsResult;
+use pathspace::color::Rgb;
+use std::time::Duration;
+
+impl<'a> Session<'a> {
+    /// The configuration.
+    pub fn config(&self) -> &SessionConfig {
+        &self.config
+    }
+
+    /// The targets the chains run on.
+    pub fn targets(&self) -> &[RenderTarget<'a>] {
+        &self.targets
+    }
+
+    /// The bootstrap, unless it found no light.
+    pub fn bootstrap(&self) -> Option<&Bootstrap> {
+        self.bootstrap.as_ref().ok()
+    }
+
+    /// When the bootstrap found no light: the states it evaluated and how many were invalid.
+    pub fn no_light(&self) -> Option<(u64, u64)> {
+        self.bootstrap.as_ref().err().copied()
+    }
+
+    /// Time the bootstrap took.
+    pub fn bootstrap_time(&self) -> Duration {
+        self.bootstrap_time
+    }
+
+    /// Time the chains took, from [`start`](Self::start) to the end of [`run`](Self::run).
+    pub fn chain_time(&self) -> Duration {
+        self.chains.as_ref().map_or(Duration::ZERO, |c| c.time)
+    }
+
+    /// The direct pass.
+    pub fn direct(&self) -> &DirectPass {
+        &self.direct
+    }
+
+    /// Rays the direct pass traced in this process.
+    pub fn direct_rays(&self) -> u64 {
+        self.direct_rays
+    }
+
+    /// Whether the observer stopped the run.
+    pub fn interrupted(&self) -> bool {
+        self.interrupted
+    }
+
+    /// Rounds run (resumed ones included).
+    pub fn rounds_done(&self) -> u64 {
+        self.chains.as_ref().map_or(0, |c| c.round)
+    }
+
+    /// One past the last round of the plan (`u64::MAX` under a time budget).
+    pub fn planned_rounds(&self) -> u64 {
+        self.chains.as_ref().map_or(0, |c| c.plan.rounds)
+    }
+
+    /// True once every planned round has run.
+    pub fn is_complete(&self) -> bool {
+        self.chains.as_ref().is_none_or(|c| c.round >= c.plan.rounds)
+    }
+
+    /// Mutations run so far over every chain of the render (shards included).
+    pub fn all_mutations(&self) -> u64 {
+        self.chains.as_ref().map_or(0, |c| c.all_mutations)
+    }
+
+    /// The sums, statistics and mutations of this process's chains, all groups merged.
+    pub fn chains_result(&self) -> ChainsResult {
+        let (w, h) = (self.scene.camera.width, self.scene.camera.height);
+        let mut total = ChainsResult::new(w, h);
+        for g in self.chains.iter().flat_map(|c| &c.groups) {
+            total.merge(&g.result);
+        }
+        total
+    }
+
+    /// The calibrated image so far: the chains' (a shard's own preview is calibrated by the
+    /// mutations its chains ran, a whole render by all) plus the direct pass's.
+    pub fn image(&self) -> Vec<Rgb> {
+        let Ok(bootstrap) = &self.bootstrap else { return self.direct.image() };
+        let total = self.chains_result();
+        let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
+        calibrate(&total.sums, bootstrap.b.mean, mutations, Some(&self.direct.image()))
+    }
+
+    /// The resumable state after the rounds run so far (None before [`start`](Self::start) or
+    /// without light).
+    pub fn state(&self) -> Option<SessionState> {
+        let (c, b) = (self.chains.as_ref()?, self.bootstrap.as_ref().ok()?);
+        Some(SessionState {
+            schedule: c.plan.schedule(),
+            rounds: c.round,
+            all_mutations: c.all_mutations,
+            b: b.b.mean,
+            groups: c.groups.iter().map(|g| g.state()).collect(),
+            direct: Some((self.direct.spp(), self.direct.sums().clone())),
+        })
+    }
+
+    /// R-hat and the error image over the chain groups.
+    pub fn diagnostics(&self) -> Diagnostics {
+        let groups = self.chains.iter().flat_map(|c| &c.groups);
+        let b = self.bootstrap.as_ref().map_or(0.0, |b| b.b.mean);
+        let series: Vec<Vec<[f64; 5]>> = groups.clone().map(|g| g.series.clone()).collect();
+        let images: Vec<Vec<Rgb>> = groups.map(|g| g.result.image(b, g.result.mutations)).collect();
+        Diagnostics::new(&series, &images)
+    }
+
+    /// The chains' counts so far, by target.
+    pub fn stats_per_target(&self) -> Vec<ChainStats> {
+        let mut per = vec![ChainStats::default(); self.targets.len()];
+        for c in self.chains.iter().flat_map(|c| &c.groups).flat_map(|g| g.set.chains()) {
+            per[c.target()].merge(&c.stats);
+        }
+        per
+    }
+}

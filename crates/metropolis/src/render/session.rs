@@ -1,0 +1,238 @@
+//! The Metropolis render session: bootstrap, chain groups, rounds, the direct pass, diagnostics and
+//! the resumable state of one render (or one shard of it), run to a mutation count or a time budget.
+//!
+//! [`Session::new`] runs the bootstrap; [`Session::start`] starts the chain groups from it (or
+//! restores them from a [`SessionState`]) and fixes the [`Plan`]; [`Session::run`] runs the rounds,
+//! telling an [`Observer`] after each one and asking it before each one whether to stop, so a stop
+//! request always falls between rounds: every chain has then run the same rounds and the calibration
+//! by the mutations run stays exact. After each round the direct pass catches up to the mutations
+//! run ([`direct_spp_for`]).
+//!
+//! When the bootstrap finds no light (b = 0, or no target at all) the session renders the direct
+//! pass alone: as many samples as the chains' mutations would have given, or passes until the time
+//! budget (counted from [`Session::new`]) is spent.
+
+use super::config::SessionConfig;
+use super::diagnostics::statistics;
+use super::schedule::{Budget, Plan, PlanInput};
+use super::state::{restore, Group, SessionState};
+use super::targets::{render_targets, RenderTarget};
+use crate::bootstrap::Bootstrap;
+use crate::direct::{direct_spp_for, DirectPass};
+use crate::error::MltError;
+use crate::run::{calibration_scale, ChainSet, ChainsResult};
+use pathspace::integrators::Progress;
+use pathspace::scene::Scene;
+use std::time::{Duration, Instant};
+
+/// What a session tells its caller while it runs.
+pub trait Observer {
+    /// What [`after_round`](Self::after_round) may fail with.
+    type Error;
+
+    /// Asked before every round (and every step of a direct-only render): true stops the run there.
+    fn stop(&mut self) -> bool {
+        false
+    }
+
+    /// Told after every round (progress, snapshots); an error ends the run with it.
+    fn after_round(&mut self, _session: &Session<'_>) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+/// An observer that watches nothing and never stops.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Unobserved;
+
+impl Observer for Unobserved {
+    type Error = std::convert::Infallible;
+}
+
+/// The chains of a started session and what they did.
+#[derive(Debug)]
+pub(super) struct Chains {
+    pub(super) plan: Plan,
+    pub(super) budget: Budget,
+    pub(super) groups: Vec<Group>,
+    pub(super) round: u64,
+    pub(super) all_mutations: u64,
+    pub(super) started: Instant,
+    pub(super) time: Duration,
+}
+
+/// One Metropolis render (or one shard of it); see the module documentation.
+#[derive(Debug)]
+pub struct Session<'a> {
+    pub(super) scene: &'a Scene,
+    pub(super) config: SessionConfig,
+    pub(super) targets: Vec<RenderTarget<'a>>,
+    pub(super) bootstrap: Result<Bootstrap, (u64, u64)>,
+    created: Instant,
+    pub(super) bootstrap_time: Duration,
+    pub(super) direct: DirectPass,
+    pub(super) direct_rays: u64,
+    budget: Option<Budget>,
+    pub(super) chains: Option<Chains>,
+    pub(super) interrupted: bool,
+}
+
+impl<'a> Session<'a> {
+    /// A session of `scene` under `config`, with its bootstrap run (in the current rayon pool).
+    /// No light for the chains is not an error: see [`no_light`](Self::no_light).
+    pub fn new(scene: &'a Scene, config: SessionConfig) -> Result<Self, MltError> {
+        config.settings.validate()?;
+        let created = Instant::now();
+        let targets = render_targets(scene, config.target, config.max_depth);
+        let bootstrap = match Bootstrap::new(&targets, &config.settings) {
+            Ok(b) => Ok(b),
+            Err(MltError::NoLight { states, invalid }) => Err((states, invalid)),
+            Err(MltError::TargetCount { found: 0, .. }) => Err((0, 0)),
+            Err(e) => return Err(e),
+        };
+        let direct = DirectPass::new(scene, config.settings.seed, config.max_depth);
+        let bootstrap_time = created.elapsed();
+        Ok(Self {
+            scene,
+            config,
+            targets,
+            bootstrap,
+            created,
+            bootstrap_time,
+            direct,
+            direct_rays: 0,
+            budget: None,
+            chains: None,
+            interrupted: false,
+        })
+    }
+
+    /// [`new`](Self::new), [`start`](Self::start) and [`run`](Self::run) unobserved: the finished
+    /// render, whose [`image`](Self::image) is the calibrated image.
+    pub fn render(scene: &'a Scene, config: SessionConfig, budget: Budget) -> Result<Self, MltError> {
+        let mut s = Self::new(scene, config)?;
+        s.start(budget, None)?;
+        let Ok(()) = s.run(&mut Unobserved);
+        Ok(s)
+    }
+
+    /// Starts the chain groups from the bootstrap, or restores them (and the direct pass) from
+    /// `resume`, and plans the rounds to `budget`. A session without light only keeps the budget.
+    pub fn start(&mut self, budget: Budget, resume: Option<&SessionState>) -> Result<(), MltError> {
+        self.budget = Some(budget);
+        let Ok(bootstrap) = &self.bootstrap else { return Ok(()) };
+        let started = Instant::now();
+        let settings = &self.config.settings;
+        let ranges = self.config.group_ranges();
+        let (w, h) = (self.scene.camera.width, self.scene.camera.height);
+        let input = PlanInput {
+            budget,
+            pixels: w as u64 * h as u64,
+            chains: settings.chains,
+            mutations_per_pixel: settings.mutations_per_pixel,
+        };
+        let (groups, plan, round, all_mutations) = match resume {
+            None => {
+                let groups = ranges
+                    .iter()
+                    .map(|r| {
+                        let set = ChainSet::start(&self.targets, bootstrap, settings, r.clone())?;
+                        Ok(Group { set, result: ChainsResult::new(w, h), series: Vec::new() })
+                    })
+                    .collect::<Result<Vec<_>, MltError>>()?;
+                (groups, Plan::fresh(&input, 0), 0, 0)
+            }
+            Some(m) => {
+                let groups = restore(m, bootstrap, settings, &ranges)?;
+                if let Some((spp, sums)) = &m.direct {
+                    if (sums.width(), sums.height()) != (w, h) {
+                        return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
+                    }
+                    let (seed, depth) = (settings.seed, self.config.max_depth);
+                    self.direct = DirectPass::from_parts(sums.clone(), *spp, seed, depth);
+                }
+                let plan = {
+                    let chains: Vec<_> = groups.iter().flat_map(|g| g.set.chains()).collect();
+                    Plan::resumed(&input, m.schedule, m.rounds, &chains)?
+                };
+                (groups, plan, m.rounds, m.all_mutations)
+            }
+        };
+        let time = Duration::ZERO;
+        self.chains = Some(Chains { plan, budget, groups, round, all_mutations, started, time });
+        Ok(())
+    }
+
+    /// Runs the rounds of the plan (or, without light, the direct pass alone) until they are done,
+    /// the time budget is spent, or `observer` asks to stop.
+    pub fn run<O: Observer>(&mut self, observer: &mut O) -> Result<(), O::Error> {
+        if self.chains.is_none() {
+            self.run_direct_only(observer);
+            return Ok(());
+        }
+        while !self.is_complete() {
+            let c = self.chains.as_ref().expect("started");
+            if observer.stop() {
+                self.interrupted = true;
+                break;
+            }
+            if let Budget::Time(limit) = c.budget {
+                if c.started.elapsed() >= limit && c.round > c.plan.first {
+                    break;
+                }
+            }
+            self.run_round();
+            observer.after_round(self)?;
+        }
+        if let Some(c) = &mut self.chains {
+            c.time = c.started.elapsed();
+        }
+        Ok(())
+    }
+
+    /// Runs the next round of every group, then advances the direct pass to the mutations run.
+    pub fn run_round(&mut self) {
+        let Some(c) = &mut self.chains else { return };
+        let Ok(bootstrap) = &self.bootstrap else { return };
+        let (settings, scene) = (&self.config.settings, self.scene);
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let pixels = w as u64 * h as u64;
+        let (r, plan) = (c.round, &c.plan);
+        for g in &mut c.groups {
+            let res = g.set.run_counts(&self.targets, settings, |i| plan.chain_mutations(r, i), w, h);
+            let scale = calibration_scale(bootstrap.b.mean, pixels, res.mutations);
+            g.series.push(statistics(&res.sums, scale));
+            g.result.merge(&res);
+        }
+        c.all_mutations += plan.round_mutations(r);
+        c.round += 1;
+        if self.config.runs_direct() {
+            let spp = direct_spp_for(settings.direct_ratio, c.all_mutations, pixels);
+            if let Some(rays) = self.direct.advance_to(scene, spp, &Progress::default()) {
+                self.direct_rays += rays.extension + rays.shadow;
+            }
+        }
+    }
+
+    fn run_direct_only<O: Observer>(&mut self, observer: &mut O) {
+        let (ratio, scene) = (self.config.settings.direct_ratio, self.scene);
+        let pixels = scene.camera.width as u64 * scene.camera.height as u64;
+        let step = direct_spp_for(ratio, pixels, pixels);
+        let goal = match self.budget {
+            Some(Budget::Mutations(total)) => direct_spp_for(ratio, total, pixels),
+            _ => u32::MAX,
+        };
+        while self.direct.spp() < goal {
+            if self.direct.spp() > 0 && observer.stop() {
+                self.interrupted = true;
+                return;
+            }
+            let out_of_time = matches!(self.budget, Some(Budget::Time(t)) if self.created.elapsed() >= t);
+            if out_of_time && self.direct.spp() > 0 {
+                break;
+            }
+            let next = self.direct.spp().saturating_add(step).min(goal);
+            self.direct.advance_to(scene, next, &Progress::default());
+        }
+    }
+}

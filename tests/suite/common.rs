@@ -397,24 +397,36 @@ pub fn closed_box(world: Mat4, w: u32, h: u32) -> Scene {
     b.build(cam, RenderSettings::default())
 }
 
+/// A finished Metropolis render session of `scene` (unsharded, to `settings`' mutations per pixel),
+/// with the direct pass when `direct_pass`: the product's own render, whose `image()` is calibrated
+/// by `metropolis::render::calibrate`.
+pub fn mlt_session<'a>(
+    scene: &'a Scene,
+    kind: metropolis::MltTarget,
+    max_depth: u32,
+    settings: &metropolis::MltSettings,
+    direct_pass: bool,
+) -> metropolis::render::Session<'a> {
+    use metropolis::render::{Budget, Session, SessionConfig};
+    let config = SessionConfig { settings: *settings, target: kind, max_depth, shard: None, direct_pass };
+    let total = settings.total_mutations(scene.camera.width as u64 * scene.camera.height as u64);
+    Session::render(scene, config, Budget::Mutations(total)).expect("a valid render")
+}
+
 /// The chains' image (paths of `metropolis::CHAIN_MIN_DEPTH` bounces and more, without the direct
-/// pass) of one Metropolis render
-/// with its own bootstrap, and that bootstrap.
+/// pass) of one Metropolis render with its own bootstrap, and that bootstrap.
 pub fn mlt_chains_image(
     scene: &Scene,
     kind: metropolis::MltTarget,
     max_depth: u32,
     settings: &metropolis::MltSettings,
 ) -> (Vec<Rgb>, metropolis::Bootstrap) {
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    let targets = metropolis::render_targets(scene, kind, max_depth);
-    let b = metropolis::Bootstrap::new(&targets, settings).expect("the scene carries light");
-    let mut set = metropolis::ChainSet::start(&targets, &b, settings, 0..settings.chains).unwrap();
-    let total = settings.total_mutations(w as u64 * h as u64);
-    let r = set.run(&targets, settings, total, w, h);
+    let session = mlt_session(scene, kind, max_depth, settings, false);
+    let b = session.bootstrap().expect("the scene carries light").clone();
+    let r = session.chains_result();
     assert_eq!(r.sums.dropped(), 0, "non-finite splats were dropped");
     assert_eq!(r.total_stats().invalid, 0, "invalid proposals");
-    let img = r.image(b.b.mean, total);
+    let img = session.chains_image();
     assert!(img.iter().all(|p| p.is_finite()));
     (img, b)
 }

@@ -2,7 +2,7 @@
 //! at load and counted; needles, inverted and zero-length normals and coincident surfaces are kept
 //! and render without a non-finite value, for the path tracer, BDPT and MLT.
 
-use metropolis::{render_targets, Bootstrap, ChainSet, MltSettings, MltTarget};
+use metropolis::{MltSettings, MltTarget};
 use pathspace::film::Film;
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
@@ -104,11 +104,7 @@ fn extremes_degenerate_geometry_renders_finite_with_every_integrator() {
         assert!(img.iter().all(|p| p.is_finite()) && img.iter().any(|p| p.max_element() > 0.0), "{name}");
     }
     let settings = MltSettings { mutations_per_pixel: 16, chains: 32, bootstrap: 2000, ..MltSettings::default() };
-    let targets = render_targets(&scene, MltTarget::Multiplexed, 6);
-    let boot = Bootstrap::new(&targets, &settings).unwrap();
+    // The chains' image is finite, with no dropped splat and no invalid proposal.
+    let (_, boot) = crate::common::mlt_chains_image(&scene, MltTarget::Multiplexed, 6, &settings);
     assert_eq!(boot.invalid, 0);
-    let mut set = ChainSet::start(&targets, &boot, &settings, 0..settings.chains).unwrap();
-    let r = set.run(&targets, &settings, settings.total_mutations(256), 16, 16);
-    assert_eq!((r.sums.dropped(), r.total_stats().invalid), (0, 0));
-    assert!(r.image(boot.b.mean, settings.total_mutations(256)).iter().all(|p| p.is_finite()));
 }

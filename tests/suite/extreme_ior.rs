@@ -4,7 +4,7 @@
 //! BDPT and MLT as well as to the path tracer.
 
 use crate::common::{
-    assert_agree, assert_chi2, batch_stats, camera, chi2_against, cube, mlt_chains_image, pixel_stats, rect, run_stats,
+    assert_agree, assert_chi2, batch_stats, camera, chi2_against, cube, mlt_session, pixel_stats, rect, run_stats,
 };
 use crate::ALPHA;
 use glam::{Mat4, Vec2, Vec3};
@@ -203,15 +203,10 @@ fn extremes_glass_of_index_one_is_invisible_to_mlt() {
         let scene = floor_scene(sphere, 8, 8);
         let images: Vec<Vec<Rgb>> = (0..16u64)
             .map(|k| {
+                // The session's direct pass holds 512 samples per pixel (one per mutation per pixel);
+                // without light for the chains it renders the direct pass alone.
                 let s = MltSettings { seed: seed + k, ..settings };
-                let targets = metropolis::render_targets(&scene, MltTarget::Multiplexed, FLOOR_DEPTH);
-                let chains = match metropolis::Bootstrap::new(&targets, &s) {
-                    Ok(_) => mlt_chains_image(&scene, MltTarget::Multiplexed, FLOOR_DEPTH, &s).0,
-                    Err(metropolis::MltError::NoLight { .. }) => vec![Rgb::ZERO; 64],
-                    Err(e) => panic!("{e}"),
-                };
-                let direct = metropolis::direct::direct_image(&scene, s.seed, FLOOR_DEPTH, 512);
-                chains.iter().zip(&direct).map(|(a, b)| *a + *b).collect()
+                mlt_session(&scene, MltTarget::Multiplexed, FLOOR_DEPTH, &s, true).image()
             })
             .collect();
         run_stats(&images, 8, 8).blocks(2)

@@ -3,11 +3,12 @@
 //! estimated from independent renders.
 
 use crate::common::{
-    assert_agree, batch_stats, cornell, mean_luminance, normal_quantile_upper, pixel_stats, run_stats, CornellExtras,
+    assert_agree, batch_stats, cornell, mean_luminance, mlt_session, normal_quantile_upper, pixel_stats, run_stats,
+    CornellExtras,
 };
 use crate::ALPHA;
 use glam::Mat4;
-use metropolis::{render_targets, Bootstrap, ChainSet, MltSettings, MltTarget};
+use metropolis::{MltSettings, MltTarget};
 use pathspace::color::Rgb;
 use pathspace::film::metrics;
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
@@ -17,8 +18,8 @@ use pathspace::scene::Scene;
 
 const DEPTH: u32 = 4;
 
-/// A calibrated MLT image (chains plus the direct pass at `direct_ratio` samples per mutation) and
-/// its bootstrap's b with standard error.
+/// A calibrated MLT image (chains plus the direct pass at `direct_ratio` samples per mutation, the
+/// render session's own) and its bootstrap's b with standard error.
 fn mlt_with(
     scene: &Scene,
     kind: MltTarget,
@@ -27,19 +28,12 @@ fn mlt_with(
     seed: u64,
     direct_ratio: f64,
 ) -> (Vec<Rgb>, f64, f64) {
-    let (w, h) = (scene.camera.width, scene.camera.height);
     let settings =
         MltSettings { mutations_per_pixel: mpp, chains: 256, bootstrap, seed, direct_ratio, ..MltSettings::default() };
-    let targets = render_targets(scene, kind, DEPTH);
-    let b = Bootstrap::new(&targets, &settings).expect("the box carries light");
-    let mut set = ChainSet::start(&targets, &b, &settings, 0..settings.chains).unwrap();
-    let total = settings.total_mutations(w as u64 * h as u64);
-    let r = set.run(&targets, &settings, total, w, h);
-    assert_eq!(r.sums.dropped(), 0);
-    let spp = metropolis::direct_spp_for(direct_ratio, total, w as u64 * h as u64);
-    let direct = metropolis::direct::direct_image(scene, seed, DEPTH, spp);
-    let img = r.image(b.b.mean, total).iter().zip(&direct).map(|(a, d)| *a + *d).collect();
-    (img, b.b.mean, b.b.std_error)
+    let session = mlt_session(scene, kind, DEPTH, &settings, true);
+    let b = session.bootstrap().expect("the box carries light");
+    assert_eq!(session.chains_result().sums.dropped(), 0);
+    (session.image(), b.b.mean, b.b.std_error)
 }
 
 /// [`mlt_with`] at the default direct ratio.

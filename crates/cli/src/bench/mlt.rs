@@ -25,7 +25,7 @@ pub struct MltRun {
 /// mutation count gives the image of `caustic render --mutations-per-pixel` with the same seed, bit
 /// for bit; a time budget counts the bootstrap against it, as it would for a user.
 pub fn mlt_for(scene: &Scene, budget: Budget, target: MltTarget, settings: MltSettings) -> anyhow::Result<MltRun> {
-    let config = SessionConfig { settings, target, max_depth: scene.settings.max_depth, shard: None };
+    let config = SessionConfig { target, ..SessionConfig::new(settings, scene.settings.max_depth) };
     let t = Instant::now();
     let mut session = Session::new(scene, config)?;
     let boot = t.elapsed();

@@ -165,7 +165,7 @@ fn config(job: &Job, a: &MltArgs) -> Result<SessionConfig> {
     if job.time.is_none() && a.mutations_per_pixel == 0 {
         bail!("--mutations-per-pixel must be at least 1");
     }
-    Ok(SessionConfig { settings, target: a.mlt_target, max_depth: job.max_depth, shard })
+    Ok(SessionConfig { settings, target: a.mlt_target, max_depth: job.max_depth, shard, direct_pass: true })
 }
 
 /// Runs the Metropolis render.

@@ -40,6 +40,9 @@ pub struct SessionConfig {
     pub max_depth: u32,
     /// The chains this process runs (None: all).
     pub shard: Option<Shard>,
+    /// Whether the render has a direct pass (true for every image; false renders the chains'
+    /// paths alone, e.g. to test them).
+    pub direct_pass: bool,
 }
 
 /// The bytes a render needs, by buffer (upper bounds).
@@ -71,7 +74,7 @@ pub fn chain_bytes(max_depth: u32) -> u64 {
 impl SessionConfig {
     /// A render of `settings` on the default target, to depth `max_depth`, unsharded.
     pub fn new(settings: MltSettings, max_depth: u32) -> Self {
-        Self { settings, target: MltTarget::default(), max_depth, shard: None }
+        Self { settings, target: MltTarget::default(), max_depth, shard: None, direct_pass: true }
     }
 
     /// The chains this process runs.
@@ -82,7 +85,7 @@ impl SessionConfig {
     /// Whether this process runs the direct pass: it belongs to the render once, to shard 0 (or to
     /// an unsharded render).
     pub fn runs_direct(&self) -> bool {
-        self.shard.is_none_or(|s| s.index == 0)
+        self.direct_pass && self.shard.is_none_or(|s| s.index == 0)
     }
 
     /// The chain groups: up to [`GROUPS`] contiguous, non-empty ranges of [`chain_range`](Self::chain_range).

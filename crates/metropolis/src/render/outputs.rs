@@ -90,6 +90,15 @@ impl<'a> Session<'a> {
         total
     }
 
+    /// The chains' calibrated image so far, without the direct pass (black without light).
+    pub fn chains_image(&self) -> Vec<Rgb> {
+        let (w, h) = (self.scene.camera.width, self.scene.camera.height);
+        let Ok(bootstrap) = &self.bootstrap else { return vec![Rgb::ZERO; w as usize * h as usize] };
+        let total = self.chains_result();
+        let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
+        calibrate(&total.sums, bootstrap.b.mean, mutations, None)
+    }
+
     /// The calibrated image so far: the chains' (a shard's own preview is calibrated by the
     /// mutations its chains ran, a whole render by all) plus the direct pass's.
     pub fn image(&self) -> Vec<Rgb> {

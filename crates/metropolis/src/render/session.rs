@@ -167,7 +167,9 @@ impl<'a> Session<'a> {
     /// the time budget is spent, or `observer` asks to stop.
     pub fn run<O: Observer>(&mut self, observer: &mut O) -> Result<(), O::Error> {
         if self.chains.is_none() {
-            self.run_direct_only(observer);
+            if self.config.direct_pass {
+                self.run_direct_only(observer);
+            }
             return Ok(());
         }
         while !self.is_complete() {

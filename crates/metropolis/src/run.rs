@@ -230,15 +230,14 @@ impl ChainSet {
 }
 
 /// Starts chains `range` and runs one round of `total_mutations` (the whole render's total, split
-/// over `settings.chains` chains) on a `width` x `height` image.
+/// over `settings.chains` chains) on an image of `(width, height)` pixels.
 pub fn run_chains<T: Target>(
     targets: &[T],
     bootstrap: &Bootstrap,
     settings: &MltSettings,
     range: Range<usize>,
     total_mutations: u64,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
 ) -> Result<ChainsResult, MltError> {
     let mut set = ChainSet::start(targets, bootstrap, settings, range)?;
     Ok(set.run(targets, settings, total_mutations, width, height))

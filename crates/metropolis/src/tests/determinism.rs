@@ -19,7 +19,7 @@ fn render(threads: usize) -> (Bootstrap, ChainsResult) {
     pool.install(|| {
         let (t, s) = (targets(), settings());
         let boot = Bootstrap::new(&t, &s).unwrap();
-        let r = run_chains(&t, &boot, &s, 0..s.chains, TOTAL, 8, 8).unwrap();
+        let r = run_chains(&t, &boot, &s, 0..s.chains, TOTAL, (8, 8)).unwrap();
         (boot, r)
     })
 }
@@ -43,10 +43,10 @@ fn identical_at_one_and_two_threads() {
 fn shards_merged_in_order_equal_one_call() {
     let (t, s) = (targets(), settings());
     let boot = Bootstrap::new(&t, &s).unwrap();
-    let whole = run_chains(&t, &boot, &s, 0..10, TOTAL, 8, 8).unwrap();
+    let whole = run_chains(&t, &boot, &s, 0..10, TOTAL, (8, 8)).unwrap();
     for k in [0, 3, 9] {
-        let mut merged = run_chains(&t, &boot, &s, 0..k, TOTAL, 8, 8).unwrap();
-        merged.merge(&run_chains(&t, &boot, &s, k..10, TOTAL, 8, 8).unwrap());
+        let mut merged = run_chains(&t, &boot, &s, 0..k, TOTAL, (8, 8)).unwrap();
+        merged.merge(&run_chains(&t, &boot, &s, k..10, TOTAL, (8, 8)).unwrap());
         assert_eq!(merged, whole, "split at {k}");
         assert_eq!(merged.film().splat_sums(), whole.film().splat_sums());
     }
@@ -59,7 +59,7 @@ fn rounds_equal_one_run_and_replay_reproduces_every_chain() {
     // Round totals that are multiples of the chain count run the same mutations as one call.
     let rounds = [1000u64, 20_000, 9000];
     let total: u64 = rounds.iter().sum();
-    let whole = run_chains(&t, &boot, &s, 0..10, total, 8, 8).unwrap();
+    let whole = run_chains(&t, &boot, &s, 0..10, total, (8, 8)).unwrap();
     let mut set = ChainSet::start(&t, &boot, &s, 0..10).unwrap();
     let mut merged = ChainsResult::new(8, 8);
     for r in rounds {

@@ -22,7 +22,7 @@ fn invalid_proposals_are_counted_and_never_splatted() {
     let boot = Bootstrap::new(&targets, &s).unwrap();
     assert!(boot.invalid > 0);
     assert!(boot.b.mean.is_finite());
-    let r = run_chains(&targets, &boot, &s, 0..8, 40_000, 10, 1).unwrap();
+    let r = run_chains(&targets, &boot, &s, 0..8, 40_000, (10, 1)).unwrap();
     let stats = r.total_stats();
     assert!(stats.invalid > 0, "{stats:?}");
     assert_eq!(r.sums.dropped(), 0);
@@ -79,7 +79,7 @@ fn a_chain_whose_start_is_the_only_lit_state_stays_finite_and_calibrated() {
     // b is that one state's share: f / N.
     assert!((boot.b.mean * 20_000.0 - 1.0).abs() < 1e-12, "{}", boot.b.mean);
     let mutations = 20_000;
-    let r = run_chains(&targets, &boot, &s, 0..4, mutations, 10, 1).unwrap();
+    let r = run_chains(&targets, &boot, &s, 0..4, mutations, (10, 1)).unwrap();
     let image = r.image(boot.b.mean, mutations);
     assert!(image.iter().all(|c| c.is_finite()));
     // All light stays in the lit bin, and the image integrates to b (mean over 10 bins = b).

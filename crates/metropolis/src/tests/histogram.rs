@@ -22,7 +22,7 @@ fn calibrated_histograms(target: &Analytic, groups: usize, seed: u64) -> Vec<Vec
             let targets = [target];
             let total = settings.total_mutations(pixels);
             let boot = Bootstrap::new(&targets, &settings).unwrap();
-            let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, w, h).unwrap();
+            let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
             assert_eq!(result.mutations, total);
             // Pixel value = b * pixels / N * sums = pixels * (integral over the pixel), so divide
             // by the pixel count to compare with the bin integrals.
@@ -88,7 +88,7 @@ fn each_mutation_splats_total_luminance_one() {
     let settings = MltSettings { chains: 4, bootstrap: 1000, seed: 5, ..Default::default() };
     let targets = [&target];
     let boot = Bootstrap::new(&targets, &settings).unwrap();
-    let result = run_chains(&targets, &boot, &settings, 0..4, 20_000, 5, 5).unwrap();
+    let result = run_chains(&targets, &boot, &settings, 0..4, 20_000, (5, 5)).unwrap();
     let total: f64 = result.sums.sums().iter().map(|s| s.y).sum();
     // Each weight and product is rounded twice in f32: at most 4 ulp of error per mutation.
     assert!((total - 20_000.0).abs() < 20_000.0 * 4.0 * f32::EPSILON as f64, "{total}");

@@ -1,7 +1,7 @@
 //! `caustic bench`: BVH build time, incoherent closest-hit and shadow-ray throughput on one and two
 //! threads, peak memory, and path-tracer samples and rays per second.
 //!
-//! Geometry is generated in code (see [`scenes`]): a ~20k-triangle Cornell box with a tessellated
+//! Geometry is generated in code (see `bench/scenes.rs`): a ~20k-triangle Cornell box with a tessellated
 //! sphere, a ~1M-triangle displaced sphere and a ~1M-triangle noisy terrain. Rays have origins uniform in the scene's bounding box
 //! and uniform directions, drawn from `IndependentSampler` with a fixed seed and generated before
 //! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters

@@ -1,6 +1,6 @@
 //! `caustic merge parts... -o image.exr`: adds Metropolis shards into the image the single-process
 //! render gives, bit for bit, after checking that they belong to one render. The calibration itself
-//! is metropolis's ([`metropolis::render::calibrate`]), the same as `caustic render`'s.
+//! is metropolis's ([`metropolis::render::calibrate()`]), the same as `caustic render`'s.
 
 use crate::mlt::shard;
 use anyhow::{bail, Result};

@@ -15,7 +15,7 @@
 //! [`render`] is the one module that knows pathspace's evaluators: it adapts them into targets (one
 //! per depth for the multiplexed chains) and runs whole renders ([`render::Session`]: bootstrap,
 //! chain groups, rounds, the direct pass, diagnostics, resumable state); the image is
-//! [`render::calibrate`] of the chains' sums plus the direct pass.
+//! [`render::calibrate()`] of the chains' sums plus the direct pass.
 //!
 //! Every random number derives from [`MltSettings::seed`] and a chain or bootstrap index, so results
 //! are bit-identical at any thread count and under any split of the chains into shards.

@@ -1,4 +1,4 @@
-//! The Metropolis render: pathspace's evaluators as [targets](targets), and the [`Session`] that
+//! The Metropolis render: pathspace's evaluators as [targets], and the [`Session`] that
 //! runs one render (or one shard of it) from the bootstrap to the calibrated image.
 //!
 //! - [`targets`]: the evaluators the chains explore ([`MltTarget`], [`render_targets`]);
@@ -9,7 +9,7 @@
 //!   [`Observer`]); [`outputs`](Session::image): what it has made;
 //! - [`diagnostics`]: R-hat and the error image over the groups;
 //! - [`state`]: the resumable state ([`SessionState`]), serde data;
-//! - [`calibrate`]: exact sums, b, mutations and the direct pass into the image, the one place the
+//! - [`calibrate`](mod@calibrate): exact sums, b, mutations and the direct pass into the image, the one place the
 //!   calibration is applied (renders, merged shards, benchmarks and tests alike).
 //!
 //! A calibrated image of a small scene:

@@ -9,4 +9,5 @@ mod determinism;
 mod errors;
 mod histogram;
 mod lazy;
+mod session;
 mod stats;

@@ -1,0 +1,83 @@
+//! The render session on a tiny scene: a render stopped between rounds and resumed from its
+//! (serialised) state, and a render split into shards and merged, give the image of one straight
+//! render bit for bit.
+
+use crate::render::{calibrate, Budget, Observer, Session, SessionConfig, SessionState, Shard, Unobserved};
+use crate::{MltSettings, SplatSums};
+use pathspace::scene::Scene;
+
+fn scene() -> Scene {
+    let text = r#"Scene(
+        camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), resolution: (8, 6)),
+        materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)) },
+        shapes: [
+            Rect(transform: [RotateX(-90)], material: "white"),
+            Rect(transform: [Translate((0, 1, -1))], material: "white"),
+            Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.9, 0))], material: "white",
+                 emission: (10, 10, 10)),
+        ],
+    )"#;
+    pathspace::scene::load_scene_str(text, std::path::Path::new("."), "test").unwrap()
+}
+
+fn config() -> SessionConfig {
+    SessionConfig::new(MltSettings { chains: 24, bootstrap: 2000, seed: 3, ..MltSettings::default() }, 5)
+}
+
+const TOTAL: u64 = 8 * 6 * 16;
+
+/// Stops after `rounds` rounds.
+struct StopAfter(u64);
+
+impl Observer for StopAfter {
+    type Error = std::convert::Infallible;
+
+    fn stop(&mut self) -> bool {
+        self.0 == 0 || {
+            self.0 -= 1;
+            false
+        }
+    }
+}
+
+#[test]
+fn a_stopped_and_resumed_session_gives_the_straight_image() {
+    let scene = scene();
+    let straight = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    assert!(straight.is_complete() && !straight.interrupted());
+    let mut first = Session::new(&scene, config()).unwrap();
+    first.start(Budget::Mutations(TOTAL), None).unwrap();
+    let Ok(()) = first.run(&mut StopAfter(3));
+    assert!(first.interrupted() && first.rounds_done() == 3);
+    let bytes = postcard::to_stdvec(&first.state().unwrap()).unwrap();
+    let state: SessionState = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(state, first.state().unwrap());
+    let mut resumed = Session::new(&scene, config()).unwrap();
+    resumed.start(Budget::Mutations(TOTAL), Some(&state)).unwrap();
+    let Ok(()) = resumed.run(&mut Unobserved);
+    assert_eq!(resumed.rounds_done(), straight.rounds_done());
+    assert_eq!(resumed.image(), straight.image());
+    assert!(straight.image().iter().any(|p| p.max_element() > 0.0));
+}
+
+#[test]
+fn merged_shards_give_the_unsharded_image() {
+    let scene = scene();
+    let whole = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    let mut sums = SplatSums::new(8, 6);
+    let mut mutations = 0;
+    let mut direct = None;
+    for index in 0..3 {
+        let c = SessionConfig { shard: Some(Shard { index, count: 3 }), ..config() };
+        let s = Session::render(&scene, c, Budget::Mutations(TOTAL)).unwrap();
+        let r = s.chains_result();
+        sums.merge(&r.sums);
+        mutations += r.mutations;
+        if index == 0 {
+            direct = Some(s.direct().image());
+        }
+    }
+    let b = whole.bootstrap().unwrap().b.mean;
+    assert_eq!(mutations, TOTAL);
+    assert_eq!(calibrate(&sums, b, mutations, direct.as_deref()), whole.image());
+}

@@ -11,6 +11,9 @@ use pathspace::sampling::{pixel_seed, IndependentSampler};
 use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use rayon::prelude::*;
 
+mod mlt;
+pub use mlt::{mlt_chains_image, mlt_run_stats, mlt_session};
+
 /// Two triangles of the unit square [-1, 1]² in z = 0 (facing +z) under `m`.
 pub fn rect(m: Mat4) -> Vec<([Vec3; 3], Option<[Vec3; 3]>)> {
     let c = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(x, y)| m.transform_point3(Vec3::new(x, y, 0.0)));
@@ -397,28 +400,6 @@ pub fn closed_box(world: Mat4, w: u32, h: u32) -> Scene {
     b.build(cam, RenderSettings::default())
 }
 
-/// The chains' image (paths of `metropolis::CHAIN_MIN_DEPTH` bounces and more, without the direct
-/// pass) of one Metropolis render
-/// with its own bootstrap, and that bootstrap.
-pub fn mlt_chains_image(
-    scene: &Scene,
-    kind: metropolis::MltTarget,
-    max_depth: u32,
-    settings: &metropolis::MltSettings,
-) -> (Vec<Rgb>, metropolis::Bootstrap) {
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    let targets = metropolis::render_targets(scene, kind, max_depth);
-    let b = metropolis::Bootstrap::new(&targets, settings).expect("the scene carries light");
-    let mut set = metropolis::ChainSet::start(&targets, &b, settings, 0..settings.chains).unwrap();
-    let total = settings.total_mutations(w as u64 * h as u64);
-    let r = set.run(&targets, settings, total, w, h);
-    assert_eq!(r.sums.dropped(), 0, "non-finite splats were dropped");
-    assert_eq!(r.total_stats().invalid, 0, "invalid proposals");
-    let img = r.image(b.b.mean, total);
-    assert!(img.iter().all(|p| p.is_finite()));
-    (img, b)
-}
-
 /// Per-pixel statistics of independent images of a `w` x `h` raster (one per seed): the mean image
 /// and the variance of that mean from the images' spread.
 pub fn run_stats(images: &[Vec<Rgb>], w: u32, h: u32) -> PixelStats {
@@ -429,22 +410,6 @@ pub fn run_stats(images: &[Vec<Rgb>], w: u32, h: u32) -> PixelStats {
         .map(|i| images.iter().map(|im| (im[i].as_dvec3() - mean[i]).powf(2.0)).sum::<DVec3>() / (rf - 1.0) / rf)
         .collect();
     PixelStats { width: w, height: h, mean, var, batches: Some(images.len() as u32) }
-}
-
-/// Independent Metropolis chains' images from seeds `seed..seed + runs` with `settings` otherwise,
-/// as [`PixelStats`] whose variance comes from their spread.
-pub fn mlt_run_stats(
-    scene: &Scene,
-    kind: metropolis::MltTarget,
-    max_depth: u32,
-    settings: &metropolis::MltSettings,
-    runs: u32,
-    seed: u64,
-) -> PixelStats {
-    let images: Vec<Vec<Rgb>> = (0..runs as u64)
-        .map(|k| mlt_chains_image(scene, kind, max_depth, &metropolis::MltSettings { seed: seed + k, ..*settings }).0)
-        .collect();
-    run_stats(&images, scene.camera.width, scene.camera.height)
 }
 
 /// Asserts two image mean luminances with standard errors agree (two-sided z-test at `alpha`).

@@ -8,7 +8,7 @@ use crate::checkpoint::{self, Fingerprint, Payload};
 use crate::integrator::Integrator;
 use crate::interrupt::Interrupt;
 use anyhow::{bail, Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::PassBudget;
 use pathspace::scene::{load_scene_with, LoadOptions, RenderSettings, Scene};
@@ -118,8 +118,7 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         return f;
     }
     let m = &a.mlt;
-    let target = m.mlt_target.to_possible_value().map_or(String::new(), |v| v.get_name().to_string());
-    f.with("mlt target", target)
+    f.with("mlt target", m.mlt_target)
         .with("chains", m.chains)
         .with("bootstrap", m.bootstrap)
         .with("large step probability", m.large_step_prob)
@@ -271,7 +270,6 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
     if a.spp.is_some() {
         bail!("--integrator mlt takes --mutations-per-pixel (or --time), not --spp");
     }
-    crate::limits::check_mlt(&scene, &a.mlt, settings.max_depth, budget)?;
     let interrupt = Interrupt::install();
     let resume = match resumed {
         Some(Payload::Mlt(m)) => Some(m),
@@ -288,7 +286,8 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
         exposure: a.exposure,
         quiet: a.quiet,
         interrupt: &interrupt,
-        checkpoint: crate::mlt::resume::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
+        memory_budget: budget,
+        checkpoint: crate::mlt::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
     };
     crate::mlt::run(&job, &a.mlt, pool)
 }

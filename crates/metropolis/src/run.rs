@@ -38,7 +38,7 @@ pub fn calibration_scale(b: f64, pixels: u64, total_mutations: u64) -> f64 {
 }
 
 /// Splat sums and statistics of some chains over some rounds.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ChainsResult {
     /// Exact splat sums.
     pub sums: SplatSums,
@@ -78,8 +78,7 @@ impl ChainsResult {
 
     /// The calibrated image for normalisation `b` and `total_mutations` over the whole render.
     pub fn image(&self, b: f64, total_mutations: u64) -> Vec<Rgb> {
-        let pixels = self.sums.width() as u64 * self.sums.height() as u64;
-        self.sums.image(calibration_scale(b, pixels, total_mutations))
+        crate::render::calibrate::chains_image(&self.sums, b, total_mutations)
     }
 }
 
@@ -231,15 +230,14 @@ impl ChainSet {
 }
 
 /// Starts chains `range` and runs one round of `total_mutations` (the whole render's total, split
-/// over `settings.chains` chains) on a `width` x `height` image.
+/// over `settings.chains` chains) on an image of `(width, height)` pixels.
 pub fn run_chains<T: Target>(
     targets: &[T],
     bootstrap: &Bootstrap,
     settings: &MltSettings,
     range: Range<usize>,
     total_mutations: u64,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
 ) -> Result<ChainsResult, MltError> {
     let mut set = ChainSet::start(targets, bootstrap, settings, range)?;
     Ok(set.run(targets, settings, total_mutations, width, height))

@@ -65,8 +65,8 @@ pub struct RunArgs {
     #[arg(long, default_value = "out/trade")]
     pub out_dir: PathBuf,
     /// What the mlt integrator's chains explore, as `caustic render --mlt-target`.
-    #[arg(long, value_enum, default_value_t = crate::mlt::TargetArg::Multiplexed)]
-    pub mlt_target: crate::mlt::TargetArg,
+    #[arg(long, default_value_t = metropolis::MltTarget::default(), value_parser = crate::mlt::target_parser())]
+    pub mlt_target: metropolis::MltTarget,
 }
 
 /// The scene suite, in the order of scenes/README.md.
@@ -204,7 +204,8 @@ fn render_for(
     let (w, h) = (scene.camera.width, scene.camera.height);
     if integrator == Integrator::Mlt {
         let settings = metropolis::MltSettings { seed, ..Default::default() };
-        let run = super::mlt_for(scene, seconds, mlt_target, settings)?;
+        let budget = metropolis::render::Budget::Time(Duration::from_secs_f64(seconds));
+        let run = super::mlt_for(scene, budget, mlt_target, settings)?;
         return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
     }
     // Passes of one sample per pixel, so a budget ends within one pass of its time (the renderer's
@@ -314,7 +315,7 @@ fn run_scene(a: &RunArgs, job: &Job, budgets: &[f64], integrators: &[Integrator]
 /// One render of the ladder, measured against the reference and printed: its row and its image.
 fn render_row(a: &RunArgs, job: &Job, integ: Integrator, budget: f64, seed: u64) -> anyhow::Result<(Row, Vec<Rgb>)> {
     let t = Instant::now();
-    let (img, work) = render_for(&job.scene, integ, a.mlt_target.target(), budget, seed)?;
+    let (img, work) = render_for(&job.scene, integ, a.mlt_target, budget, seed)?;
     let seconds = t.elapsed().as_secs_f64();
     let m = metrics::compare(&img, &job.reference);
     let row = Row {

@@ -6,31 +6,29 @@
 //! then rename) when a render stops before its total, and also at every `--snapshot-every` snapshot.
 //! A render that reaches its total removes it.
 //!
-//! Format (version [`VERSION`]), little-endian binary:
-//! - magic `CAUSTCK\n`, version (u32);
-//! - the scene path as given (string: u32 length + UTF-8), then the fingerprint: a count (u32) and as
-//!   many (name, value) strings: scene file hash, integrator, seed, max depth, resolution, and for
-//!   Metropolis its target, chains, bootstrap size, large-step probability, sigma and shard. Resuming
-//!   with any of them different is refused, naming each difference;
-//! - the payload: tag 1, path tracing or BDPT: samples per pixel done (u32), dropped count (u64),
-//!   then the film's f64 sample sums and splat sums (3 f64 per pixel each, row-major); tag 2,
-//!   Metropolis: the session's own state ([`metropolis::render::SessionState`]: chain groups with
-//!   their exact splat sums, statistics and convergence series, every chain's full state, the direct
-//!   pass's sample count and exact sums) encoded with postcard, to the end of the payload;
-//! - FNV-1a 64 of everything before it (u64): a truncated or corrupt file is refused.
-//!
-//! The Metropolis state's layout is the metropolis crate's (serde); this file only frames it. The
-//! bootstrap is recomputed on resume rather than stored, and the recomputed b is checked against the
-//! stored one.
+//! Format (version [`VERSION`]): magic `CAUSTCK\n`, the version (u32, little-endian), the body, then
+//! FNV-1a 64 of everything before it (u64, little-endian), so a truncated or corrupt file is refused.
+//! The body is postcard of [`Checkpoint`]: the scene path as given, the fingerprint ((name, value)
+//! pairs: scene file hash, integrator, seed, max depth, resolution, and for Metropolis its target,
+//! chains, bootstrap size, large-step probability, sigma and shard; resuming with any of them
+//! different is refused, naming each difference) and the payload, the library's own resumable state:
+//! [`pathspace::integrators::PassState`] for path tracing and BDPT (samples per pixel done, the
+//! film's f64 sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
+//! exact splat sums, statistics and convergence series, every chain's full state, the direct pass's
+//! sample count and exact sums). This file frames them and knows nothing of their layout. The
+//! Metropolis bootstrap is recomputed on resume rather than stored, and the recomputed b is checked
+//! against the stored one.
 
+use crate::mlt::shard::fnv1a;
 use anyhow::{bail, Context, Result};
-use glam::DVec3;
 use metropolis::render::SessionState;
-use pathspace::film::Film;
+use pathspace::integrators::PassState;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Version of the format written (3: the Metropolis payload is the session's serde state).
-pub const VERSION: u32 = 3;
+/// Version of the format written (4: the whole body is postcard, the film payload the library's
+/// `PassState`).
+pub const VERSION: u32 = 4;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.
@@ -39,7 +37,7 @@ pub fn path(image: &Path) -> PathBuf {
 }
 
 /// Everything that must match between a checkpoint and the render resuming it, as (name, value).
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Fingerprint(pub Vec<(String, String)>);
 
 impl Fingerprint {
@@ -71,22 +69,17 @@ impl Fingerprint {
     }
 }
 
-/// What was done.
-#[derive(Clone, Debug)]
+/// What was done: the library's resumable state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum Payload {
-    /// Path tracing or BDPT: the film after `done` samples per pixel.
-    Film {
-        /// Samples per pixel done.
-        done: u32,
-        /// The film.
-        film: Film,
-    },
+    /// Path tracing or BDPT: the pixel passes' film and samples per pixel done.
+    Film(PassState),
     /// Metropolis: the session's state.
     Mlt(Box<SessionState>),
 }
 
 /// A checkpoint.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Checkpoint {
     /// Scene path as given.
     pub scene: String,
@@ -96,51 +89,15 @@ pub struct Checkpoint {
     pub payload: Payload,
 }
 
-// The pixel passes' state (pt, bdpt) in the checkpoint: the film payload is the library's
-// `PassState`, converted here and nowhere else.
-impl From<pathspace::integrators::PassState> for Payload {
-    fn from(s: pathspace::integrators::PassState) -> Self {
-        Payload::Film { done: s.done, film: s.film }
-    }
-}
-
-impl Payload {
-    /// The pixel passes' state of a film payload; None for a Metropolis one.
-    pub fn into_passes(self) -> Option<pathspace::integrators::PassState> {
-        match self {
-            Payload::Film { done, film } => Some(pathspace::integrators::PassState { done, film }),
-            Payload::Mlt(_) => None,
-        }
-    }
-}
-
-use crate::mlt::shard::fnv1a;
-
 /// Writes `ckpt` to `path` atomically.
 pub fn write(path: &Path, ckpt: &Checkpoint) -> Result<()> {
-    let mut w = Writer(Vec::new());
-    w.0.extend_from_slice(MAGIC);
-    w.u32(VERSION);
-    w.str(&ckpt.scene);
-    w.u32(ckpt.fingerprint.0.len() as u32);
-    for (n, v) in &ckpt.fingerprint.0 {
-        w.str(n);
-        w.str(v);
-    }
-    match &ckpt.payload {
-        Payload::Film { done, film } => {
-            w.u8(1);
-            write_film(&mut w, *done, film);
-        }
-        Payload::Mlt(m) => {
-            w.u8(2);
-            let bytes = postcard::to_stdvec(m.as_ref()).context("encoding the Metropolis state")?;
-            w.0.extend_from_slice(&bytes);
-        }
-    }
-    let sum = fnv1a(&w.0);
-    w.u64(sum);
-    pathspace::film::write_atomic(path, &w.0).with_context(|| format!("cannot write checkpoint {}", path.display()))
+    let mut bytes = MAGIC.to_vec();
+    bytes.extend_from_slice(&VERSION.to_le_bytes());
+    let body = postcard::to_stdvec(ckpt).context("encoding the checkpoint")?;
+    bytes.extend_from_slice(&body);
+    let sum = fnv1a(&bytes);
+    bytes.extend_from_slice(&sum.to_le_bytes());
+    pathspace::film::write_atomic(path, &bytes).with_context(|| format!("cannot write checkpoint {}", path.display()))
 }
 
 /// Reads the checkpoint at `path`; a missing, truncated, corrupt or foreign file is a clear error.
@@ -167,129 +124,16 @@ fn parse(bytes: &[u8]) -> Result<Checkpoint> {
     if version != VERSION {
         bail!("checkpoint format version {version}, this caustic reads version {VERSION}");
     }
-    let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
+    let (framed, tail) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(framed) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
         bail!("the checkpoint is corrupt or truncated (checksum mismatch)");
     }
-    let mut r = Reader { bytes: body, at: 12 };
-    let scene = r.str()?;
-    let n = r.len(2)?;
-    let mut fingerprint = Fingerprint::default();
-    for _ in 0..n {
-        fingerprint.0.push((r.str()?, r.str()?));
+    let (ckpt, extra) =
+        postcard::take_from_bytes::<Checkpoint>(&framed[12..]).context("the checkpoint is malformed")?;
+    if !extra.is_empty() {
+        bail!("{} unexpected bytes at the end of the checkpoint", extra.len());
     }
-    let payload = match r.u8()? {
-        1 => read_film(&mut r)?,
-        2 => {
-            let m: SessionState =
-                postcard::from_bytes(&r.bytes[r.at..]).context("the checkpoint's Metropolis state is malformed")?;
-            r.at = r.bytes.len();
-            Payload::Mlt(Box::new(m))
-        }
-        t => bail!("unknown checkpoint payload {t}"),
-    };
-    if r.remaining() != 0 {
-        bail!("{} unexpected bytes at the end of the checkpoint", r.remaining());
-    }
-    Ok(Checkpoint { scene, fingerprint, payload })
-}
-
-// The path-tracing and BDPT film payload.
-
-fn write_film(w: &mut Writer, done: u32, film: &Film) {
-    w.u32(film.width);
-    w.u32(film.height);
-    w.u32(done);
-    w.u64(film.dropped());
-    for v in film.sample_sums().iter().chain(film.splat_sums()) {
-        w.dvec3(*v);
-    }
-}
-
-fn read_film(r: &mut Reader) -> Result<Payload> {
-    let (width, height, done, dropped) = (r.u32()?, r.u32()?, r.u32()?, r.u64()?);
-    let n = width as usize * height as usize;
-    if n.saturating_mul(48) != r.remaining() {
-        bail!("the checkpoint's film does not hold {width}x{height} pixels");
-    }
-    let samples = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
-    let splats = (0..n).map(|_| r.dvec3()).collect::<Result<Vec<_>>>()?;
-    let film = Film::from_parts(width, height, samples, splats, dropped).context("film of the wrong size")?;
-    Ok(Payload::Film { done, film })
-}
-
-// The framing's byte writer and reader.
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.u64(v.to_bits());
-    }
-    fn dvec3(&mut self, v: DVec3) {
-        [v.x, v.y, v.z].into_iter().for_each(|x| self.f64(x));
-    }
-    fn str(&mut self, s: &str) {
-        self.u32(s.len() as u32);
-        self.0.extend_from_slice(s.as_bytes());
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn remaining(&self) -> usize {
-        self.bytes.len() - self.at
-    }
-    fn take<const N: usize>(&mut self) -> Result<[u8; N]> {
-        if self.remaining() < N {
-            bail!("the checkpoint is truncated");
-        }
-        let b = self.bytes[self.at..self.at + N].try_into().expect("N bytes");
-        self.at += N;
-        Ok(b)
-    }
-    fn u8(&mut self) -> Result<u8> {
-        Ok(self.take::<1>()?[0])
-    }
-    fn u32(&mut self) -> Result<u32> {
-        Ok(u32::from_le_bytes(self.take()?))
-    }
-    fn u64(&mut self) -> Result<u64> {
-        Ok(u64::from_le_bytes(self.take()?))
-    }
-    fn f64(&mut self) -> Result<f64> {
-        Ok(f64::from_bits(self.u64()?))
-    }
-    fn dvec3(&mut self) -> Result<DVec3> {
-        Ok(DVec3::new(self.f64()?, self.f64()?, self.f64()?))
-    }
-    /// A count of items of at least `min_bytes` each, checked against the bytes left.
-    fn len(&mut self, min_bytes: usize) -> Result<usize> {
-        let n = self.u32()? as usize;
-        if n.saturating_mul(min_bytes) > self.remaining() {
-            bail!("the checkpoint is truncated (a count of {n} past its end)");
-        }
-        Ok(n)
-    }
-    fn str(&mut self) -> Result<String> {
-        let n = self.len(1)?;
-        let s = std::str::from_utf8(&self.bytes[self.at..self.at + n]).context("a string is not UTF-8")?;
-        self.at += n;
-        Ok(s.to_string())
-    }
+    Ok(ckpt)
 }
 
 #[cfg(test)]
@@ -297,6 +141,7 @@ mod tests {
     use super::*;
     use glam::Vec2;
     use pathspace::color::Rgb;
+    use pathspace::film::Film;
 
     #[test]
     fn film_round_trips_and_damage_is_refused() {
@@ -307,7 +152,7 @@ mod tests {
         let ckpt = Checkpoint {
             scene: "a.ron".into(),
             fingerprint: Fingerprint::default().with("seed", 3),
-            payload: Payload::Film { done: 12, film },
+            payload: Payload::Film(PassState { done: 12, film }),
         };
         let dir = std::env::temp_dir().join(format!("caustic-ckpt-unit-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -316,7 +161,9 @@ mod tests {
         let back = read(&p).unwrap();
         assert_eq!(back.scene, "a.ron");
         assert_eq!(back.fingerprint, ckpt.fingerprint);
-        let (Payload::Film { done, film: a }, Payload::Film { film: b, .. }) = (&back.payload, &ckpt.payload) else {
+        let (Payload::Film(PassState { done, film: a }), Payload::Film(PassState { film: b, .. })) =
+            (&back.payload, &ckpt.payload)
+        else {
             panic!("wrong payload")
         };
         assert_eq!(*done, 12);

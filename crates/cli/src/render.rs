@@ -273,7 +273,7 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
     let interrupt = Interrupt::install();
     let resume = match resumed {
         Some(Payload::Mlt(m)) => Some(m),
-        Some(Payload::Film { .. }) => bail!("{} is not a Metropolis checkpoint", ckpt_path.display()),
+        Some(Payload::Film(_)) => bail!("{} is not a Metropolis checkpoint", ckpt_path.display()),
         None => None,
     };
     let job = crate::mlt::Job {

@@ -72,7 +72,7 @@ fn plan(s: &mut Setup) -> Result<PassPlan> {
     let path = s.ckpt_path.display();
     let resume = match s.resumed.take() {
         Some(Payload::Mlt(_)) => bail!("{path} is a Metropolis checkpoint"),
-        Some(p) => p.into_passes(),
+        Some(Payload::Film(state)) => Some(state),
         None => None,
     };
     let resumed_at = resume.as_ref().map(|r| r.done);
@@ -167,7 +167,7 @@ struct Saver<'a> {
 
 impl Saver<'_> {
     fn save(&self, state: &PassState) -> Result<()> {
-        let payload = Payload::from(state.clone());
+        let payload = Payload::Film(state.clone());
         let c = Checkpoint { scene: self.scene.clone(), fingerprint: self.fingerprint.clone(), payload };
         checkpoint::write(self.path, &c)
     }

@@ -7,7 +7,7 @@ use pathspace::color::Rgb;
 use pathspace::integrators::{PixelEstimator, SampleOutput};
 use pathspace::lights::{Light, PointLight};
 use pathspace::materials::{Diffuse, Material};
-use pathspace::sampling::{pixel_seed, IndependentSampler};
+use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use rayon::prelude::*;
 
@@ -184,7 +184,7 @@ pub fn pixel_stats(scene: &Scene, est: &dyn PixelEstimator, n: u32, seed: u64) -
             let (mut s1, mut s2) = (DVec3::ZERO, DVec3::ZERO);
             let mut out = SampleOutput::default();
             for k in 0..n {
-                let mut sampler = IndependentSampler::new(pixel_seed(seed, i as u64, k as u64));
+                let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::PixelSample, i as u64, k));
                 out.value = Rgb::ZERO;
                 est.estimate(scene, x, y, &mut sampler, &mut out);
                 let v = out.value.as_dvec3();

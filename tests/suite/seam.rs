@@ -14,7 +14,7 @@ use pathspace::integrators::bdpt::{
 use pathspace::integrators::pt::{self, PathTracer, PtSettings};
 use pathspace::integrators::{PathClass, PixelEstimator};
 use pathspace::materials::{Glass, Material, RoughConductor};
-use pathspace::sampling::{pixel_seed, IndependentSampler};
+use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use pathspace::scene::Scene;
 use rayon::prelude::*;
 
@@ -34,7 +34,7 @@ fn seam_stats(
         .map(|b| {
             let mut film = Film::new(w, h);
             for k in 0..per_batch {
-                let mut s = IndependentSampler::new(pixel_seed(77, b as u64, k));
+                let mut s = IndependentSampler::new(pixel_seed(77, SeedDomain::PixelSample, b as u64, k as u32));
                 let c = eval(&mut s);
                 for (p, v) in c.splats {
                     film.add_splat(p, v);
@@ -82,7 +82,7 @@ fn multiplexed_strategies_summed_over_depths_are_unbiased() {
         // One independent strategy choice per depth; their sum estimates every depth at once.
         let mut all = PathContribution::default();
         for d in 0..=DEPTH {
-            let mut sd = IndependentSampler::new(pixel_seed(d as u64, s.next_u32() as u64, 1));
+            let mut sd = IndependentSampler::new(pixel_seed(d as u64, SeedDomain::PixelSample, s.next_u32() as u64, 1));
             all.splats.extend(evaluate_strategy(&scene, d, None, PathClass::All, &mut sd).splats);
         }
         all
@@ -145,7 +145,7 @@ fn specular_prefix_paths_and_the_rest_add_up_to_the_image() {
         let multiplexed = seam_stats(&scene, 64 * 160, 40, |s| {
             let mut all = PathContribution::default();
             for d in 0..=DEPTH {
-                let mut sd = IndependentSampler::new(pixel_seed(d as u64, s.next_u32() as u64, 1));
+                let mut sd = IndependentSampler::new(pixel_seed(d as u64, SeedDomain::PixelSample, s.next_u32() as u64, 1));
                 all.splats.extend(evaluate_strategy(&scene, d, None, CHAIN_PATHS, &mut sd).splats);
             }
             all
@@ -217,7 +217,7 @@ fn the_path_tracer_splits_each_sample_exactly() {
             for x in 0..8 {
                 for k in 0..400 {
                     let value = |est: &PathTracer| {
-                        let mut s = IndependentSampler::new(pixel_seed(3, (y * 8 + x) as u64, k));
+                        let mut s = IndependentSampler::new(pixel_seed(3, SeedDomain::PixelSample, (y * 8 + x) as u64, k));
                         let mut out = pathspace::integrators::SampleOutput::default();
                         est.estimate(&scene, x, y, &mut s, &mut out);
                         out.value

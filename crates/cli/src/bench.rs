@@ -281,7 +281,7 @@ pub fn bench_equal_time(
         }
         _ => {
             let t = Instant::now();
-            let (px, done, dropped) = run(Integrator::Bdpt, scene.settings.seed ^ 0xbeef, reference_seconds)?;
+            let (px, done, dropped) = run(Integrator::Bdpt, pathspace::sampling::derive_seed(scene.settings.seed, pathspace::sampling::SeedDomain::Reference, 0), reference_seconds)?;
             println!(
                 "\nequal time on {name}: BDPT reference, {done} spp in {:.1} s ({dropped} dropped)",
                 t.elapsed().as_secs_f64()

@@ -16,7 +16,7 @@
 
 use crate::error::MltError;
 use crate::primary_sample::PrimarySample;
-use crate::seeds::{key, Domain};
+use pathspace::sampling::{derive_seed, SeedDomain};
 use crate::settings::MltSettings;
 use crate::target::{Evaluation, Target};
 use pathspace::sampling::Distribution1d;
@@ -115,7 +115,7 @@ impl Bootstrap {
             return Err(MltError::TargetCount { expected: self.targets, found: targets.len() });
         }
         let index = sample * self.targets + target;
-        let mut ps = PrimarySample::new(key(self.seed, Domain::Bootstrap, index as u64), settings.sigma as f64);
+        let mut ps = PrimarySample::new(derive_seed(self.seed, SeedDomain::Bootstrap, index as u64), settings.sigma as f64);
         ps.start_iteration(true);
         let e = targets[target].evaluate(&mut ps);
         ps.accept();
@@ -131,7 +131,7 @@ impl Bootstrap {
 /// Evaluates bootstrap state `index` = i * D + d.
 fn evaluate_state<T: Target>(targets: &[T], seed: u64, index: usize) -> Evaluation {
     // Sigma is irrelevant: a bootstrap state is one large step.
-    let mut ps = PrimarySample::new(key(seed, Domain::Bootstrap, index as u64), 0.0);
+    let mut ps = PrimarySample::new(derive_seed(seed, SeedDomain::Bootstrap, index as u64), 0.0);
     ps.start_iteration(true);
     targets[index % targets.len()].evaluate(&mut ps)
 }

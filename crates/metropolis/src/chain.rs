@@ -19,7 +19,8 @@ use crate::bootstrap::Bootstrap;
 use crate::error::MltError;
 use crate::mutation::uniform_f64;
 use crate::primary_sample::{PrimarySample, SampleSnapshot};
-use crate::seeds::{key, pcg, Domain};
+use crate::seeds::pcg;
+use pathspace::sampling::{derive_seed, SeedDomain};
 use crate::settings::MltSettings;
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
@@ -116,7 +117,7 @@ impl Chain {
     /// The bootstrap state (i, d) chain `index` starts from, and its decision generator after the
     /// choice (cheap: nothing is evaluated).
     fn choose_start(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> (Pcg32, (usize, usize)) {
-        let mut rng = pcg(key(settings.seed, Domain::ChainDecisions, index as u64));
+        let mut rng = pcg(derive_seed(settings.seed, SeedDomain::ChainDecisions, index as u64));
         let start = bootstrap.choose(uniform_f64(&mut rng) as f32);
         (rng, start)
     }
@@ -135,7 +136,7 @@ impl Chain {
     ) -> Result<Self, MltError> {
         let (rng, (i, d)) = Self::choose_start(bootstrap, settings, index);
         let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
-        sample.reseed(key(settings.seed, Domain::ChainMutations, index as u64));
+        sample.reseed(derive_seed(settings.seed, SeedDomain::ChainMutations, index as u64));
         Ok(Self { index, target: d, start: (i, d), sample, current, rng, steps: 0, stats: ChainStats::default() })
     }
 

@@ -33,17 +33,13 @@ use glam::Vec2;
 use pathspace::color::Rgb;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
-use pathspace::sampling::{pixel_seed, IndependentSampler};
+use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
+use serde::{Deserialize, Serialize};
 use pathspace::scene::Scene;
 
 /// Shortest path, in scattering events, that the chains carry: every shorter path has a specular
 /// prefix and is the direct pass's.
 pub const CHAIN_MIN_DEPTH: u32 = 2;
-
-/// Seed of the direct pass, derived from the render's seed.
-fn direct_seed(seed: u64) -> u64 {
-    seed ^ 0xd1ec_7000
-}
 
 /// The paths the direct pass renders: those with a specular prefix.
 pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix;
@@ -71,10 +67,16 @@ pub fn direct_spp_for(ratio: f64, mutations: u64, pixels: u64) -> u32 {
     }
 }
 
-/// The direct pass's exact sums and the samples per pixel they hold.
+/// Squares of the direct pass's samples are summed times this factor (2^-32), so that they keep the
+/// range of the values' own sums while holding 40 fractional bits, plenty for an error estimate.
+const SQUARE_SCALE: f32 = 1.0 / 4_294_967_296.0;
+
+/// The direct pass's exact sums, the exact sums of its samples' squares (for its standard error) and
+/// the samples per pixel they hold.
 #[derive(Clone, Debug)]
 pub struct DirectPass {
     sums: SplatSums,
+    squares: SplatSums,
     spp: u32,
     seed: u64,
     max_depth: u32,
@@ -83,12 +85,19 @@ pub struct DirectPass {
 impl DirectPass {
     /// An empty pass over `scene`'s image for a render with `seed` and `max_depth`.
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
-        Self { sums: SplatSums::new(scene.camera.width, scene.camera.height), spp: 0, seed, max_depth }
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        Self { sums: SplatSums::new(w, h), squares: SplatSums::new(w, h), spp: 0, seed, max_depth }
     }
 
-    /// A pass restored from its sums and sample count (a checkpoint).
-    pub fn from_parts(sums: SplatSums, spp: u32, seed: u64, max_depth: u32) -> Self {
-        Self { sums, spp, seed, max_depth }
+    /// A pass restored from its state (a checkpoint).
+    pub fn from_state(state: DirectState, seed: u64, max_depth: u32) -> Self {
+        let DirectState { spp, sums, squares } = state;
+        Self { sums, squares, spp, seed, max_depth }
+    }
+
+    /// The pass's resumable state.
+    pub fn state(&self) -> DirectState {
+        DirectState { spp: self.spp, sums: self.sums.clone(), squares: self.squares.clone() }
     }
 
     /// Samples per pixel so far.
@@ -110,8 +119,8 @@ impl DirectPass {
         }
         let est = direct_estimator(self.max_depth);
         let (first, count) = (self.spp, target - self.spp);
-        let (w, h, seed) = (self.sums.width(), self.sums.height(), direct_seed(self.seed));
-        let step = SplatSums::new(w, h);
+        let (w, h, seed) = (self.sums.width(), self.sums.height(), self.seed);
+        let (step, step_squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
         let rays = run_bands(w, h, count, progress, |y0, y1| {
             let mut rays = RayStats::default();
             let mut out = SampleOutput::default();
@@ -120,19 +129,21 @@ impl DirectPass {
                     let pixel = y as u64 * w as u64 + x as u64;
                     let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
                     for k in first..target {
-                        let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, k as u64));
+                        let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::DirectPass, pixel, k));
                         out.value = Rgb::ZERO;
                         out.rays = RayStats::default();
                         out.splats.clear();
                         est.estimate(scene, x, y, &mut sampler, &mut out);
                         rays += out.rays;
                         step.add(centre, out.value);
+                        step_squares.add(centre, out.value * out.value * SQUARE_SCALE);
                     }
                 }
             }
             rays
         })?;
         self.sums.merge(&step);
+        self.squares.merge(&step_squares);
         self.spp = target;
         Some(rays.into_iter().fold(RayStats::default(), |mut a, b| {
             a += b;
@@ -145,10 +156,43 @@ impl DirectPass {
         self.sums.image(if self.spp > 0 { 1.0 / self.spp as f64 } else { 0.0 })
     }
 
+    /// Per-pixel standard error of [`image`](Self::image), from the spread of each pixel's samples
+    /// (infinite below two samples, where it cannot be estimated).
+    pub fn std_error(&self) -> Vec<Rgb> {
+        if self.spp < 2 {
+            return vec![Rgb::splat(f32::INFINITY); self.sums.sums().len()];
+        }
+        let n = self.spp as f64;
+        let squares = self.squares.sums();
+        self.sums
+            .sums()
+            .iter()
+            .zip(&squares)
+            .map(|(s, q)| {
+                let mean = *s / n;
+                let mean_square = *q / (SQUARE_SCALE as f64 * n);
+                let var = (mean_square - mean * mean).max(glam::DVec3::ZERO) / (n - 1.0);
+                Rgb::new(var.x.sqrt() as f32, var.y.sqrt() as f32, var.z.sqrt() as f32)
+            })
+            .collect()
+    }
+
     /// Non-finite samples dropped so far.
     pub fn dropped(&self) -> u64 {
         self.sums.dropped()
     }
+}
+
+/// What a checkpoint keeps of the direct pass: its samples per pixel and the exact sums of its
+/// samples and of their squares.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DirectState {
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Exact sums of the samples.
+    pub sums: SplatSums,
+    /// Exact sums of the samples' squares, times 2^-32.
+    pub squares: SplatSums,
 }
 
 /// The direct image of `scene` at `spp` samples per pixel, in one pass.
@@ -174,6 +218,48 @@ mod tests {
         assert_eq!(direct_estimator(16).settings.max_depth, 16);
         assert_eq!(direct_estimator(16).settings.paths, DIRECT_PATHS);
     }
+
+    #[test]
+    fn the_standard_error_matches_the_spread_between_seeds() {
+        let scene = pathspace::scene::load_scene_str(BOX, std::path::Path::new("."), "test").unwrap();
+        let (runs, spp) = (40, 16);
+        let passes: Vec<DirectPass> = (0..runs)
+            .map(|seed| {
+                let mut p = DirectPass::new(&scene, seed, 4);
+                p.advance_to(&scene, spp, &Progress::default()).unwrap();
+                p
+            })
+            .collect();
+        let images: Vec<Vec<Rgb>> = passes.iter().map(|p| p.image()).collect();
+        let (mut spread, mut estimated) = (0.0, 0.0);
+        for i in 0..images[0].len() {
+            let v: Vec<f64> = images.iter().map(|im| im[i].y as f64).collect();
+            let mean = v.iter().sum::<f64>() / runs as f64;
+            spread += v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (runs - 1) as f64;
+            estimated += passes.iter().map(|p| (p.std_error()[i].y as f64).powi(2)).sum::<f64>() / runs as f64;
+        }
+        // The seeds' sample variance of each pixel is off its expectation by a relative
+        // sqrt(2 / (runs - 1)) (normal samples); summed over the pixels, by that over sqrt(pixels) at most
+        // as independent pixels, and by no more than that when they are correlated. z = 4.
+        let pixels = images[0].len() as f64;
+        let tolerance = 4.0 * (2.0 / (runs - 1) as f64).sqrt() / pixels.sqrt().min(4.0);
+        let ratio = spread / estimated;
+        assert!((ratio - 1.0).abs() < tolerance, "spread / estimate = {ratio}, tolerance {tolerance}");
+        assert!(passes[0].std_error().iter().all(|e| e.y.is_finite()));
+        let mut one = DirectPass::new(&scene, 1, 4);
+        one.advance_to(&scene, 1, &Progress::default()).unwrap();
+        assert!(one.std_error().iter().all(|e| e.y == f32::INFINITY), "one sample gives no error estimate");
+    }
+
+    const BOX: &str = r#"Scene(
+            camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), resolution: (8, 6)),
+            materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)) },
+            shapes: [
+                Rect(transform: [RotateX(-90)], material: "white"),
+                Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.9, 0))], material: "white",
+                     emission: (10, 10, 10)),
+            ],
+        )"#;
 
     #[test]
     fn the_image_depends_on_the_sample_count_alone() {

@@ -36,7 +36,7 @@ mod target;
 
 pub use bootstrap::{Bootstrap, Estimate};
 pub use chain::{replay, Chain, ChainState, ChainStats};
-pub use direct::{direct_spp_for, DirectPass, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_PATHS};
+pub use direct::{direct_spp_for, DirectPass, DirectState, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_PATHS};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState, STREAMS};

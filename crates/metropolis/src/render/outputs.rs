@@ -118,17 +118,26 @@ impl<'a> Session<'a> {
             all_mutations: c.all_mutations,
             b: b.b.mean,
             groups: c.groups.iter().map(|g| g.state()).collect(),
-            direct: Some((self.direct.spp(), self.direct.sums().clone())),
+            direct: Some(self.direct.state()),
         })
     }
 
-    /// R-hat and the error image over the chain groups.
+    /// R-hat over the chain groups, and the error image: the chains' standard error from the
+    /// groups' spread combined with the direct pass's from its samples' spread.
     pub fn diagnostics(&self) -> Diagnostics {
         let groups = self.chains.iter().flat_map(|c| &c.groups);
         let b = self.bootstrap.as_ref().map_or(0.0, |b| b.b.mean);
         let series: Vec<Vec<[f64; 5]>> = groups.clone().map(|g| g.series.clone()).collect();
         let images: Vec<Vec<Rgb>> = groups.map(|g| g.result.image(b, g.result.mutations)).collect();
-        Diagnostics::new(&series, &images)
+        let mut d = Diagnostics::new(&series, &images);
+        if self.config.runs_direct() && self.direct.spp() > 0 {
+            // The image is the chains' plus the direct pass's, two independent estimates: their
+            // variances add.
+            for (e, de) in d.error.iter_mut().zip(self.direct.std_error()) {
+                *e = (*e * *e + de * de).map(f32::sqrt);
+            }
+        }
+        d
     }
 
     /// The chains' counts so far, by target.

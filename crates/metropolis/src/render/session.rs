@@ -144,12 +144,13 @@ impl<'a> Session<'a> {
             }
             Some(m) => {
                 let groups = restore(m, bootstrap, settings, &ranges)?;
-                if let Some((spp, sums)) = &m.direct {
-                    if (sums.width(), sums.height()) != (w, h) {
+                if let Some(d) = &m.direct {
+                    let sizes = [(d.sums.width(), d.sums.height()), (d.squares.width(), d.squares.height())];
+                    if sizes != [(w, h); 2] {
                         return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
                     }
                     let (seed, depth) = (settings.seed, self.config.max_depth);
-                    self.direct = DirectPass::from_parts(sums.clone(), *spp, seed, depth);
+                    self.direct = DirectPass::from_state(d.clone(), seed, depth);
                 }
                 let plan = {
                     let chains: Vec<_> = groups.iter().flat_map(|g| g.set.chains()).collect();

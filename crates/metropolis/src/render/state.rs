@@ -12,7 +12,7 @@ use crate::chain::{Chain, ChainState, ChainStats};
 use crate::error::MltError;
 use crate::run::{ChainSet, ChainsResult};
 use crate::settings::MltSettings;
-use crate::splat_sums::SplatSums;
+use crate::direct::DirectState;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -44,7 +44,7 @@ pub struct SessionState {
     /// The chain groups.
     pub groups: Vec<GroupState>,
     /// The direct pass's samples per pixel and exact sums.
-    pub direct: Option<(u32, SplatSums)>,
+    pub direct: Option<DirectState>,
 }
 
 /// One group of chains of a running render: its chains, what they did, and its convergence series.

@@ -8,7 +8,7 @@
 use super::{PixelEstimator, RayStats, SampleOutput};
 use crate::color::Rgb;
 use crate::film::Film;
-use crate::sampling::{pixel_seed, IndependentSampler};
+use crate::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use crate::scene::Scene;
 use glam::{DVec3, Vec2};
 use rayon::prelude::*;
@@ -58,7 +58,7 @@ pub fn render_pass(
                 let pixel = y as u64 * w as u64 + x as u64;
                 let mut sum = DVec3::ZERO;
                 for s in first..first + count {
-                    let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, s as u64));
+                    let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::PixelSample, pixel, s));
                     out.value = Rgb::ZERO;
                     out.rays = RayStats::default();
                     estimator.estimate(scene, x, y, &mut sampler, &mut out);

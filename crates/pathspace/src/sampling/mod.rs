@@ -2,11 +2,13 @@
 //!
 //! [`Sampler`] is the one seam through which every integrator draws randomness; [`warp`] maps uniform
 //! numbers to directions and points (each routine with its pdf and inverse), and [`Distribution1d`]
-//! samples discrete choices in proportion to given weights.
+//! samples discrete choices in proportion to given weights; [`seeds`] derives every generator's seed.
 
 mod distribution;
 mod sampler;
+pub mod seeds;
 pub mod warp;
 
 pub use distribution::Distribution1d;
-pub use sampler::{pixel_seed, IndependentSampler, Sampler, Stream};
+pub use sampler::{IndependentSampler, Sampler, Stream};
+pub use seeds::{derive_seed, mix64, pixel_seed, SeedDomain};

@@ -2,6 +2,7 @@
 
 use glam::Vec2;
 use rand::RngCore;
+use super::seeds::mix64;
 use rand_pcg::Pcg32;
 
 /// The three sample streams of a bidirectional path. Keeping them apart means a change in the length
@@ -32,21 +33,6 @@ pub trait Sampler {
 
 /// Largest f32 below one; uniform numbers are kept strictly under 1.
 pub const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
-
-/// Mixes a seed and an index into a 64-bit state (SplitMix64 finaliser), so neighbouring pixels or
-/// chains get uncorrelated generators.
-#[inline]
-pub fn mix64(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-/// The seed of one pixel's sample `index` under the render seed `seed`.
-#[inline]
-pub fn pixel_seed(seed: u64, pixel: u64, index: u64) -> u64 {
-    mix64(mix64(mix64(seed) ^ pixel) ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15))
-}
 
 /// Independent uniform random numbers from PCG32: one generator per stream, all derived from one seed.
 #[derive(Clone, Debug)]

@@ -6,7 +6,7 @@ use super::{Bdpt, StrategyRecord};
 use crate::color::{is_finite, Rgb};
 use crate::film::Film;
 use crate::integrators::{run_bands, Progress, SampleOutput};
-use crate::sampling::{pixel_seed, IndependentSampler};
+use crate::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use crate::scene::Scene;
 use glam::{DVec3, Vec2};
 
@@ -72,7 +72,7 @@ pub fn render_strategy_images(
                 let pixel = y as u64 * w as u64 + x as u64;
                 let local = ((y - y0) * w + x) as usize;
                 for k in 0..spp {
-                    let mut sampler = IndependentSampler::new(pixel_seed(seed, pixel, k as u64));
+                    let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::PixelSample, pixel, k));
                     scratch.splats.clear();
                     bdpt.estimate_recorded(scene, x, y, &mut sampler, &mut scratch, &mut |r: StrategyRecord| {
                         let Some(i) = index(r.s, r.t) else { return };

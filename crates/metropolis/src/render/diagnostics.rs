@@ -45,7 +45,7 @@ impl Diagnostics {
 /// four quadrants.
 pub fn statistics(sums: &SplatSums, scale: f64) -> [f64; 5] {
     let (w, h) = (sums.width() as usize, sums.height() as usize);
-    let lum = DVec3::new(0.2126, 0.7152, 0.0722);
+    let lum = pathspace::color::LUMINANCE_WEIGHTS;
     let mut out = [0.0; 5];
     let mut counts = [0usize; 5];
     for (i, s) in sums.sums().iter().enumerate() {

@@ -10,7 +10,7 @@
 //! FNV-1a 64 of everything before it (u64, little-endian), so a truncated or corrupt file is refused.
 //! The body is postcard of [`Checkpoint`]: the scene path as given, the fingerprint ((name, value)
 //! pairs: scene file hash, integrator, seed, max depth, resolution, and for Metropolis its target,
-//! chains, bootstrap size, large-step probability, sigma and shard; resuming with any of them
+//! chains, bootstrap size, large-step probability, sigma, direct ratio and shard; resuming with any of them
 //! different is refused, naming each difference) and the payload, the library's own resumable state:
 //! [`pathspace::integrators::PassState`] for path tracing and BDPT (samples per pixel done, the
 //! film's f64 sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their

@@ -123,6 +123,7 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         .with("bootstrap", m.bootstrap)
         .with("large step probability", m.large_step_prob)
         .with("sigma", m.sigma)
+        .with("direct ratio", m.direct_ratio)
         .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""))
 }
 

@@ -224,6 +224,8 @@ fn metropolis_resumes_to_the_straight_image_and_interrupted_shards_complete() {
     let e = refused(&join(&other, &["-o", s(&timed), "--resume"]));
     assert!(e.contains("chains is 32 here but 64 in the checkpoint"), "{e}");
     assert!(e.contains("sigma is 0.02 here but 0.01 in the checkpoint"), "{e}");
+    let e = refused(&join(&base, &["-o", s(&timed), "--resume", "--direct-ratio", "2"]));
+    assert!(e.contains("direct ratio is 2 here but 1 in the checkpoint"), "{e}");
     let e = refused(&join(&base, &["-o", s(&timed), "--resume", "--shard", "1/2"]));
     assert!(e.contains("shard is 1/2 here but none in the checkpoint"), "{e}");
     let e = refused(&join(&base, &["-o", s(&timed), "--resume", "--mutations-per-pixel", "1"]));

@@ -6,7 +6,10 @@
 //! - b_d = mean over i of f(i, d), with its standard error (invalid f counted and taken as 0);
 //! - b = sum over d of b_d: the integral of f over primary sample space summed over targets, whose
 //!   standard error comes from the per-i sums over d (independent across i);
-//! - start states are drawn from all (i, d) in proportion to f, and rebuilt exactly from their key:
+//! - per target, the sum, sum of squares and largest of the f ([`Spread`]): the effective sample
+//!   size and the largest sample's share of b_d, which say how far b_d rests on a few samples;
+//! - start states are taken from all (i, d) in proportion to f by systematic resampling
+//!   ([`crate::starts`]), and rebuilt exactly from their key:
 //!   [`Bootstrap::rebuild`] re-evaluates the state and fails with
 //!   [`MltError::BootstrapMismatch`] unless it reproduces f bit for bit.
 //!
@@ -16,10 +19,10 @@
 
 use crate::error::MltError;
 use crate::primary_sample::PrimarySample;
-use pathspace::sampling::{derive_seed, SeedDomain};
 use crate::settings::MltSettings;
+use crate::starts;
 use crate::target::{Evaluation, Target};
-use pathspace::sampling::Distribution1d;
+use pathspace::sampling::{derive_seed, SeedDomain};
 use pathspace::stats::Running;
 use rayon::prelude::*;
 
@@ -30,6 +33,43 @@ pub struct Estimate {
     pub mean: f64,
     /// Its standard error.
     pub std_error: f64,
+}
+
+/// How one target's bootstrap samples spread: what its b_d rests on.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spread {
+    /// Sum of the samples' f.
+    pub sum: f64,
+    /// Sum of their squares.
+    pub sum_sq: f64,
+    /// The largest f.
+    pub max: f64,
+}
+
+impl Spread {
+    fn push(&mut self, f: f64) {
+        self.sum += f;
+        self.sum_sq += f * f;
+        self.max = self.max.max(f);
+    }
+
+    /// Effective sample size (sum f)^2 / sum f^2 (0 without light).
+    pub fn effective_samples(&self) -> f64 {
+        if self.sum_sq > 0.0 {
+            self.sum * self.sum / self.sum_sq
+        } else {
+            0.0
+        }
+    }
+
+    /// The largest sample's share of the sum (0 without light).
+    pub fn largest_share(&self) -> f64 {
+        if self.sum > 0.0 {
+            self.max / self.sum
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The outcome of the bootstrap.
@@ -45,11 +85,14 @@ pub struct Bootstrap {
     pub b: Estimate,
     /// b_d for each target.
     pub per_target: Vec<Estimate>,
+    /// How each target's samples spread.
+    pub spread: Vec<Spread>,
     /// Invalid states (f NaN, infinite or negative), counted as 0.
     pub invalid: u64,
     /// f of state i * D + d (0 for invalid states).
     values: Vec<f32>,
-    distribution: Distribution1d,
+    /// Inclusive prefix sums of `values`, for the systematic resampling of starts.
+    cumulative: Vec<f64>,
 }
 
 impl Bootstrap {
@@ -65,11 +108,13 @@ impl Bootstrap {
         let invalid = raw.iter().filter(|&&f| !(f.is_finite() && f >= 0.0)).count() as u64;
         let values: Vec<f32> = raw.iter().map(|&f| if f.is_finite() && f >= 0.0 { f } else { 0.0 }).collect();
         let mut per = vec![Running::default(); d];
+        let mut spread = vec![Spread::default(); d];
         let mut total = Running::default();
         for row in values.chunks_exact(d) {
             let mut sum = 0.0;
-            for (acc, &f) in per.iter_mut().zip(row) {
+            for ((acc, sp), &f) in per.iter_mut().zip(spread.iter_mut()).zip(row) {
                 acc.push(f as f64);
+                sp.push(f as f64);
                 sum += f as f64;
             }
             total.push(sum);
@@ -84,8 +129,9 @@ impl Bootstrap {
             targets: d,
             b: Estimate { mean: total.mean(), std_error: total.std_error() },
             per_target,
+            spread,
             invalid,
-            distribution: Distribution1d::new(&values),
+            cumulative: starts::cumulative(&values),
             values,
         })
     }
@@ -95,10 +141,11 @@ impl Bootstrap {
         self.values[sample * self.targets + target]
     }
 
-    /// The state (i, d) chosen by `u` in [0, 1), in proportion to f.
-    pub fn choose(&self, u: f32) -> (usize, usize) {
-        // `new` guarantees a positive total, so sampling succeeds.
-        let (index, _, _) = self.distribution.sample(u).unwrap_or((0, 0.0, 0.0));
+    /// The start state (i, d) of chain `k` of `chains`: systematic resampling in proportion to f,
+    /// with the offset of [`starts::offset`] under the bootstrap's seed.
+    pub fn start(&self, chains: usize, k: usize) -> (usize, usize) {
+        // `new` guarantees a positive total, so the chosen state has positive f.
+        let index = starts::systematic(&self.cumulative, chains, starts::offset(self.seed), k);
         (index / self.targets, index % self.targets)
     }
 
@@ -115,7 +162,8 @@ impl Bootstrap {
             return Err(MltError::TargetCount { expected: self.targets, found: targets.len() });
         }
         let index = sample * self.targets + target;
-        let mut ps = PrimarySample::new(derive_seed(self.seed, SeedDomain::Bootstrap, index as u64), settings.sigma as f64);
+        let mut ps =
+            PrimarySample::new(derive_seed(self.seed, SeedDomain::Bootstrap, index as u64), settings.sigma as f64);
         ps.start_iteration(true);
         let e = targets[target].evaluate(&mut ps);
         ps.accept();

@@ -2,8 +2,9 @@
 //!
 //! A chain holds a [`PrimarySample`], the [`Evaluation`] of its current state, the index of the
 //! target it runs on (fixed for its life: multiplexing over path depths) and its own PCG32 for its
-//! decisions (which bootstrap state to start from, large or small step, accept or not), keyed by
-//! (seed, chain index) and separate from the bootstrap's and from its sample's mutation generator.
+//! decisions (large or small step, accept or not), keyed by (seed, chain index) and separate from
+//! the bootstrap's and from its sample's mutation generator. Its start state comes from the
+//! systematic resampling of the bootstrap ([`crate::starts`]).
 //!
 //! A step proposes a large step with probability `large_step_prob`, else a small one, and evaluates
 //! it. Invalid proposals (f NaN, infinite or negative) are counted and rejected, never splatted.
@@ -20,11 +21,11 @@ use crate::error::MltError;
 use crate::mutation::uniform_f64;
 use crate::primary_sample::{PrimarySample, SampleSnapshot};
 use crate::seeds::pcg;
-use pathspace::sampling::{derive_seed, SeedDomain};
 use crate::settings::MltSettings;
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::sampling::{derive_seed, SeedDomain};
 use rand_pcg::Pcg32;
 use serde::{Deserialize, Serialize};
 
@@ -114,27 +115,27 @@ pub struct Chain {
 }
 
 impl Chain {
-    /// The bootstrap state (i, d) chain `index` starts from, and its decision generator after the
-    /// choice (cheap: nothing is evaluated).
-    fn choose_start(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> (Pcg32, (usize, usize)) {
-        let mut rng = pcg(derive_seed(settings.seed, SeedDomain::ChainDecisions, index as u64));
-        let start = bootstrap.choose(uniform_f64(&mut rng) as f32);
-        (rng, start)
+    /// The bootstrap state (i, d) chain `index` starts from (cheap: nothing is evaluated).
+    pub fn start_of(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> (usize, usize) {
+        bootstrap.start(settings.chains, index)
     }
 
     /// The target (path depth) chain `index` will run on, without starting it.
     pub fn start_target(bootstrap: &Bootstrap, settings: &MltSettings, index: usize) -> usize {
-        Self::choose_start(bootstrap, settings, index).1 .1
+        Self::start_of(bootstrap, settings, index).1
     }
 
-    /// Chain `index`: draws its bootstrap start state in proportion to f and rebuilds it.
+    /// Chain `index`: takes its bootstrap start state (systematic resampling in proportion to f) and
+    /// rebuilds it; its decision and mutation streams are its own, keyed by its index, so chains on
+    /// the same start diverge from their first step.
     pub fn start<T: Target>(
         targets: &[T],
         bootstrap: &Bootstrap,
         settings: &MltSettings,
         index: usize,
     ) -> Result<Self, MltError> {
-        let (rng, (i, d)) = Self::choose_start(bootstrap, settings, index);
+        let rng = pcg(derive_seed(settings.seed, SeedDomain::ChainDecisions, index as u64));
+        let (i, d) = Self::start_of(bootstrap, settings, index);
         let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
         sample.reseed(derive_seed(settings.seed, SeedDomain::ChainMutations, index as u64));
         Ok(Self { index, target: d, start: (i, d), sample, current, rng, steps: 0, stats: ChainStats::default() })

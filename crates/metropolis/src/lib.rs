@@ -7,8 +7,9 @@
 //!
 //! 1. [`Bootstrap::new`] evaluates N fresh states per target and estimates the normalisation b (the
 //!    integral of f over primary sample space, summed over targets) with its standard error.
-//! 2. [`ChainSet::start`] starts each chain from a bootstrap state drawn in proportion to f, rebuilt
-//!    from its seed and checked against the bootstrap value.
+//! 2. [`ChainSet::start`] starts each chain from a bootstrap state taken in proportion to f by
+//!    systematic resampling ([`starts`]), rebuilt from its seed and checked against the bootstrap
+//!    value.
 //! 3. [`ChainSet::run`] runs a round of mutations on every chain in parallel and returns exact,
 //!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
 //!
@@ -32,9 +33,10 @@ mod run;
 mod seeds;
 mod settings;
 mod splat_sums;
+pub mod starts;
 mod target;
 
-pub use bootstrap::{Bootstrap, Estimate};
+pub use bootstrap::{Bootstrap, Estimate, Spread};
 pub use chain::{replay, Chain, ChainState, ChainStats};
 pub use direct::{direct_spp_for, DirectPass, DirectState, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_PATHS};
 pub use error::MltError;
@@ -42,8 +44,8 @@ pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState, STREAMS};
 pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{
-    calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,
-    ChainsResult,
+    calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, start_sharing, target_weights,
+    ChainSet, ChainsResult,
 };
 pub use settings::MltSettings;
 pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};

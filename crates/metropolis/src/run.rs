@@ -93,9 +93,9 @@ pub struct ChainSet {
 /// Splat weight of the chains of each target: (b_d / b) / (n_d / n), where n_d of the n chains of
 /// the whole render (every shard) run on target d.
 ///
-/// Chains choose their target at random in proportion to the bootstrap's f, so the share of chains
-/// on a target differs from its share of b by the noise of that draw (about 3% for a target holding
-/// half the light with 1000 chains, far more for rare depths). Scaling each target's splats by this
+/// Chains take their start, and so their target, by systematic resampling of the bootstrap in
+/// proportion to f, so the share of chains on a target differs from its share of b by less than one
+/// chain (far more, relatively, for rare depths). Scaling each target's splats by this
 /// weight calibrates every target by its own b_d and mutation count, which removes that noise from
 /// the image; the sum of the weights times n_d / n is exactly 1, so the image formula
 /// b · pixels / mutations · splat sum is unchanged. A target with no chain gets weight 0: its share
@@ -126,6 +126,12 @@ pub fn chains_per_target(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<u
         counts[Chain::start_target(bootstrap, settings, i)] += 1;
     }
     counts
+}
+
+/// How the render's chains (every shard) share their start states.
+pub fn start_sharing(bootstrap: &Bootstrap, settings: &MltSettings) -> crate::starts::StartSharing {
+    let starts = (0..settings.chains).map(|i| Chain::start_of(bootstrap, settings, i));
+    crate::starts::StartSharing::of(starts, bootstrap.targets)
 }
 
 /// Share of b carried by targets that no chain runs on (and that is therefore missing).

@@ -1,4 +1,5 @@
-//! The report written beside every Metropolis image (`out.report.txt`, also printed): normalisation,
+//! The report written beside every Metropolis image (`out.report.txt`, also printed): normalisation
+//! (per depth b, its error, effective sample size and largest sample's share), chain starts shared,
 //! acceptance, rejected proposals, the direct pass, timings, and the convergence check over
 //! independent groups of chains (R-hat and the error image, computed by
 //! [`metropolis::render::diagnostics`]).
@@ -84,11 +85,8 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
         "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
         bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
     );
-    for (t, e) in targets.iter().zip(&bootstrap.per_target) {
-        if let (Some(d), true) = (t.depth(), targets.len() > 1) {
-            let _ = writeln!(text, "  b[depth {d:>2}]    {:.6e} +- {:.2e}", e.mean, e.std_error);
-        }
-    }
+    normalisation(text, session);
+    starts(text, session);
     let _ = writeln!(
         text,
         "mutations        {} ({:.1} per pixel), {:.3} M/s",
@@ -107,6 +105,49 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
         depths(text, session, &session.stats_per_target());
     }
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
+}
+
+/// What b rests on: per depth, b_d with its standard error, the effective sample size
+/// (sum f)^2 / sum f^2 of its bootstrap samples and the largest sample's share of their sum.
+fn normalisation(text: &mut String, session: &Session) {
+    let (targets, bootstrap) = (session.targets(), session.bootstrap().expect("light"));
+    let rel = |e: &metropolis::Estimate| if e.mean > 0.0 { 100.0 * e.std_error / e.mean } else { 0.0 };
+    for (t, (e, sp)) in targets.iter().zip(bootstrap.per_target.iter().zip(&bootstrap.spread)) {
+        let name = match (t.depth(), targets.len() > 1) {
+            (Some(d), true) => format!("  b[depth {d:>2}]    "),
+            _ => "  b samples      ".to_string(),
+        };
+        let _ = writeln!(
+            text,
+            "{name}{:.6e} +- {:.2e} ({:.1}%), effective samples {:.1}, largest sample {:.4} of the sum",
+            e.mean,
+            e.std_error,
+            rel(e),
+            sp.effective_samples(),
+            sp.largest_share()
+        );
+    }
+}
+
+/// How many chains share a start state (systematic resampling of the bootstrap), overall and per
+/// depth.
+fn starts(text: &mut String, session: &Session) {
+    let (settings, bootstrap) = (&session.config().settings, session.bootstrap().expect("light"));
+    let sharing = metropolis::start_sharing(bootstrap, settings);
+    let _ = writeln!(
+        text,
+        "chain starts     {} distinct of {} chains, at most {} chains on one start",
+        sharing.distinct, sharing.chains, sharing.largest
+    );
+    if session.targets().len() > 1 {
+        let per: Vec<String> = session
+            .targets()
+            .iter()
+            .zip(&sharing.per_target)
+            .filter_map(|(t, &(c, d, l))| t.depth().filter(|_| c > 0).map(|depth| format!("{depth}: {d}/{c} max {l}")))
+            .collect();
+        let _ = writeln!(text, "  starts/depth   distinct/chains, most on one: {}", per.join(", "));
+    }
 }
 
 /// The per-depth lines of a multiplexed render.

@@ -10,4 +10,5 @@ mod errors;
 mod histogram;
 mod lazy;
 mod session;
+mod starts;
 mod stats;

@@ -1,7 +1,7 @@
 //! The seed of every generator in Caustic, derived from (render seed, domain, index) by one function,
 //! [`derive_seed`]. Domains keep generators apart whose indices coincide: pixel `p`'s sample `k`, the
 //! Metropolis direct pass's sample of the same pixel, bootstrap state `i`, chain `i`'s decisions and
-//! its mutations all draw different numbers. Nothing seeds itself from the clock or from entropy, so
+//! its mutations, and the offset of the chains' starts all draw different numbers. Nothing seeds itself from the clock or from entropy, so
 //! the same render seed gives the same image at any thread count and under any split into shards.
 
 /// Where a generator's numbers are used.
@@ -19,6 +19,8 @@ pub enum SeedDomain {
     DirectPass = 5,
     /// A benchmark's reference render, kept apart from the render it is compared with; index 0.
     Reference = 6,
+    /// The one offset of the systematic resampling of Metropolis chain starts; index 0.
+    ChainStarts = 7,
 }
 
 /// SplitMix64 finaliser: a bijection of u64 that scatters neighbouring inputs.
@@ -64,6 +66,7 @@ mod tests {
             SeedDomain::PixelSample,
             SeedDomain::DirectPass,
             SeedDomain::Reference,
+            SeedDomain::ChainStarts,
         ];
         for d in domains {
             for i in 0..1000 {

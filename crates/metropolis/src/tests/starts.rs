@@ -1,0 +1,79 @@
+//! Chain starts by systematic resampling: chains that share a start diverge, every shard takes the
+//! same starts, and a multiplexed render started this way is still calibrated to the targets.
+
+use super::stats::hotelling;
+use crate::analytic::Analytic;
+use crate::{run_chains, start_sharing, Bootstrap, Chain, ChainSet, MltSettings};
+use pathspace::stats::SIGNIFICANCE;
+
+#[test]
+fn chains_sharing_a_start_diverge() {
+    let target = Analytic::peaks_2d(5);
+    let targets = [&target];
+    // Few bootstrap states for many chains: most starts are shared.
+    let settings = MltSettings { chains: 64, bootstrap: 8, seed: 3, ..Default::default() };
+    let boot = Bootstrap::new(&targets, &settings).unwrap();
+    let sharing = start_sharing(&boot, &settings);
+    assert!(sharing.largest > 1 && sharing.distinct < settings.chains, "{sharing:?}");
+    let set = ChainSet::start(&targets, &boot, &settings, 0..settings.chains).unwrap();
+    let chains = set.chains();
+    let (a, b) = (0..chains.len())
+        .flat_map(|i| (i + 1..chains.len()).map(move |j| (i, j)))
+        .find(|&(i, j)| chains[i].start_state() == chains[j].start_state())
+        .expect("two chains on one start");
+    let (mut x, mut y) = (chains[a].clone(), chains[b].clone());
+    assert_eq!(x.current().f.to_bits(), y.current().f.to_bits(), "a shared start is one state");
+    let mut differ = 0;
+    for _ in 0..50 {
+        x.step(&target, &settings, &mut |_, _| {});
+        y.step(&target, &settings, &mut |_, _| {});
+        differ += usize::from(x.sample().snapshot() != y.sample().snapshot());
+    }
+    // Independent streams: after a few steps the two chains are never in the same state again.
+    assert!(differ >= 45, "chains {a} and {b} on one start moved apart in only {differ} of 50 steps");
+}
+
+#[test]
+fn every_shard_takes_the_starts_of_the_single_run() {
+    let target = Analytic::peaks_1d(8);
+    let targets = [&target];
+    let settings = MltSettings { chains: 40, bootstrap: 100, seed: 9, ..Default::default() };
+    let boot = Bootstrap::new(&targets, &settings).unwrap();
+    let all = ChainSet::start(&targets, &boot, &settings, 0..40).unwrap();
+    let shard = ChainSet::start(&targets, &boot, &settings, 13..29).unwrap();
+    for c in shard.chains() {
+        assert_eq!(c.start_state(), all.chains()[c.index()].start_state());
+        assert_eq!(c.start_state(), Chain::start_of(&boot, &settings, c.index()));
+    }
+}
+
+/// Hotelling's T² of a multiplexed render (two targets on one film, each calibrated by its own
+/// b_d through the target weights) against the sum of the targets' bin integrals. The targets carry
+/// similar shares of b, so each always has chains (a target without chains is missing from the
+/// image, which the report says: a known loss, not what this tests).
+#[test]
+fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
+    let (peaks, half) = (Analytic::peaks_1d(10), Analytic::half_zero_1d(10));
+    let targets = [&peaks, &half];
+    let expected: Vec<f64> = peaks.bin_integrals().iter().zip(half.bin_integrals()).map(|(a, b)| a + b).collect();
+    let (w, h) = peaks.film_size();
+    let pixels = (w * h) as u64;
+    let hist: Vec<Vec<f64>> = (0..60u64)
+        .map(|g| {
+            let settings = MltSettings {
+                chains: 24,
+                bootstrap: 2000,
+                mutations_per_pixel: 24_000 / pixels,
+                seed: 700 + g,
+                ..Default::default()
+            };
+            let total = settings.total_mutations(pixels);
+            let boot = Bootstrap::new(&targets, &settings).unwrap();
+            let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
+            result.image(boot.b.mean, total).iter().map(|c| c.y as f64 / pixels as f64).collect()
+        })
+        .collect();
+    let (t2, p) = hotelling(&hist, &expected);
+    eprintln!("multiplexed: {} bins, 60 renders, T² = {t2:.2}, p = {p:.4}", expected.len());
+    assert!(p >= SIGNIFICANCE, "calibrated histogram differs from the targets: T² = {t2}, p = {p}");
+}

@@ -13,6 +13,7 @@ mod plot;
 pub mod refs;
 mod resummarize;
 mod scenes;
+mod spread;
 mod summary;
 pub mod trade;
 

@@ -1,7 +1,7 @@
 //! The summary of `caustic trade` (`summary.md`), made from the ladder's rows: each integrator's
 //! curve of error against time, the time it needs to reach the path tracer's error at its longest
 //! budget (interpolated on the log-log curve, or extrapolated along 1 / time), the ratios, and the
-//! log-log slope of each curve.
+//! log-log slope of each curve, and the spread of the error over the seeds ([`super::spread`]).
 
 use super::trade::Row;
 use crate::integrator::Integrator;
@@ -162,8 +162,8 @@ pub fn summary_table(sums: &[Summary]) -> String {
     s
 }
 
-/// Writes `dir/summary.md` (the time-to-error table and the convergence table) for the scenes'
-/// rows, each with its reference's estimated error, and prints both.
+/// Writes `dir/summary.md` (the time-to-error table, the convergence table and the spread over
+/// seeds) for the scenes' rows, each with its reference's estimated error, and prints them.
 pub fn write_summary(
     dir: &Path,
     scenes: &[(String, Option<f64>, Vec<Row>)],
@@ -172,11 +172,13 @@ pub fn write_summary(
     let sums: Vec<Summary> = scenes.iter().filter_map(|(name, _, rows)| summarize(name, rows, integrators)).collect();
     let table = summary_table(&sums);
     let slopes = slope_table(scenes, integrators);
-    std::fs::write(dir.join("summary.md"), format!("{table}\n{slopes}"))?;
+    let spread = super::spread::spread_table(scenes, integrators);
+    std::fs::write(dir.join("summary.md"), format!("{table}\n{slopes}\nspread over seeds:\n\n{spread}"))?;
     println!("time to reach the path tracer's error at its longest budget:\n{table}");
     println!(
         "log-log slope of the error from an eighth of the longest budget on (-1: the Monte Carlo rate):\n{slopes}"
     );
+    println!("spread over seeds (mean relative MSE at the longest budget, largest over smallest seed):\n{spread}");
     Ok(())
 }
 

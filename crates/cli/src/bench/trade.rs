@@ -52,8 +52,8 @@ pub struct RunArgs {
     /// Time budgets in seconds, comma-separated.
     #[arg(long, default_value = "1,2,4,8,16,32")]
     pub budgets: String,
-    /// Seeds per budget.
-    #[arg(long, default_value_t = 3)]
+    /// Seeds per budget (the summary gives the spread over them: largest over smallest error).
+    #[arg(long, default_value_t = 5)]
     pub seeds: u32,
     /// Integrators, comma-separated (pt, bdpt, mlt).
     #[arg(long, default_value = "pt,bdpt,mlt")]

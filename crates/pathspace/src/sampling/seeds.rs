@@ -9,7 +9,7 @@
 pub enum SeedDomain {
     /// The primary sample of Metropolis bootstrap state `i * targets + d`.
     Bootstrap = 1,
-    /// A Metropolis chain's decisions: its start state, large or small steps, acceptance.
+    /// A Metropolis chain's decisions: large or small steps, acceptance.
     ChainDecisions = 2,
     /// A Metropolis chain's primary-sample mutations after its start state was rebuilt.
     ChainMutations = 3,

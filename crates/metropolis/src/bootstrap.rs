@@ -91,7 +91,9 @@ pub struct Bootstrap {
     pub invalid: u64,
     /// f of state i * D + d (0 for invalid states).
     values: Vec<f32>,
-    /// Inclusive prefix sums of `values`, for the systematic resampling of starts.
+    /// Inclusive prefix sums of `values` taken target by target (state (i, d) at position d N + i),
+    /// for the systematic resampling of starts: each target's states are one interval, so a target
+    /// gets floor or ceil of its share of the chains as well as each state.
     cumulative: Vec<f64>,
 }
 
@@ -131,7 +133,7 @@ impl Bootstrap {
             per_target,
             spread,
             invalid,
-            cumulative: starts::cumulative(&values),
+            cumulative: starts::cumulative(&by_target(&values, d)),
             values,
         })
     }
@@ -145,8 +147,8 @@ impl Bootstrap {
     /// with the offset of [`starts::offset`] under the bootstrap's seed.
     pub fn start(&self, chains: usize, k: usize) -> (usize, usize) {
         // `new` guarantees a positive total, so the chosen state has positive f.
-        let index = starts::systematic(&self.cumulative, chains, starts::offset(self.seed), k);
-        (index / self.targets, index % self.targets)
+        let position = starts::systematic(&self.cumulative, chains, starts::offset(self.seed), k);
+        (position % self.samples, position / self.samples)
     }
 
     /// Rebuilds bootstrap state (i, d) from its key: the primary sample after its one accepted
@@ -174,6 +176,11 @@ impl Bootstrap {
         }
         Ok((ps, e))
     }
+}
+
+/// `values` (state (i, d) at i D + d) reordered target by target (state (i, d) at d N + i).
+fn by_target(values: &[f32], targets: usize) -> Vec<f32> {
+    (0..targets).flat_map(|d| values.iter().skip(d).step_by(targets).copied()).collect()
 }
 
 /// Evaluates bootstrap state `index` = i * D + d.

@@ -1,10 +1,10 @@
 //! Chain starts by systematic (stratified) resampling of the bootstrap, and how many chains share one.
 //!
 //! The n chains of a render (every shard) take the bootstrap states at the points (k + u) / n of the
-//! cumulative weights (k the chain index), with one offset u in [0, 1) from
-//! [`SeedDomain::ChainStarts`]: every shard computes the same starts from the seed alone. A state of
-//! weight w out of W gets floor(n w / W) or ceil(n w / W) chains, never the many more that
-//! independent draws give a bright state by chance. Chains on the same start still diverge: each
+//! cumulative weights (k the chain index; the bootstrap orders its states target by target), with
+//! one offset u in [0, 1) from [`SeedDomain::ChainStarts`]: every shard computes the same starts from
+//! the seed alone. A state, or a target, of weight w out of W gets floor(n w / W) or ceil(n w / W)
+//! chains, never the many more (or none) that independent draws give by chance. Chains on the same start still diverge: each
 //! has its own decision and mutation streams, keyed by its index.
 
 use pathspace::sampling::{derive_seed, SeedDomain};

@@ -47,6 +47,20 @@ fn every_shard_takes_the_starts_of_the_single_run() {
     }
 }
 
+#[test]
+fn each_target_gets_floor_or_ceil_of_its_share_of_the_chains() {
+    let targets = [Analytic::peaks_1d(8), Analytic::step_1d(8), Analytic::half_zero_1d(8), Analytic::peaks_2d(4)];
+    for (chains, seed) in [(10usize, 1u64), (37, 2), (1000, 3)] {
+        let settings = MltSettings { chains, bootstrap: 500, seed, ..Default::default() };
+        let boot = Bootstrap::new(&targets, &settings).unwrap();
+        let counts = crate::chains_per_target(&boot, &settings);
+        for (d, (&c, e)) in counts.iter().zip(&boot.per_target).enumerate() {
+            let share = chains as f64 * e.mean / boot.b.mean;
+            assert!((c as f64 - share).abs() < 1.0 + 1e-9, "target {d}: {c} chains for a share of {share}");
+        }
+    }
+}
+
 /// Hotelling's T² of a multiplexed render (two targets on one film, each calibrated by its own
 /// b_d through the target weights) against the sum of the targets' bin integrals. The targets carry
 /// similar shares of b, so each always has chains (a target without chains is missing from the

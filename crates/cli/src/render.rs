@@ -118,12 +118,21 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         return f;
     }
     let m = &a.mlt;
-    f.with("mlt target", m.mlt_target)
+    let f = f
+        .with("mlt target", m.mlt_target)
         .with("chains", m.chains)
         .with("bootstrap", m.bootstrap)
         .with("large step probability", m.large_step_prob)
         .with("sigma", m.sigma)
-        .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""))
+        .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""));
+    // Multiplexed chains keep the fingerprint they always had.
+    if m.mlt_estimator == metropolis::Estimator::Chains {
+        return f;
+    }
+    f.with("mlt estimator", m.mlt_estimator)
+        .with("erpt chain length", m.erpt_chain_length)
+        .with("erpt max chains", m.erpt_max_chains)
+        .with("erpt chains per seed", m.erpt_chains_per_seed)
 }
 
 /// A render's scene and settings, checked, with the checkpoint it resumes from.

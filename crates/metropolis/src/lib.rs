@@ -24,6 +24,7 @@ pub mod analytic;
 mod bootstrap;
 mod chain;
 pub mod direct;
+pub mod erpt;
 mod error;
 mod mutation;
 mod primary_sample;
@@ -45,7 +46,7 @@ pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, target_weights, ChainSet,
     ChainsResult,
 };
-pub use settings::MltSettings;
+pub use settings::{Estimator, MltSettings};
 pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};
 

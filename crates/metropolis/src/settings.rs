@@ -9,6 +9,10 @@
 //! | `sigma` | standard deviation of a small step in primary sample space | 0.01 |
 //! | `seed` | global seed of every generator | 0 |
 //! | `direct_ratio` | samples per pixel of the [direct pass](crate::direct) per mutation per pixel | 1 |
+//! | `estimator` | `Chains` (multiplexed chains normalised by b) or `Erpt` ([energy redistribution](crate::erpt)) | `Chains` |
+//! | `erpt_chain_length` | small steps of each energy-redistribution chain | 100 |
+//! | `erpt_max_chains` | most chains one energy-redistribution seed starts | 16 |
+//! | `erpt_chains_per_seed` | chains per seed on average (sets the deposit quantum) | 1 |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -21,11 +25,53 @@
 //!     sigma: 0.01,
 //!     seed: 0,
 //!     direct_ratio: 1.0,
+//!     estimator: Chains,
+//!     erpt_chain_length: 100,
+//!     erpt_max_chains: 16,
+//!     erpt_chains_per_seed: 1.0,
 //! )
 //! ```
 
 use crate::error::MltError;
 use serde::{Deserialize, Serialize};
+
+/// How the Metropolis stage estimates the image.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+pub enum Estimator {
+    /// Multiplexed chains started from the bootstrap and normalised by its b.
+    #[default]
+    Chains,
+    /// Energy redistribution (Cline, Talbot and Egbert 2005): independent seeds, each spawning short
+    /// chains that carry its own energy; see [`crate::erpt`].
+    Erpt,
+}
+
+impl Estimator {
+    /// Every estimator.
+    pub const ALL: [Estimator; 2] = [Estimator::Chains, Estimator::Erpt];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::Chains => "chains",
+            Estimator::Erpt => "erpt",
+        }
+    }
+}
+
+impl std::fmt::Display for Estimator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Estimator {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| format!("unknown estimator {s:?}"))
+    }
+}
 
 /// Metropolis settings; see the module documentation for the defaults.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
@@ -47,6 +93,16 @@ pub struct MltSettings {
     /// Default 1: a direct sample costs a fraction of a mutation (on `ring`, 0.5, 2 and 8 gave
     /// relative errors 0.049, 0.053 and 0.088 after 8 s: the chains' error dominates).
     pub direct_ratio: f64,
+    /// The estimator. Default [`Estimator::Chains`].
+    pub estimator: Estimator,
+    /// Small steps of each energy-redistribution chain. Default 100.
+    pub erpt_chain_length: u32,
+    /// Most chains one energy-redistribution seed starts (a brighter seed's chains deposit more
+    /// each). Default 16.
+    pub erpt_max_chains: u32,
+    /// Chains an energy-redistribution seed starts on average, before the cap: the deposit quantum
+    /// is b / (targets x this). Default 1.
+    pub erpt_chains_per_seed: f64,
 }
 
 impl Default for MltSettings {
@@ -59,6 +115,10 @@ impl Default for MltSettings {
             sigma: 0.01,
             seed: 0,
             direct_ratio: 1.0,
+            estimator: Estimator::Chains,
+            erpt_chain_length: 100,
+            erpt_max_chains: 16,
+            erpt_chains_per_seed: 1.0,
         }
     }
 }
@@ -81,6 +141,12 @@ impl MltSettings {
         }
         if !(self.direct_ratio > 0.0 && self.direct_ratio.is_finite()) {
             return bad("direct_ratio must be positive and finite");
+        }
+        if self.erpt_chain_length == 0 || self.erpt_max_chains == 0 {
+            return bad("erpt_chain_length and erpt_max_chains must be at least 1");
+        }
+        if !(self.erpt_chains_per_seed > 0.0 && self.erpt_chains_per_seed.is_finite()) {
+            return bad("erpt_chains_per_seed must be positive and finite");
         }
         Ok(())
     }
@@ -110,6 +176,9 @@ mod tests {
         assert!(MltSettings { chains: 0, ..Default::default() }.validate().is_err());
         assert!(MltSettings { direct_ratio: 0.0, ..Default::default() }.validate().is_err());
         assert!(MltSettings { direct_ratio: f64::NAN, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { erpt_chain_length: 0, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { erpt_chains_per_seed: 0.0, ..Default::default() }.validate().is_err());
+        assert_eq!("erpt".parse::<Estimator>(), Ok(Estimator::Erpt));
         assert!(MltSettings::default().validate().is_ok());
     }
 }

@@ -3,6 +3,7 @@
 //! files, the image and its report. The session owns the bootstrap, the chain groups, the rounds,
 //! the direct pass and the calibration.
 
+pub mod erpt_report;
 pub mod report;
 pub mod shard;
 
@@ -14,7 +15,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use indicatif::ProgressBar;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState, Shard};
-use metropolis::{MltSettings, MltTarget};
+use metropolis::{Estimator, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
 use std::path::Path;
@@ -24,6 +25,12 @@ use std::time::{Duration, Instant};
 pub fn target_parser() -> impl TypedValueParser<Value = MltTarget> {
     PossibleValuesParser::new(MltTarget::ALL.map(MltTarget::name))
         .map(|s| s.parse::<MltTarget>().expect("a possible value"))
+}
+
+/// The command-line values of `--mlt-estimator`: the estimators' own names.
+pub fn estimator_parser() -> impl TypedValueParser<Value = Estimator> {
+    PossibleValuesParser::new(Estimator::ALL.map(Estimator::name))
+        .map(|s| s.parse::<Estimator>().expect("a possible value"))
 }
 
 /// Metropolis options of `caustic render`; every default is [`MltSettings::default`]'s.
@@ -51,6 +58,19 @@ pub struct MltArgs {
     /// per pixel beside the chains) per mutation per pixel.
     #[arg(long, default_value_t = MltSettings::default().direct_ratio)]
     pub direct_ratio: f64,
+    /// Metropolis estimator: multiplexed chains normalised by the bootstrap, or energy
+    /// redistribution (seeds spawning short chains that carry their own energy).
+    #[arg(long, default_value_t = MltSettings::default().estimator, value_parser = estimator_parser())]
+    pub mlt_estimator: Estimator,
+    /// Small steps of each energy-redistribution chain (`--mlt-estimator erpt`).
+    #[arg(long, default_value_t = MltSettings::default().erpt_chain_length)]
+    pub erpt_chain_length: u32,
+    /// Most chains one energy-redistribution seed starts.
+    #[arg(long, default_value_t = MltSettings::default().erpt_max_chains)]
+    pub erpt_max_chains: u32,
+    /// Chains an energy-redistribution seed starts on average (sets the deposit quantum).
+    #[arg(long, default_value_t = MltSettings::default().erpt_chains_per_seed)]
+    pub erpt_chains_per_seed: f64,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -71,6 +91,10 @@ impl MltArgs {
             sigma: self.sigma,
             seed,
             direct_ratio: self.direct_ratio,
+            estimator: self.mlt_estimator,
+            erpt_chain_length: self.erpt_chain_length,
+            erpt_max_chains: self.erpt_max_chains,
+            erpt_chains_per_seed: self.erpt_chains_per_seed,
         }
     }
 }

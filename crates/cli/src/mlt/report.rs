@@ -24,7 +24,10 @@ pub fn write(job: &Job, session: &Session) -> Result<()> {
     let error_path = job.output.with_extension("error.exr");
     job.write_image(&error_path, &diagnostics.error)?;
     let mut text = String::new();
-    chains(&mut text, job, session);
+    match session.erpt_state() {
+        Some(e) => super::erpt_report::lines(&mut text, job, session, e),
+        None => chains(&mut text, job, session),
+    }
     direct(&mut text, session);
     let pixels = job.pixels();
     let _ = writeln!(

@@ -43,6 +43,7 @@
 pub mod calibrate;
 pub mod config;
 pub mod diagnostics;
+mod erpt_run;
 mod outputs;
 pub mod schedule;
 pub mod session;

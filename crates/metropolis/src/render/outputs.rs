@@ -42,6 +42,9 @@ impl<'a> Session<'a> {
 
     /// Time the chains took, from [`start`](Self::start) to the end of [`run`](Self::run).
     pub fn chain_time(&self) -> Duration {
+        if let Some(e) = &self.erpt {
+            return e.time;
+        }
         self.chains.as_ref().map_or(Duration::ZERO, |c| c.time)
     }
 
@@ -62,21 +65,33 @@ impl<'a> Session<'a> {
 
     /// Rounds run (resumed ones included).
     pub fn rounds_done(&self) -> u64 {
+        if let Some(e) = &self.erpt {
+            return e.rounds;
+        }
         self.chains.as_ref().map_or(0, |c| c.round)
     }
 
     /// One past the last round of the plan (`u64::MAX` under a time budget).
     pub fn planned_rounds(&self) -> u64 {
+        if let Some(e) = &self.erpt {
+            return e.goal.map_or(u64::MAX, |g| e.rounds + (g - e.state.seeds).div_ceil(e.chunk));
+        }
         self.chains.as_ref().map_or(0, |c| c.plan.rounds)
     }
 
     /// True once every planned round has run.
     pub fn is_complete(&self) -> bool {
+        if let Some(e) = &self.erpt {
+            return e.is_complete();
+        }
         self.chains.as_ref().is_none_or(|c| c.round >= c.plan.rounds)
     }
 
     /// Mutations run so far over every chain of the render (shards included).
     pub fn all_mutations(&self) -> u64 {
+        if let Some(e) = &self.erpt {
+            return e.mutations();
+        }
         self.chains.as_ref().map_or(0, |c| c.all_mutations)
     }
 
@@ -94,6 +109,9 @@ impl<'a> Session<'a> {
     pub fn chains_image(&self) -> Vec<Rgb> {
         let (w, h) = (self.scene.camera.width, self.scene.camera.height);
         let Ok(bootstrap) = &self.bootstrap else { return vec![Rgb::ZERO; w as usize * h as usize] };
+        if let Some(e) = &self.erpt {
+            return e.state.image();
+        }
         let total = self.chains_result();
         let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
         calibrate(&total.sums, bootstrap.b.mean, mutations, None)
@@ -103,6 +121,10 @@ impl<'a> Session<'a> {
     /// mutations its chains ran, a whole render by all) plus the direct pass's.
     pub fn image(&self) -> Vec<Rgb> {
         let Ok(bootstrap) = &self.bootstrap else { return self.direct.image() };
+        if let Some(e) = &self.erpt {
+            let direct = self.direct.image();
+            return e.state.image().iter().zip(&direct).map(|(c, d)| *c + *d).collect();
+        }
         let total = self.chains_result();
         let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
         calibrate(&total.sums, bootstrap.b.mean, mutations, Some(&self.direct.image()))
@@ -111,6 +133,9 @@ impl<'a> Session<'a> {
     /// The resumable state after the rounds run so far (None before [`start`](Self::start) or
     /// without light).
     pub fn state(&self) -> Option<SessionState> {
+        if self.erpt.is_some() {
+            return self.erpt_session_state();
+        }
         let (c, b) = (self.chains.as_ref()?, self.bootstrap.as_ref().ok()?);
         Some(SessionState {
             schedule: c.plan.schedule(),
@@ -119,17 +144,27 @@ impl<'a> Session<'a> {
             b: b.b.mean,
             groups: c.groups.iter().map(|g| g.state()).collect(),
             direct: Some(self.direct.state()),
+            erpt: None,
         })
     }
 
     /// R-hat over the chain groups, and the error image: the chains' standard error from the
     /// groups' spread combined with the direct pass's from its samples' spread.
     pub fn diagnostics(&self) -> Diagnostics {
+        if let Some(e) = &self.erpt {
+            let mut d = Diagnostics::new(&[], &e.state.group_images());
+            d.groups = e.state.groups.len();
+            return self.with_direct_error(d);
+        }
         let groups = self.chains.iter().flat_map(|c| &c.groups);
         let b = self.bootstrap.as_ref().map_or(0.0, |b| b.b.mean);
         let series: Vec<Vec<[f64; 5]>> = groups.clone().map(|g| g.series.clone()).collect();
         let images: Vec<Vec<Rgb>> = groups.map(|g| g.result.image(b, g.result.mutations)).collect();
-        let mut d = Diagnostics::new(&series, &images);
+        self.with_direct_error(Diagnostics::new(&series, &images))
+    }
+
+    /// `d` with the direct pass's standard error added to its error image.
+    fn with_direct_error(&self, mut d: Diagnostics) -> Diagnostics {
         if self.config.runs_direct() && self.direct.spp() > 0 {
             // The image is the chains' plus the direct pass's, two independent estimates: their
             // variances add.

@@ -21,6 +21,7 @@ use crate::bootstrap::Bootstrap;
 use crate::direct::{direct_spp_for, DirectPass};
 use crate::error::MltError;
 use crate::run::{calibration_scale, ChainSet, ChainsResult};
+use crate::settings::Estimator;
 use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
 use std::time::{Duration, Instant};
@@ -74,6 +75,7 @@ pub struct Session<'a> {
     pub(super) direct_rays: u64,
     budget: Option<Budget>,
     pub(super) chains: Option<Chains>,
+    pub(super) erpt: Option<super::erpt_run::ErptRun>,
     pub(super) interrupted: bool,
 }
 
@@ -103,6 +105,7 @@ impl<'a> Session<'a> {
             direct_rays: 0,
             budget: None,
             chains: None,
+            erpt: None,
             interrupted: false,
         })
     }
@@ -121,6 +124,10 @@ impl<'a> Session<'a> {
     pub fn start(&mut self, budget: Budget, resume: Option<&SessionState>) -> Result<(), MltError> {
         self.budget = Some(budget);
         let Ok(bootstrap) = &self.bootstrap else { return Ok(()) };
+        if self.config.settings.estimator == Estimator::Erpt {
+            let b = bootstrap.b.mean;
+            return self.start_erpt(budget, resume, b);
+        }
         let started = Instant::now();
         let settings = &self.config.settings;
         let ranges = self.config.group_ranges();
@@ -144,14 +151,7 @@ impl<'a> Session<'a> {
             }
             Some(m) => {
                 let groups = restore(m, bootstrap, settings, &ranges)?;
-                if let Some(d) = &m.direct {
-                    let sizes = [(d.sums.width(), d.sums.height()), (d.squares.width(), d.squares.height())];
-                    if sizes != [(w, h); 2] {
-                        return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
-                    }
-                    let (seed, depth) = (settings.seed, self.config.max_depth);
-                    self.direct = DirectPass::from_state(d.clone(), seed, depth);
-                }
+                restore_direct(&mut self.direct, &self.config, (w, h), m)?;
                 let plan = {
                     let chains: Vec<_> = groups.iter().flat_map(|g| g.set.chains()).collect();
                     Plan::resumed(&input, m.schedule, m.rounds, &chains)?
@@ -167,6 +167,9 @@ impl<'a> Session<'a> {
     /// Runs the rounds of the plan (or, without light, the direct pass alone) until they are done,
     /// the time budget is spent, or `observer` asks to stop.
     pub fn run<O: Observer>(&mut self, observer: &mut O) -> Result<(), O::Error> {
+        if self.erpt.is_some() {
+            return self.run_erpt(observer);
+        }
         if self.chains.is_none() {
             if self.config.direct_pass {
                 self.run_direct_only(observer);
@@ -217,6 +220,12 @@ impl<'a> Session<'a> {
         }
     }
 
+    /// Restores the direct pass from a checkpoint.
+    pub(super) fn restore_direct(&mut self, m: &SessionState) -> Result<(), MltError> {
+        let size = (self.scene.camera.width, self.scene.camera.height);
+        restore_direct(&mut self.direct, &self.config, size, m)
+    }
+
     fn run_direct_only<O: Observer>(&mut self, observer: &mut O) {
         let (ratio, scene) = (self.config.settings.direct_ratio, self.scene);
         let pixels = scene.camera.width as u64 * scene.camera.height as u64;
@@ -238,4 +247,21 @@ impl<'a> Session<'a> {
             self.direct.advance_to(scene, next, &Progress::default());
         }
     }
+}
+
+/// The direct pass of checkpoint `m`, checked against the image size `(w, h)`.
+fn restore_direct(
+    direct: &mut DirectPass,
+    config: &SessionConfig,
+    (w, h): (u32, u32),
+    m: &SessionState,
+) -> Result<(), MltError> {
+    if let Some(d) = &m.direct {
+        let sizes = [(d.sums.width(), d.sums.height()), (d.squares.width(), d.squares.height())];
+        if sizes != [(w, h); 2] {
+            return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
+        }
+        *direct = DirectPass::from_state(d.clone(), config.settings.seed, config.max_depth);
+    }
+    Ok(())
 }

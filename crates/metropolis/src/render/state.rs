@@ -45,6 +45,9 @@ pub struct SessionState {
     pub groups: Vec<GroupState>,
     /// The direct pass's samples per pixel and exact sums.
     pub direct: Option<DirectState>,
+    /// The energy-redistribution seeds done and their exact sums (None for multiplexed chains,
+    /// whose `groups` this render then has none of).
+    pub erpt: Option<crate::erpt::ErptState>,
 }
 
 /// One group of chains of a running render: its chains, what they did, and its convergence series.

@@ -6,6 +6,7 @@
 //! never from observed values.
 
 mod determinism;
+mod erpt;
 mod errors;
 mod histogram;
 mod lazy;

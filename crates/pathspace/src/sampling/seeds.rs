@@ -19,6 +19,11 @@ pub enum SeedDomain {
     DirectPass = 5,
     /// A benchmark's reference render, kept apart from the render it is compared with; index 0.
     Reference = 6,
+    /// The primary sample of energy-redistribution seed `j * targets + d`.
+    ErptSeed = 7,
+    /// An energy-redistribution seed's chains: their number, decisions and mutations; index as
+    /// [`SeedDomain::ErptSeed`].
+    ErptChain = 8,
 }
 
 /// SplitMix64 finaliser: a bijection of u64 that scatters neighbouring inputs.
@@ -64,6 +69,8 @@ mod tests {
             SeedDomain::PixelSample,
             SeedDomain::DirectPass,
             SeedDomain::Reference,
+            SeedDomain::ErptSeed,
+            SeedDomain::ErptChain,
         ];
         for d in domains {
             for i in 0..1000 {

@@ -8,6 +8,7 @@ mod common;
 mod degenerate;
 mod determinism;
 mod direct_light;
+mod erpt;
 mod extreme_ior;
 mod extreme_metropolis;
 mod extreme_roughness;

@@ -38,7 +38,8 @@ fn histogram(state: &ErptState) -> Vec<f64> {
 fn check(name: &str, target: &Analytic, runs: u64, seed: u64, alpha: f64) {
     let expected = target.bin_integrals();
     let live: Vec<usize> = (0..expected.len()).filter(|&j| expected[j] > 0.0).collect();
-    let hists: Vec<Vec<f64>> = (0..runs).map(|k| histogram(&render(target, &settings(seed + k, 30, 8), 1500))).collect();
+    let hists: Vec<Vec<f64>> =
+        (0..runs).map(|k| histogram(&render(target, &settings(seed + k, 30, 8), 1500))).collect();
     for h in &hists {
         for (j, &e) in expected.iter().enumerate() {
             assert!(e > 0.0 || h[j] == 0.0, "{name}: bin {j}, where the target is zero, received deposits");
@@ -63,10 +64,8 @@ fn erpt_histograms_match_the_analytic_targets() {
 /// A floor of 1 with a planted spike 1e5 times as bright on [0.4, 0.4 + 1e-5) (integral 1).
 fn spiked() -> Analytic {
     let one = Factor::ONE;
-    let terms = vec![
-        Term { weight: 1.0, x: one, y: one },
-        Term { weight: 1e5, x: Factor::interval(0.4, 0.4 + 1e-5), y: one },
-    ];
+    let terms =
+        vec![Term { weight: 1.0, x: one, y: one }, Term { weight: 1e5, x: Factor::interval(0.4, 0.4 + 1e-5), y: one }];
     Analytic { dims: 1, bins: 10, terms }
 }
 
@@ -114,12 +113,12 @@ fn erpt_is_independent_of_threads_and_of_how_the_seeds_are_split() {
         pool.install(|| render(&target, &s, 700))
     };
     let one = run(1);
-    assert_eq!(one, run(2));
+    assert!(one == run(2), "the seeds differ at 1 and 2 threads");
     // Two rounds, the first one through a serialised checkpoint.
     let first = render(&target, &s, 300);
     let bytes = postcard::to_allocvec(&first).unwrap();
     let mut resumed: ErptState = postcard::from_bytes(&bytes).unwrap();
     resumed.advance_to(&[&target], 700);
-    assert_eq!(one, resumed);
+    assert!(one == resumed, "two rounds through a checkpoint differ from one");
     assert!(one.stats.chains > 0 && one.image().iter().any(|p| p.y > 0.0));
 }

@@ -44,6 +44,10 @@ pub struct ShardRecord {
     pub dropped: u64,
     /// Samples per pixel of the direct pass (specular-prefix paths, carried by shard 0 as `out.direct.exr`).
     pub direct_spp: u32,
+    /// Energy-redistribution seed indices run (0 for multiplexed chains); the merged image is
+    /// calibrated by their sum.
+    #[serde(default)]
+    pub erpt_seeds: u64,
 }
 
 impl ShardRecord {
@@ -101,8 +105,14 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         return Ok(());
     }
     let (config, bootstrap) = (session.config(), session.bootstrap().context("a shard without light")?);
-    let total = session.chains_result();
-    let range = config.chain_range();
+    let mut total = session.chains_result();
+    let mut range = config.chain_range();
+    let erpt = session.erpt_state();
+    if let Some(e) = erpt {
+        // The seed indices take the place of the chains.
+        total.sums = e.sums();
+        range = e.start as usize..(e.start + e.seeds) as usize;
+    }
     let record = ShardRecord {
         scene: job.scene_path.display().to_string(),
         scene_hash: fnv1a(&std::fs::read(job.scene_path).unwrap_or_default()),
@@ -119,6 +129,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         mutations: total.mutations,
         dropped: total.sums.dropped(),
         direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
+        erpt_seeds: erpt.map_or(0, |e| e.seeds),
     };
     write(job.output, &record, &total.sums)?;
     // The direct pass belongs to the render once: shard 0 carries it.

@@ -13,14 +13,16 @@ use std::ops::Range;
 /// Independent groups of seeds, for the error image.
 pub const GROUPS: usize = 8;
 
-/// An energy-redistribution render between rounds: the seed indices done (0..seeds, every target
-/// each), the exact sums of their deposits in [`GROUPS`] independent groups (seed j in group
+/// An energy-redistribution render (or shard) between rounds: the seed indices done
+/// (start..start + seeds, every target each), the exact sums of their deposits in [`GROUPS`] independent groups (seed j in group
 /// j mod GROUPS, for the error image) and their counts.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ErptState {
     /// The parameters the seeds ran with.
     pub params: ErptParams,
-    /// Seed indices processed: j in 0..seeds, for every target.
+    /// First seed index (0 unless a shard).
+    pub start: u64,
+    /// Seed indices processed: j in start..start + seeds, for every target.
     pub seeds: u64,
     /// Exact sums of the deposits (without the estimator's 1 / N), by group.
     pub groups: Vec<SplatSums>,
@@ -29,18 +31,19 @@ pub struct ErptState {
 }
 
 impl ErptState {
-    /// No seed processed yet, over a `width` x `height` image.
-    pub fn new(params: ErptParams, width: u32, height: u32) -> Self {
+    /// No seed processed yet, starting at seed index `start`, over a `width` x `height` image.
+    pub fn new(params: ErptParams, start: u64, (width, height): (u32, u32)) -> Self {
         let groups = (0..GROUPS).map(|_| SplatSums::new(width, height)).collect();
-        Self { params, seeds: 0, groups, stats: ErptStats::default() }
+        Self { params, start, seeds: 0, groups, stats: ErptStats::default() }
     }
 
-    /// Runs seed indices `self.seeds..end` on `targets` (in the current rayon pool).
-    pub fn advance_to<T: Target>(&mut self, targets: &[T], end: u64) {
-        if end > self.seeds {
-            let stats = run_seeds(targets, &self.params, self.seeds..end, &self.groups);
+    /// Runs seed indices up to `start + count` on `targets` (in the current rayon pool).
+    pub fn advance_to<T: Target>(&mut self, targets: &[T], count: u64) {
+        if count > self.seeds {
+            let range = self.start + self.seeds..self.start + count;
+            let stats = run_seeds(targets, &self.params, range, &self.groups);
             self.stats.merge(&stats);
-            self.seeds = end;
+            self.seeds = count;
         }
     }
 
@@ -61,7 +64,8 @@ impl ErptState {
     /// Each group's own calibrated image (group g holds the seeds j = g mod [`GROUPS`]).
     pub fn group_images(&self) -> Vec<Vec<Rgb>> {
         let n = GROUPS as u64;
-        let seeds = |g: u64| self.seeds / n + u64::from(g < self.seeds % n);
+        let below = |x: u64, g: u64| x / n + u64::from(g < x % n);
+        let seeds = |g: u64| below(self.start + self.seeds, g) - below(self.start, g);
         self.groups.iter().enumerate().map(|(g, s)| erpt_image(s, seeds(g as u64))).collect()
     }
 }

@@ -6,7 +6,8 @@
 //! splats, see [`Chain::step`](crate::Chain::step)), weighted per depth by (b_d / b) / (chain share)
 //! while the chains run ([`target_weights`](crate::target_weights)), so the image of the chains is
 //! b · pixels / mutations · splat sum ([`calibration_scale`]), and the image is that plus the direct
-//! pass's own image (the paths with a specular prefix, which are not in b).
+//! pass's own image (the paths with a specular prefix, which are not in b). Energy redistribution
+//! ([`crate::erpt`]) needs no b: its image is pixels / seeds times its sums ([`calibrate_erpt`]).
 
 use crate::run::calibration_scale;
 use crate::splat_sums::SplatSums;
@@ -23,6 +24,17 @@ pub fn chains_image(sums: &SplatSums, b: f64, mutations: u64) -> Vec<Rgb> {
 /// is one (a merge without shard 0 has none).
 pub fn calibrate(sums: &SplatSums, b: f64, mutations: u64, direct: Option<&[Rgb]>) -> Vec<Rgb> {
     let chains = chains_image(sums, b, mutations);
+    match direct {
+        Some(d) => chains.iter().zip(d).map(|(c, d)| *c + *d).collect(),
+        None => chains,
+    }
+}
+
+/// The calibrated image of an energy-redistribution render: its exact deposit sums `sums` after
+/// `seeds` seed indices (of one render, one shard, or merged shards), plus the direct pass's image
+/// `direct` when there is one.
+pub fn calibrate_erpt(sums: &SplatSums, seeds: u64, direct: Option<&[Rgb]>) -> Vec<Rgb> {
+    let chains = crate::erpt::erpt_image(sums, seeds);
     match direct {
         Some(d) => chains.iter().zip(d).map(|(c, d)| *c + *d).collect(),
         None => chains,

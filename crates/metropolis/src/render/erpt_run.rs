@@ -2,7 +2,9 @@
 //! budget (the seeds it buys, [`ErptParams::seeds_for`]) or a time budget (rounds of the seeds of one
 //! mutation per pixel until the time is spent), the direct pass paced by the nominal chain steps,
 //! and the resumable state. The image is calibrated by the seeds done, so rounds, interrupts and
-//! resumes never change it beyond the number of seeds.
+//! resumes never change it beyond the number of seeds. A shard runs its contiguous part of the seed
+//! range of a mutation budget ([`Shard::chains`](super::Shard::chains) of the seed count); merged
+//! shards are calibrated by their seeds together ([`calibrate_erpt`](super::calibrate_erpt)).
 
 use super::schedule::{rounds_for, Budget, Schedule};
 use super::session::{Observer, Session};
@@ -17,8 +19,10 @@ use std::time::{Duration, Instant};
 #[derive(Debug)]
 pub(super) struct ErptRun {
     pub(super) budget: Budget,
-    /// Seed indices to run (None under a time budget).
+    /// Seed indices this process runs (None under a time budget).
     pub(super) goal: Option<u64>,
+    /// Seed indices of the whole render, every shard (None under a time budget).
+    pub(super) render_seeds: Option<u64>,
     /// Seed indices per round.
     pub(super) chunk: u64,
     /// Nominal chain steps per seed index.
@@ -31,9 +35,14 @@ pub(super) struct ErptRun {
 }
 
 impl ErptRun {
-    /// Nominal chain steps of the seeds done (what the direct pass and progress count).
+    /// Nominal chain steps of the seeds done, scaled to the whole render in a shard (what the
+    /// direct pass and progress count).
     pub(super) fn mutations(&self) -> u64 {
-        self.state.seeds.saturating_mul(self.steps_per_seed)
+        let seeds = match (self.goal, self.render_seeds) {
+            (Some(g), Some(t)) if g > 0 => (self.state.seeds as u128 * t as u128 / g as u128) as u64,
+            _ => self.state.seeds,
+        };
+        seeds.saturating_mul(self.steps_per_seed)
     }
 
     /// True once the goal is reached (never under a time budget).
@@ -45,28 +54,36 @@ impl ErptRun {
 impl Session<'_> {
     /// Starts (or restores from `resume`) the energy-redistribution seeds under normalisation `b`.
     pub(super) fn start_erpt(&mut self, budget: Budget, resume: Option<&SessionState>, b: f64) -> Result<(), MltError> {
-        if self.config.shard.is_some() {
-            return Err(MltError::InvalidSettings("the erpt estimator does not run shards (--shard) yet".into()));
-        }
         let settings = &self.config.settings;
         let (w, h) = (self.scene.camera.width, self.scene.camera.height);
         let pixels = w as u64 * h as u64;
         let d = self.targets.len();
         let params = ErptParams::new(settings, d, b);
         let steps_per_seed = ErptParams::steps_per_seed(settings, d);
-        let (goal, chunk) = match budget {
-            Budget::Mutations(total) => {
-                let goal = ErptParams::seeds_for(settings, d, total);
-                (Some(goal), goal.div_ceil(rounds_for(total)).max(1))
+        let (range, render_seeds, chunk) = match (budget, self.config.shard) {
+            (Budget::Mutations(total), shard) => {
+                let all = ErptParams::seeds_for(settings, d, total);
+                let range = shard.map_or(0..all, |s| {
+                    let r = s.chains(all as usize);
+                    r.start as u64..r.end as u64
+                });
+                let chunk = (range.end - range.start).div_ceil(rounds_for(total)).max(1);
+                (range, Some(all), chunk)
             }
-            Budget::Time(_) => (None, ErptParams::seeds_for(settings, d, pixels)),
+            (Budget::Time(_), None) => (0..u64::MAX, None, ErptParams::seeds_for(settings, d, pixels)),
+            (Budget::Time(_), Some(_)) => {
+                return Err(MltError::InvalidSettings(
+                    "erpt shards split the seeds of a mutation budget: give --mutations-per-pixel, not --time".into(),
+                ))
+            }
         };
+        let goal = render_seeds.map(|_| range.end - range.start);
         let (state, rounds) = match resume {
-            None => (ErptState::new(params, w, h), 0),
+            None => (ErptState::new(params, range.start, (w, h)), 0),
             Some(m) => {
                 let bad = |s: &str| Err(MltError::StateMismatch(s.to_string()));
                 let Some(e) = &m.erpt else { return bad("the checkpoint holds multiplexed chains, not erpt seeds") };
-                if e.params != params || m.b.to_bits() != b.to_bits() {
+                if e.params != params || e.start != range.start || m.b.to_bits() != b.to_bits() {
                     return bad("the checkpoint's erpt parameters or b are not this render's");
                 }
                 let sized = e.groups.iter().all(|g| (g.width(), g.height()) == (w, h));
@@ -80,10 +97,9 @@ impl Session<'_> {
                 (e.clone(), m.rounds)
             }
         };
-        let started = Instant::now();
-        let time = Duration::ZERO;
-        let first = rounds;
-        self.erpt = Some(ErptRun { budget, goal, chunk, steps_per_seed, state, rounds, first, started, time });
+        let (started, time, first) = (Instant::now(), Duration::ZERO, rounds);
+        self.erpt =
+            Some(ErptRun { budget, goal, render_seeds, chunk, steps_per_seed, state, rounds, first, started, time });
         Ok(())
     }
 

@@ -50,7 +50,7 @@ pub mod session;
 pub mod state;
 pub mod targets;
 
-pub use calibrate::calibrate;
+pub use calibrate::{calibrate, calibrate_erpt};
 pub use config::{chain_bytes, MemoryEstimate, SessionConfig, Shard, GROUPS, MLT_BYTES_PER_PIXEL};
 pub use diagnostics::Diagnostics;
 pub use schedule::{rounds_for, Budget, Plan, Schedule};

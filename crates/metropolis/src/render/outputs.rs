@@ -122,8 +122,7 @@ impl<'a> Session<'a> {
     pub fn image(&self) -> Vec<Rgb> {
         let Ok(bootstrap) = &self.bootstrap else { return self.direct.image() };
         if let Some(e) = &self.erpt {
-            let direct = self.direct.image();
-            return e.state.image().iter().zip(&direct).map(|(c, d)| *c + *d).collect();
+            return super::calibrate::calibrate_erpt(&e.state.sums(), e.state.seeds, Some(&self.direct.image()));
         }
         let total = self.chains_result();
         let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };

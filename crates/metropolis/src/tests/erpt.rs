@@ -22,7 +22,7 @@ fn settings(seed: u64, chain_length: u32, max_chains: u32) -> MltSettings {
 /// independent of the seeds), as the state after them.
 fn render(target: &Analytic, s: &MltSettings, seeds: u64) -> ErptState {
     let (w, h) = target.film_size();
-    let mut state = ErptState::new(ErptParams::new(s, 1, target.total()), w, h);
+    let mut state = ErptState::new(ErptParams::new(s, 1, target.total()), 0, (w, h));
     state.advance_to(&[target], seeds);
     state
 }

@@ -10,9 +10,9 @@
 //! | `seed` | global seed of every generator | 0 |
 //! | `direct_ratio` | samples per pixel of the [direct pass](crate::direct) per mutation per pixel | 1 |
 //! | `estimator` | `Chains` (multiplexed chains normalised by b) or `Erpt` ([energy redistribution](crate::erpt)) | `Chains` |
-//! | `erpt_chain_length` | small steps of each energy-redistribution chain | 100 |
+//! | `erpt_chain_length` | small steps of each energy-redistribution chain | 30 |
 //! | `erpt_max_chains` | most chains one energy-redistribution seed starts | 16 |
-//! | `erpt_chains_per_seed` | chains per seed on average (sets the deposit quantum) | 1 |
+//! | `erpt_chains_per_seed` | chains per seed on average (sets the deposit quantum) | 0.1 |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -26,9 +26,9 @@
 //!     seed: 0,
 //!     direct_ratio: 1.0,
 //!     estimator: Chains,
-//!     erpt_chain_length: 100,
+//!     erpt_chain_length: 30,
 //!     erpt_max_chains: 16,
-//!     erpt_chains_per_seed: 1.0,
+//!     erpt_chains_per_seed: 0.1,
 //! )
 //! ```
 
@@ -95,13 +95,17 @@ pub struct MltSettings {
     pub direct_ratio: f64,
     /// The estimator. Default [`Estimator::Chains`].
     pub estimator: Estimator,
-    /// Small steps of each energy-redistribution chain. Default 100.
+    /// Small steps of each energy-redistribution chain. Default 30 (on `door` at 16 s, relative
+    /// MSE 0.0092/0.0079 over two seeds against 0.012/0.010 at 100; at one chain per seed, 20, 100
+    /// and 500 gave 0.021/0.043, 0.035/0.14 and 0.047/0.062).
     pub erpt_chain_length: u32,
     /// Most chains one energy-redistribution seed starts (a brighter seed's chains deposit more
-    /// each). Default 16.
+    /// each). Default 16 (on `door`, 4 and 64 gave 0.047 and 0.077/0.12 against 0.035/0.14).
     pub erpt_max_chains: u32,
     /// Chains an energy-redistribution seed starts on average, before the cap: the deposit quantum
-    /// is b / (targets x this). Default 1.
+    /// is b / (targets x this). Default 0.1: most seeds start none, so a budget buys ten times the
+    /// seeds of one chain per seed (on `door` at length 100, 0.02, 0.1 and 1 gave 0.016, 0.011 and
+    /// 0.035/0.14).
     pub erpt_chains_per_seed: f64,
 }
 
@@ -116,9 +120,9 @@ impl Default for MltSettings {
             seed: 0,
             direct_ratio: 1.0,
             estimator: Estimator::Chains,
-            erpt_chain_length: 100,
+            erpt_chain_length: 30,
             erpt_max_chains: 16,
-            erpt_chains_per_seed: 1.0,
+            erpt_chains_per_seed: 0.1,
         }
     }
 }

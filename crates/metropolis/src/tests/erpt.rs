@@ -14,6 +14,7 @@ fn settings(seed: u64, chain_length: u32, max_chains: u32) -> MltSettings {
         estimator: Estimator::Erpt,
         erpt_chain_length: chain_length,
         erpt_max_chains: max_chains,
+        erpt_chains_per_seed: 1.0,
         ..MltSettings::default()
     }
 }
@@ -79,7 +80,7 @@ fn a_planted_bright_state_stays_one_seeds_worth_of_light() {
     for k in 0..runs {
         let state = render(&target, &settings(50_000 + k, 20, cap), seeds);
         let h = histogram(&state);
-        // Bounded by its seeds: a capped seed (only spike seeds are: a floor seed expects 0.55
+        // Bounded by its seeds: a capped seed (only spike seeds are: a floor seed expects 0.91
         // chains) deposits exactly its own c = 1e5 + 1, every other lit seed one quantum e at most.
         let e = state.params.quantum;
         let (capped, lit) = (state.stats.capped as f64, state.stats.lit as f64);

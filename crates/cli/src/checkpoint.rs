@@ -27,8 +27,8 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Version of the format written (4: the whole body is postcard, the film payload the library's
-/// `PassState`).
-pub const VERSION: u32 = 4;
+/// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds).
+pub const VERSION: u32 = 5;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.

@@ -21,6 +21,11 @@ pub enum SeedDomain {
     Reference = 6,
     /// The one offset of the systematic resampling of Metropolis chain starts; index 0.
     ChainStarts = 7,
+    /// The primary sample of energy-redistribution seed `j * targets + d`.
+    ErptSeed = 8,
+    /// An energy-redistribution seed's chains: their number, decisions and mutations; index as
+    /// [`SeedDomain::ErptSeed`].
+    ErptChain = 9,
 }
 
 /// SplitMix64 finaliser: a bijection of u64 that scatters neighbouring inputs.
@@ -67,6 +72,8 @@ mod tests {
             SeedDomain::DirectPass,
             SeedDomain::Reference,
             SeedDomain::ChainStarts,
+            SeedDomain::ErptSeed,
+            SeedDomain::ErptChain,
         ];
         for d in domains {
             for i in 0..1000 {

@@ -263,16 +263,7 @@ mod tests {
 
     #[test]
     fn the_image_depends_on_the_sample_count_alone() {
-        let text = r#"Scene(
-            camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), resolution: (8, 6)),
-            materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)) },
-            shapes: [
-                Rect(transform: [RotateX(-90)], material: "white"),
-                Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.9, 0))], material: "white",
-                     emission: (10, 10, 10)),
-            ],
-        )"#;
-        let scene = pathspace::scene::load_scene_str(text, std::path::Path::new("."), "test").unwrap();
+        let scene = pathspace::scene::load_scene_str(BOX, std::path::Path::new("."), "test").unwrap();
         let mut one = DirectPass::new(&scene, 5, 4);
         one.advance_to(&scene, 12, &Progress::default()).unwrap();
         let mut steps = DirectPass::new(&scene, 5, 4);

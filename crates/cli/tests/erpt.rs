@@ -94,5 +94,9 @@ fn erpt_resumes_merges_and_ignores_threads_bit_for_bit() {
     assert!(e.contains("mlt estimator"), "{e}");
     let e = refused(&[&base[..], &["--time", "0.05", "--shard", "0/2", "-o", s(&p0)]].concat());
     assert!(e.contains("--mutations-per-pixel"), "{e}");
+    // More shards than the budget buys seeds would leave shards empty (and without the direct pass).
+    let few = ["--mutations-per-pixel", "1", "--shard", "0/1000", "-o", s(&p0)];
+    let e = refused(&[&base[..], &few[..]].concat());
+    assert!(e.contains("some shards would get none"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }

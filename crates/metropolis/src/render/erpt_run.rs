@@ -63,6 +63,12 @@ impl Session<'_> {
         let (range, render_seeds, chunk) = match (budget, self.config.shard) {
             (Budget::Mutations(total), shard) => {
                 let all = ErptParams::seeds_for(settings, d, total);
+                if let Some(s) = shard.filter(|s| (s.count as u64) > all) {
+                    return Err(MltError::InvalidSettings(format!(
+                        "{} erpt shards for {all} seeds: some shards would get none; give a larger --mutations-per-pixel or fewer shards",
+                        s.count
+                    )));
+                }
                 let range = shard.map_or(0..all, |s| {
                     let r = s.chains(all as usize);
                     r.start as u64..r.end as u64

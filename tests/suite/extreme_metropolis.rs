@@ -83,14 +83,16 @@ fn extremes_metropolis_chain_counts_and_step_sizes_keep_the_brightness() {
     for (what, kind, settings) in cases {
         check_brightness(what, &scene, kind, DEPTH, &settings, pt);
     }
-    // One multiplexed chain runs one depth: the others' share of b is missing, and reported.
+    // One multiplexed chain runs one depth: the others have no chain in this render (reported), and
+    // the one depth, owed less than a chain, has weight 1, so the image still carries all of b (in
+    // that depth's distribution: right in expectation over renders, not in each).
     let s = MltSettings { chains: 1, seed: 7, ..base };
     let targets = render_targets(&scene, MltTarget::Multiplexed, DEPTH);
     let boot = Bootstrap::new(&targets, &s).unwrap();
     let lost = lost_share(&boot, &s);
-    assert!(lost > 0.05 && lost < 1.0, "one chain over {DEPTH} depths must lose some of b, lost {lost}");
+    assert!(lost > 0.05 && lost < 1.0, "one chain over {DEPTH} depths leaves some depths without, lost {lost}");
     let m = image_mean(&chains_image(&targets, &boot, &s, 8, 8));
-    assert!((m - boot.b.mean * (1.0 - lost)).abs() <= 1e-4 * m, "1 multiplexed chain: mean {m}, lost {lost}");
+    assert!((m - boot.b.mean).abs() <= 1e-4 * m, "1 multiplexed chain: mean {m}, b {}", boot.b.mean);
 }
 
 #[test]

@@ -97,9 +97,11 @@ pub struct ChainSet {
 /// proportion to f, so the share of chains on a target differs from its share of b by less than one
 /// chain (far more, relatively, for rare depths). Scaling each target's splats by this
 /// weight calibrates every target by its own b_d and mutation count, which removes that noise from
-/// the image; the sum of the weights times n_d / n is exactly 1, so the image formula
-/// b · pixels / mutations · splat sum is unchanged. A target with no chain gets weight 0: its share
-/// of b ([`lost_share`]) is missing from the image, and the report says so.
+/// the image; the image formula b · pixels / mutations · splat sum is unchanged. That holds for a
+/// target owed at least one chain (n b_d / b >= 1, which systematic resampling always gives one). A
+/// target owed less gets one chain with probability n b_d / b and then weight 1, which keeps its
+/// light in expectation over renders; in a render where it drew none, its share of b
+/// ([`lost_share`]) is absent from that image, and the report says so.
 pub fn target_weights(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<f32> {
     let counts = chains_per_target(bootstrap, settings);
     let n = settings.chains as f64;
@@ -107,15 +109,19 @@ pub fn target_weights(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<f32>
         .per_target
         .iter()
         .zip(&counts)
-        .map(
-            |(e, &c)| {
-                if c > 0 && bootstrap.b.mean > 0.0 {
-                    ((e.mean / bootstrap.b.mean) / (c as f64 / n)) as f32
-                } else {
-                    0.0
-                }
-            },
-        )
+        .map(|(e, &c)| {
+            let share = if bootstrap.b.mean > 0.0 { e.mean / bootstrap.b.mean } else { 0.0 };
+            if c > 0 && share * n >= 1.0 {
+                (share / (c as f64 / n)) as f32
+            } else if c > 0 {
+                // Under one chain's share: the resampling gives it a chain with probability
+                // n x share, so weight 1 keeps its light in expectation over the offset; the
+                // calibrated weight would count it only when it drew a chain.
+                1.0
+            } else {
+                0.0
+            }
+        })
         .collect()
 }
 

@@ -166,7 +166,7 @@ fn depths(text: &mut String, session: &Session, per: &[ChainStats]) {
     );
     let lost = metropolis::lost_share(bootstrap, settings);
     if lost > 0.0 {
-        let _ = writeln!(text, "warning          depths without any chain carry {:.3e} of b, which is missing from the image; use more chains", lost);
+        let _ = writeln!(text, "warning          depths without any chain in this render carry {:.3e} of b: absent from this image (present in expectation over seeds, so noisy, not biased); use more chains", lost);
     }
     for (t, s) in session.targets().iter().zip(per) {
         if let (Some(d), true) = (t.depth(), s.proposed() > 0) {

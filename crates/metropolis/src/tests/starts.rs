@@ -63,8 +63,8 @@ fn each_target_gets_floor_or_ceil_of_its_share_of_the_chains() {
 
 /// Hotelling's T² of a multiplexed render (two targets on one film, each calibrated by its own
 /// b_d through the target weights) against the sum of the targets' bin integrals. The targets carry
-/// similar shares of b, so each always has chains (a target without chains is missing from the
-/// image, which the report says: a known loss, not what this tests).
+/// similar shares of b, so each always has chains (a target owed less than one chain is the next
+/// test's).
 #[test]
 fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
     let (peaks, half) = (Analytic::peaks_1d(10), Analytic::half_zero_1d(10));
@@ -90,4 +90,53 @@ fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
     let (t2, p) = hotelling(&hist, &expected);
     eprintln!("multiplexed: {} bins, 60 renders, T² = {t2:.2}, p = {p:.4}", expected.len());
     assert!(p >= SIGNIFICANCE, "calibrated histogram differs from the targets: T² = {t2}, p = {p}");
+}
+
+/// A target scaled by a constant: a depth that carries little of b.
+struct Scaled<T>(T, f32);
+
+impl<T: crate::Target> crate::Target for Scaled<T> {
+    fn evaluate(&self, sampler: &mut dyn pathspace::sampling::Sampler) -> crate::Evaluation {
+        let mut e = self.0.evaluate(sampler);
+        e.f *= self.1;
+        e.splats.iter_mut().for_each(|(_, v)| *v *= self.1);
+        e
+    }
+}
+
+/// A target owed less than one chain gets one with probability n x its share; its light must still
+/// be in the image in expectation over renders (weight 1 when it has its chain), not only when it
+/// drew one. z-test of the mean total over renders against the analytic total.
+#[test]
+fn a_target_owed_less_than_one_chain_keeps_its_light_in_expectation() {
+    let (peaks, half) = (Analytic::peaks_1d(10), Analytic::half_zero_1d(10));
+    let rare = Scaled(&half, 0.02);
+    let targets: [&dyn crate::Target; 2] = [&peaks, &rare];
+    let truth = peaks.total() + 0.02 * half.total();
+    let (w, h) = peaks.film_size();
+    let pixels = (w * h) as u64;
+    let totals: Vec<f64> = (0..200u64)
+        .map(|g| {
+            let settings = MltSettings {
+                chains: 10,
+                bootstrap: 2000,
+                mutations_per_pixel: 4000 / pixels,
+                seed: 9000 + g,
+                ..Default::default()
+            };
+            let total = settings.total_mutations(pixels);
+            let boot = Bootstrap::new(&targets, &settings).unwrap();
+            let share = boot.per_target[1].mean / boot.b.mean * settings.chains as f64;
+            assert!(share < 1.0, "the rare target is owed {share} chains");
+            let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
+            result.image(boot.b.mean, total).iter().map(|c| c.y as f64 / pixels as f64).sum()
+        })
+        .collect();
+    let n = totals.len() as f64;
+    let mean = totals.iter().sum::<f64>() / n;
+    let var = totals.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    let z = (mean - truth) / (var / n).sqrt();
+    let limit = pathspace::stats::z_critical_two_sided(SIGNIFICANCE);
+    eprintln!("rare target: mean total {mean:.5} against {truth:.5}, z = {z:.2} (limit {limit:.2})");
+    assert!(z.abs() < limit, "mean total {mean} against {truth}: z = {z}");
 }

@@ -2,64 +2,12 @@
 //! resumes to the straight render's EXR byte for byte, shards merge into it, the same image comes at
 //! 1 and 2 threads, and a checkpoint of the other estimator is refused.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const SCENE: &str = r#"Scene(
-    camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), fov: 40, resolution: (32, 24)),
-    materials: {
-        "white": Diffuse(albedo: (0.7, 0.7, 0.7)),
-        "red": Diffuse(albedo: (0.6, 0.1, 0.1)),
-        "glass": Glass(ior: 1.5),
-    },
-    shapes: [
-        Rect(transform: [RotateX(-90)], material: "white"),
-        Rect(transform: [Translate((0, 1, -1))], material: "white"),
-        Rect(transform: [RotateY(90), Translate((-1, 1, 0))], material: "red"),
-        Sphere(center: (0.2, 0.4, 0), radius: 0.35, material: "glass"),
-        Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.95, 0))], material: "white", emission: (12, 12, 12)),
-    ],
-    render: (max_depth: 5, seed: 3),
-)"#;
-
-fn scratch() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("caustic-erpt-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("box.ron"), SCENE).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn caustic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_caustic")).args(args).output().expect("run caustic")
-}
-
-fn ok<A: AsRef<std::ffi::OsStr>>(args: &[A]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_caustic")).args(args).output().expect("run caustic");
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(o.status.success(), "caustic failed:\n{e}");
-    e
-}
-
-fn refused(args: &[&str]) -> String {
-    let o = caustic(args);
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(1), "caustic {args:?} was not refused:\n{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    e
-}
-
-fn bytes(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+mod common;
+use common::{bytes, ok, refused, s, scratch};
 
 #[test]
 fn erpt_resumes_merges_and_ignores_threads_bit_for_bit() {
-    let d = scratch();
+    let d = scratch("erpt");
     let scene = d.join("box.ron");
     let base = ["render", s(&scene), "--integrator", "mlt", "--mlt-estimator", "erpt", "--bootstrap", "20000"];
     let base = [&base[..], &["--erpt-chain-length", "20", "--quiet"]].concat();

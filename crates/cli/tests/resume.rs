@@ -3,70 +3,14 @@
 //! same total; a checkpoint of another render, or a damaged one, is refused with a clear message.
 
 use std::io::Read;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A small box (32 x 24: path-tracing passes of 64 samples per pixel) so each render takes a second
-/// or two.
-const SCENE: &str = r#"Scene(
-    camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), fov: 40, resolution: (32, 24)),
-    materials: {
-        "white": Diffuse(albedo: (0.7, 0.7, 0.7)),
-        "red": Diffuse(albedo: (0.6, 0.1, 0.1)),
-        "glass": Glass(ior: 1.5),
-    },
-    shapes: [
-        Rect(transform: [RotateX(-90)], material: "white"),
-        Rect(transform: [Translate((0, 1, -1))], material: "white"),
-        Rect(transform: [RotateY(90), Translate((-1, 1, 0))], material: "red"),
-        Sphere(center: (0.2, 0.4, 0), radius: 0.35, material: "glass"),
-        Rect(transform: [Scale(0.3), RotateX(90), Translate((0, 1.95, 0))], material: "white", emission: (12, 12, 12)),
-    ],
-    render: (max_depth: 5, seed: 3),
-)"#;
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("caustic-resume-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("box.ron"), SCENE).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn caustic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_caustic")).args(args).output().expect("run caustic")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = caustic(args);
-    assert!(o.status.success(), "caustic {args:?} failed:\n{}", stderr(&o));
-    stderr(&o)
-}
-
-/// Runs caustic expecting a clean refusal (exit code 1, no panic); returns its message.
-fn refused(args: &[&str]) -> String {
-    let o = caustic(args);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "caustic {args:?} was not refused:\n{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    e
-}
+mod common;
+use common::{bytes, ok, refused, s, scratch, SCENE};
 
 fn join<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
     [a, b].concat()
-}
-
-fn bytes(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// The number after `key` in `text`.

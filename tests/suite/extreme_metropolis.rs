@@ -40,13 +40,35 @@ fn image_mean(img: &[Rgb]) -> f64 {
 
 /// The chains' image of `settings` on `targets` from an existing bootstrap.
 fn chains_image(targets: &[RenderTarget], boot: &Bootstrap, settings: &MltSettings, w: u32, h: u32) -> Vec<Rgb> {
+    chains_image_and_mean(targets, boot, settings, w, h).0
+}
+
+/// [`chains_image`] and the mean it must have: each depth with chains splats a luminance of one per
+/// mutation, calibrated by its pooled b_d (bootstrap and large steps) over the chance q_d it had
+/// chains, so the image mean is the sum of b_d / q_d over those depths; with it, the pooled b.
+fn chains_image_and_mean(
+    targets: &[RenderTarget],
+    boot: &Bootstrap,
+    settings: &MltSettings,
+    w: u32,
+    h: u32,
+) -> (Vec<Rgb>, f64, metropolis::Estimate) {
     let mut set = ChainSet::start(targets, boot, settings, 0..settings.chains).unwrap();
     let total = settings.total_mutations(w as u64 * h as u64);
     let r = set.run(targets, settings, total, w, h);
     assert_eq!((r.sums.dropped(), r.total_stats().invalid), (0, 0), "{settings:?}");
-    let img = r.image(boot.b.mean, total);
+    let prior = metropolis::Prior::of(boot, settings);
+    let img = r.image(&prior);
     assert!(img.iter().all(|p| p.is_finite()), "{settings:?}: non-finite pixels");
-    img
+    let norm = metropolis::Normalisation::new(&prior, &r.sums);
+    let expected = norm
+        .targets
+        .iter()
+        .enumerate()
+        .filter(|(t, _)| r.sums.layer(*t).is_some_and(|l| l.mutations > 0))
+        .map(|(_, n)| n.combined.mean / n.selection)
+        .sum();
+    (img, expected, norm.b())
 }
 
 /// One render of `settings` (own bootstrap): every target has chains, the image mean is b (every
@@ -55,11 +77,12 @@ fn chains_image(targets: &[RenderTarget], boot: &Bootstrap, settings: &MltSettin
 fn check_brightness(what: &str, scene: &Scene, kind: MltTarget, depth: u32, settings: &MltSettings, pt: (f64, f64)) {
     let targets = render_targets(scene, kind, depth);
     let boot = Bootstrap::new(&targets, settings).unwrap();
-    let img = chains_image(&targets, &boot, settings, scene.camera.width, scene.camera.height);
+    let (img, expected, b) = chains_image_and_mean(&targets, &boot, settings, scene.camera.width, scene.camera.height);
     let (m, lost) = (image_mean(&img), lost_share(&boot, settings));
     assert!(lost < 1e-6, "{what}: targets without chains carry {lost} of b");
-    assert!((m - boot.b.mean).abs() <= 1e-4 * boot.b.mean, "{what}: image mean {m} vs b = {}", boot.b.mean);
-    assert_same_mean(&format!("{what}: mlt vs pt"), (m, boot.b.std_error), pt, ALPHA);
+    assert!((m - b.mean).abs() <= 1e-4 * b.mean, "{what}: image mean {m} vs pooled b = {}", b.mean);
+    assert!((m - expected).abs() <= 1e-4 * expected, "{what}: image mean {m} vs {expected}");
+    assert_same_mean(&format!("{what}: mlt vs pt"), (m, b.std_error), pt, ALPHA);
 }
 
 #[test]
@@ -84,15 +107,17 @@ fn extremes_metropolis_chain_counts_and_step_sizes_keep_the_brightness() {
         check_brightness(what, &scene, kind, DEPTH, &settings, pt);
     }
     // One multiplexed chain runs one depth: the others have no chain in this render (reported), and
-    // the one depth, owed less than a chain, has weight 1, so the image still carries all of b (in
-    // that depth's distribution: right in expectation over renders, not in each).
+    // the one depth, owed less than a chain, is divided by the chance q_d = b_d / b it had one, so
+    // the image carries b_d / q_d, all of b scaled by that depth's pooled b_d over its bootstrap
+    // b_d (right in expectation over renders, not in each).
     let s = MltSettings { chains: 1, seed: 7, ..base };
     let targets = render_targets(&scene, MltTarget::Multiplexed, DEPTH);
     let boot = Bootstrap::new(&targets, &s).unwrap();
     let lost = lost_share(&boot, &s);
     assert!(lost > 0.05 && lost < 1.0, "one chain over {DEPTH} depths leaves some depths without, lost {lost}");
-    let m = image_mean(&chains_image(&targets, &boot, &s, 8, 8));
-    assert!((m - boot.b.mean).abs() <= 1e-4 * m, "1 multiplexed chain: mean {m}, b {}", boot.b.mean);
+    let (img, expected, _) = chains_image_and_mean(&targets, &boot, &s, 8, 8);
+    let m = image_mean(&img);
+    assert!((m - expected).abs() <= 1e-4 * m, "1 multiplexed chain: mean {m}, expected {expected}");
 }
 
 #[test]
@@ -149,7 +174,7 @@ fn extremes_metropolis_settings_out_of_range_are_refused() {
     // No mutations at all: a black image, not NaN.
     let mut set = ChainSet::start(&targets, &boot, &good, 0..4).unwrap();
     let r = set.run(&targets, &good, 0, 8, 8);
-    assert!(r.image(boot.b.mean, 0).iter().all(|p| *p == Rgb::ZERO));
+    assert!(r.image(&metropolis::Prior::of(&boot, &good)).iter().all(|p| *p == Rgb::ZERO));
 }
 
 /// A floor (albedo 1/2) and a back wall of albedo 1e-9 under a light whose own surface is black:

@@ -19,7 +19,8 @@ use pathspace::scene::Scene;
 const DEPTH: u32 = 4;
 
 /// A calibrated MLT image (chains plus the direct pass at `direct_ratio` samples per mutation, the
-/// render session's own) and its bootstrap's b with standard error.
+/// render session's own) and the b it is calibrated by (the bootstrap pooled with the chains' large
+/// steps) with standard error.
 fn mlt_with(
     scene: &Scene,
     kind: MltTarget,
@@ -31,9 +32,10 @@ fn mlt_with(
     let settings =
         MltSettings { mutations_per_pixel: mpp, chains: 256, bootstrap, seed, direct_ratio, ..MltSettings::default() };
     let session = mlt_session(scene, kind, DEPTH, &settings, true);
-    let b = session.bootstrap().expect("the box carries light");
+    assert!(session.bootstrap().is_some(), "the box carries light");
+    let b = session.normalisation().expect("a chains render").b();
     assert_eq!(session.chains_result().sums.dropped(), 0);
-    (session.image(), b.b.mean, b.b.std_error)
+    (session.image(), b.mean, b.std_error)
 }
 
 /// [`mlt_with`] at the default direct ratio.
@@ -60,8 +62,8 @@ fn mlt_brightness_matches_the_path_tracer_within_one_percent() {
         // The direct pass (depths 0 and 1) at 1024 samples per pixel keeps its own error small.
         let (img, b, b_se) = mlt_with(&scene, kind, 16, 100_000, 2, 64.0);
         let m = image_mean_luminance(&img);
-        // The chains' image has mean luminance b exactly (per-depth weights preserve it); depths 0
-        // and 1 come from the per-pixel direct pass, whose error is added.
+        // The chains' image has mean luminance b exactly (each depth calibrated by its pooled b_d);
+        // depths 0 and 1 come from the per-pixel direct pass, whose error is added.
         let direct = metropolis::direct::direct_image(&scene, 2, DEPTH, 1024);
         let d_mean = image_mean_luminance(&direct);
         assert!((m - d_mean - b).abs() <= 1e-4 * b, "{kind:?}: image mean {m} vs b {b} + direct {d_mean}");

@@ -125,10 +125,12 @@ fn extremes_planted_nan_contributions_in_metropolis_are_counted_not_written() {
     let stats = r.total_stats();
     println!("{} invalid proposals, {} dropped splats", stats.invalid, r.sums.dropped());
     assert!(stats.invalid > 0 && r.sums.dropped() > 0, "{stats:?}, dropped {}", r.sums.dropped());
-    let img = r.image(b.b.mean, total);
+    let prior = metropolis::Prior::of(&b, &settings);
+    let img = r.image(&prior);
     assert!(img.iter().all(|p| p.is_finite()));
     let mean = img.iter().map(|p| luminance(*p) as f64).sum::<f64>() / 64.0;
-    assert!(mean.is_finite() && mean > 0.0 && mean <= b.b.mean * (1.0 + 1e-4), "image mean {mean}, b {}", b.b.mean);
+    let pooled = metropolis::Normalisation::new(&prior, &r.sums).b().mean;
+    assert!(mean.is_finite() && mean > 0.0 && mean <= pooled * (1.0 + 1e-4), "image mean {mean}, b {pooled}");
 }
 
 /// The Cornell box with a mirror sphere whose reflectance is NaN: every path that scatters off it
@@ -162,6 +164,6 @@ fn extremes_a_material_returning_nan_is_counted_by_every_integrator() {
         let mut set = ChainSet::start(&targets, &boot, &settings, 0..settings.chains).unwrap();
         let r = set.run(&targets, &settings, 12 * 10 * 4, 12, 10);
         assert!(r.total_stats().invalid > 0, "{kind:?}: invalid proposals must be counted");
-        assert!(r.image(boot.b.mean, 12 * 10 * 4).iter().all(|p| p.is_finite()), "{kind:?}");
+        assert!(r.image(&metropolis::Prior::of(&boot, &settings)).iter().all(|p| p.is_finite()), "{kind:?}");
     }
 }

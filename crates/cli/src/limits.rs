@@ -6,11 +6,11 @@
 //! buffers that grow with the image, the chains and the bootstrap:
 //! - path tracing and BDPT: [`FILM_BYTES_PER_PIXEL`] per pixel (film sums and splats in f64, a pass's
 //!   band sums, the image and the PNG);
-//! - Metropolis: the session's own estimate ([`SessionConfig::memory`]): [`MLT_BYTES_PER_PIXEL`] per
-//!   pixel, a bound per chain and 8 bytes per bootstrap sample and target (plus the targets).
+//! - Metropolis: the session's own estimate ([`SessionConfig::memory`]): per pixel its splat-sum
+//!   layers and images ([`metropolis::render::bytes_per_pixel`]), a bound per chain and 8 bytes per bootstrap sample and target (plus the targets).
 
 use anyhow::{bail, Result};
-use metropolis::render::{SessionConfig, MLT_BYTES_PER_PIXEL};
+use metropolis::render::SessionConfig;
 use pathspace::scene::Scene;
 
 /// Bytes per pixel of a path-tracing or BDPT render (upper bound).
@@ -67,11 +67,12 @@ pub fn check_mlt(scene: &Scene, config: &SessionConfig, budget: u64) -> Result<(
     let need = m.total();
     if need > budget {
         bail!(
-            "this Metropolis render needs about {} MiB ({} MiB for the {}x{} image at {MLT_BYTES_PER_PIXEL} bytes per pixel, {} MiB for {} chains, {} MiB for {} bootstrap samples x {} targets), over the memory budget of {} MiB; lower the resolution, --chains, --bootstrap or --max-depth, or raise --max-memory-mib",
+            "this Metropolis render needs about {} MiB ({} MiB for the {}x{} image at {} bytes per pixel, {} MiB for {} chains, {} MiB for {} bootstrap samples x {} targets), over the memory budget of {} MiB; lower the resolution, --chains, --bootstrap or --max-depth, or raise --max-memory-mib",
             mib(need),
             mib(m.image),
             scene.camera.width,
             scene.camera.height,
+            m.bytes_per_pixel,
             mib(m.chains),
             config.settings.chains,
             mib(m.bootstrap),

@@ -73,9 +73,9 @@ pub fn run(a: &MergeArgs) -> Result<()> {
     };
     let image = if first.settings.estimator == metropolis::Estimator::Erpt {
         let seeds = parts.iter().map(|(_, (rec, _))| rec.erpt_seeds).sum();
-        metropolis::render::calibrate_erpt(&total.sums, seeds, direct.as_deref())
+        metropolis::render::calibrate_erpt(&total.sums.total(), seeds, direct.as_deref())
     } else {
-        calibrate(&total.sums, first.b, total.mutations, direct.as_deref())
+        calibrate(&total.sums, shard::prior(first)?, direct.as_deref())
     };
     write_exr(&a.output, first.width, first.height, &image)?;
     write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;

@@ -200,7 +200,14 @@ impl Chain {
     }
 
     /// One mutation on `target` (the chain's own, `targets[self.target()]`); splats go to `splat`.
-    pub fn step<T: Target + ?Sized>(&mut self, target: &T, settings: &MltSettings, splat: &mut impl FnMut(Vec2, Rgb)) {
+    /// A large step returns its proposal's f (0 when invalid): an independent uniform sample of the
+    /// target's integral b_d ([`crate::normalisation`]).
+    pub fn step<T: Target + ?Sized>(
+        &mut self,
+        target: &T,
+        settings: &MltSettings,
+        splat: &mut impl FnMut(Vec2, Rgb),
+    ) -> Option<f32> {
         self.steps += 1;
         let large = uniform_f64(&mut self.rng) < settings.large_step_prob as f64;
         if large {
@@ -215,7 +222,7 @@ impl Chain {
             self.stats.invalid += 1;
             self.sample.reject();
             splat_all(&self.current, weight(1.0, f), splat);
-            return;
+            return large.then_some(0.0);
         }
         let fp = proposal.f;
         let a = if f > 0.0 { (fp as f64 / f as f64).min(1.0) } else { 1.0 };
@@ -236,6 +243,7 @@ impl Chain {
         } else {
             self.sample.reject();
         }
+        large.then_some(fp)
     }
 }
 
@@ -268,7 +276,7 @@ pub fn replay<T: Target>(
 ) -> Result<Chain, MltError> {
     let mut chain = Chain::start(targets, bootstrap, settings, index)?;
     for _ in 0..steps {
-        chain.step(&targets[chain.target], settings, &mut |_, _| {});
+        let _ = chain.step(&targets[chain.target], settings, &mut |_, _| {});
     }
     Ok(chain)
 }

@@ -11,7 +11,9 @@
 //!    systematic resampling ([`starts`]), rebuilt from its seed and checked against the bootstrap
 //!    value.
 //! 3. [`ChainSet::run`] runs a round of mutations on every chain in parallel and returns exact,
-//!    order-independent splat sums ([`ChainsResult`]); [`calibration_scale`] turns them into pixels.
+//!    order-independent splat sums per target with each target's large-step tally
+//!    ([`ChainsResult`], [`TargetSums`]); [`Normalisation`] pools the bootstrap with the large steps
+//!    into each target's b_d and turns the sums into pixels.
 //!
 //! [`render`] is the one module that knows pathspace's evaluators: it adapts them into targets (one
 //! per depth for the multiplexed chains) and runs whole renders ([`render::Session`]: bootstrap,
@@ -28,6 +30,7 @@ pub mod direct;
 pub mod erpt;
 mod error;
 mod mutation;
+pub mod normalisation;
 mod primary_sample;
 pub mod render;
 mod run;
@@ -36,21 +39,24 @@ mod settings;
 mod splat_sums;
 pub mod starts;
 mod target;
+pub mod target_sums;
 
 pub use bootstrap::{Bootstrap, Estimate, Spread};
 pub use chain::{replay, Chain, ChainState, ChainStats};
 pub use direct::{direct_spp_for, DirectPass, DirectState, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_PATHS};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
+pub use normalisation::{Normalisation, Prior, TargetNormalisation, TargetPrior};
 pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState, STREAMS};
 pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{
-    calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, start_sharing, target_weights,
-    ChainSet, ChainsResult,
+    calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, start_sharing, ChainSet,
+    ChainsResult,
 };
 pub use settings::{Estimator, MltSettings};
 pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};
+pub use target_sums::{LargeSteps, TargetLayer, TargetSums};
 
 #[cfg(test)]
 mod tests;

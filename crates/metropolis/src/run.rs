@@ -4,18 +4,21 @@
 //! round runs chain i for [`mutations_for_chain`]`(round_total, chains, i)` mutations: a function of
 //! the round's total, the number of chains and the index only, so a shard runs exactly the
 //! mutations that chain range would run in an unsharded render. Chains run in parallel with rayon
-//! and splat into one shared [`SplatSums`], whose exact integer sums make the result bit-identical
-//! at any thread count; [`ChainsResult::merge`] combines shards or rounds exactly as well.
+//! and splat into shared per-target [`TargetSums`] (one exact [`SplatSums`](crate::SplatSums) layer
+//! per target, with its mutations and large-step tally), whose exact integer sums make the result
+//! bit-identical at any thread count; [`ChainsResult::merge`] combines shards or rounds exactly as
+//! well.
 //!
-//! Calibration (box filter, integral 1): pixel = b * pixels / total_mutations * splat sum, see
-//! [`calibration_scale`].
+//! Calibration (box filter, integral 1): target d's pixels are pixels * b_d / (M_d q_d) times its
+//! splat sums, with b_d refined by the large steps ([`crate::normalisation`]).
 
 use crate::bootstrap::Bootstrap;
 use crate::chain::{Chain, ChainStats};
 use crate::error::MltError;
+use crate::normalisation::{Normalisation, Prior};
 use crate::settings::MltSettings;
-use crate::splat_sums::SplatSums;
 use crate::target::Target;
+use crate::target_sums::{LargeSteps, TargetSums};
 use pathspace::color::Rgb;
 use pathspace::film::Film;
 use rayon::prelude::*;
@@ -40,8 +43,8 @@ pub fn calibration_scale(b: f64, pixels: u64, total_mutations: u64) -> f64 {
 /// Splat sums and statistics of some chains over some rounds.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ChainsResult {
-    /// Exact splat sums.
-    pub sums: SplatSums,
+    /// Exact splat sums, mutations and large steps per target.
+    pub sums: TargetSums,
     /// (chain index, counts), in chain order within a call; merged results append.
     pub stats: Vec<(usize, ChainStats)>,
     /// Mutations run.
@@ -51,7 +54,7 @@ pub struct ChainsResult {
 impl ChainsResult {
     /// An empty result over a `width` x `height` image.
     pub fn new(width: u32, height: u32) -> Self {
-        Self { sums: SplatSums::new(width, height), stats: Vec::new(), mutations: 0 }
+        Self { sums: TargetSums::new(width, height), stats: Vec::new(), mutations: 0 }
     }
 
     /// Adds another result (another shard or round) into this one; exact, so any grouping of the
@@ -71,14 +74,15 @@ impl ChainsResult {
         t
     }
 
-    /// The splat sums as a pathspace film.
+    /// The unweighted splat sums of every target as a pathspace film.
     pub fn film(&self) -> Film {
-        self.sums.to_film()
+        self.sums.total().to_film()
     }
 
-    /// The calibrated image for normalisation `b` and `total_mutations` over the whole render.
-    pub fn image(&self, b: f64, total_mutations: u64) -> Vec<Rgb> {
-        crate::render::calibrate::chains_image(&self.sums, b, total_mutations)
+    /// The calibrated image under `prior` (the bootstrap's part of the normalisation), refined by
+    /// these chains' large steps, each target calibrated by its own mutations.
+    pub fn image(&self, prior: &Prior) -> Vec<Rgb> {
+        Normalisation::new(prior, &self.sums).image(&self.sums)
     }
 }
 
@@ -87,42 +91,6 @@ impl ChainsResult {
 pub struct ChainSet {
     range: Range<usize>,
     chains: Vec<Chain>,
-    weights: Vec<f32>,
-}
-
-/// Splat weight of the chains of each target: (b_d / b) / (n_d / n), where n_d of the n chains of
-/// the whole render (every shard) run on target d.
-///
-/// Chains take their start, and so their target, by systematic resampling of the bootstrap in
-/// proportion to f, so the share of chains on a target differs from its share of b by less than one
-/// chain (far more, relatively, for rare depths). Scaling each target's splats by this
-/// weight calibrates every target by its own b_d and mutation count, which removes that noise from
-/// the image; the image formula b · pixels / mutations · splat sum is unchanged. That holds for a
-/// target owed at least one chain (n b_d / b >= 1, which systematic resampling always gives one). A
-/// target owed less gets one chain with probability n b_d / b and then weight 1, which keeps its
-/// light in expectation over renders; in a render where it drew none, its share of b
-/// ([`lost_share`]) is absent from that image, and the report says so.
-pub fn target_weights(bootstrap: &Bootstrap, settings: &MltSettings) -> Vec<f32> {
-    let counts = chains_per_target(bootstrap, settings);
-    let n = settings.chains as f64;
-    bootstrap
-        .per_target
-        .iter()
-        .zip(&counts)
-        .map(|(e, &c)| {
-            let share = if bootstrap.b.mean > 0.0 { e.mean / bootstrap.b.mean } else { 0.0 };
-            if c > 0 && share * n >= 1.0 {
-                (share / (c as f64 / n)) as f32
-            } else if c > 0 {
-                // Under one chain's share: the resampling gives it a chain with probability
-                // n x share, so weight 1 keeps its light in expectation over the offset; the
-                // calibrated weight would count it only when it drew a chain.
-                1.0
-            } else {
-                0.0
-            }
-        })
-        .collect()
 }
 
 /// How many of the render's chains start on each target.
@@ -168,7 +136,7 @@ impl ChainSet {
             .into_par_iter()
             .map(|i| Chain::start(targets, bootstrap, settings, i))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { range, chains, weights: target_weights(bootstrap, settings) })
+        Ok(Self { range, chains })
     }
 
     /// Chains `range` restored from their states (e.g. from a checkpoint), which must be those
@@ -184,7 +152,7 @@ impl ChainSet {
         if range.end > settings.chains || !in_order || chains.iter().any(|c| c.target() >= bootstrap.targets) {
             return Err(MltError::ChainRange { start: range.start, end: range.end, chains: settings.chains });
         }
-        Ok(Self { range, chains, weights: target_weights(bootstrap, settings) })
+        Ok(Self { range, chains })
     }
 
     /// The chain indices held.
@@ -220,24 +188,31 @@ impl ChainSet {
         width: u32,
         height: u32,
     ) -> ChainsResult {
-        let sums = SplatSums::new(width, height);
-        let stats = self
+        let sums = TargetSums::with_targets(width, height, self.chains.iter().map(|c| c.target()));
+        let per_chain = self
             .chains
             .par_iter_mut()
             .with_max_len(1)
             .map(|chain| {
                 let n = mutations(chain.index());
                 let before = chain.stats;
-                let target = &targets[chain.target()];
-                let w = self.weights[chain.target()];
+                let (t, mut large) = (chain.target(), LargeSteps::default());
                 for _ in 0..n {
-                    chain.step(target, settings, &mut |p, v| sums.add(p, v * w));
+                    if let Some(f) = chain.step(&targets[t], settings, &mut |p, v| sums.add(t, p, v)) {
+                        large.push(f);
+                    }
                 }
-                (chain.index(), chain.stats.since(&before), n)
+                (chain.index(), chain.stats.since(&before), n, (t, large))
             })
             .collect::<Vec<_>>();
-        let mutations = stats.iter().map(|s| s.2).sum();
-        ChainsResult { sums, stats: stats.into_iter().map(|(i, s, _)| (i, s)).collect(), mutations }
+        let mut sums = sums;
+        for (_, _, n, (t, large)) in &per_chain {
+            let layer = sums.layer_mut(*t);
+            layer.mutations += n;
+            layer.large.merge(large);
+        }
+        let mutations = per_chain.iter().map(|s| s.2).sum();
+        ChainsResult { sums, stats: per_chain.into_iter().map(|(i, s, _, _)| (i, s)).collect(), mutations }
     }
 }
 

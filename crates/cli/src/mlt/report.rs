@@ -1,5 +1,6 @@
 //! The report written beside every Metropolis image (`out.report.txt`, also printed): normalisation
-//! (per depth b, its error, effective sample size and largest sample's share), chain starts shared,
+//! (per depth b from the bootstrap, from the chains' large steps and pooled, with standard errors,
+//! effective sample size and largest sample's share), chain starts shared,
 //! acceptance, rejected proposals, the direct pass, timings, and the convergence check over
 //! independent groups of chains (R-hat and the error image, computed by
 //! [`metropolis::render::diagnostics`]).
@@ -110,24 +111,42 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
 }
 
-/// What b rests on: per depth, b_d with its standard error, the effective sample size
-/// (sum f)^2 / sum f^2 of its bootstrap samples and the largest sample's share of their sum.
+/// What b rests on: per depth, b_d from the bootstrap, from the chains' large steps and pooled (the
+/// image's), each with its standard error, and the pooled samples' effective size
+/// (sum f)^2 / sum f^2 and largest sample's share of their sum.
 fn normalisation(text: &mut String, session: &Session) {
     let (targets, bootstrap) = (session.targets(), session.bootstrap().expect("light"));
+    let Some(norm) = session.normalisation() else { return };
     let rel = |e: &metropolis::Estimate| if e.mean > 0.0 { 100.0 * e.std_error / e.mean } else { 0.0 };
-    for (t, (e, sp)) in targets.iter().zip(bootstrap.per_target.iter().zip(&bootstrap.spread)) {
+    let b = norm.b();
+    let _ = writeln!(
+        text,
+        "b refined        {:.6e} +- {:.2e} ({:.1}%): bootstrap pooled with {} large steps (per depth below)",
+        b.mean,
+        b.std_error,
+        rel(&b),
+        norm.targets.iter().map(|t| t.large_samples).sum::<u64>()
+    );
+    for (t, (n, sp)) in targets.iter().zip(norm.targets.iter().zip(&bootstrap.spread)) {
         let name = match (t.depth(), targets.len() > 1) {
             (Some(d), true) => format!("  b[depth {d:>2}]    "),
-            _ => "  b samples      ".to_string(),
+            _ => "  b              ".to_string(),
         };
         let _ = writeln!(
             text,
-            "{name}{:.6e} +- {:.2e} ({:.1}%), effective samples {:.1}, largest sample {:.4} of the sum",
-            e.mean,
-            e.std_error,
-            rel(e),
+            "{name}bootstrap {:.4e} +- {:.1}% (effective {:.1}, largest {:.4}); large steps {:.4e} +- {:.1}% ({} samples); pooled {:.4e} +- {:.1}%, effective samples {:.1}, largest sample {:.4} of the sum{}",
+            n.bootstrap.mean,
+            rel(&n.bootstrap),
             sp.effective_samples(),
-            sp.largest_share()
+            sp.largest_share(),
+            n.large.mean,
+            rel(&n.large),
+            n.large_samples,
+            n.combined.mean,
+            rel(&n.combined),
+            n.effective_samples,
+            n.largest_share,
+            if n.refined { "" } else { " (large steps out of the fixed-point range: bootstrap alone)" }
         );
     }
 }
@@ -157,13 +176,22 @@ fn starts(text: &mut String, session: &Session) {
 fn depths(text: &mut String, session: &Session, per: &[ChainStats]) {
     let (settings, bootstrap) = (&session.config().settings, session.bootstrap().expect("light"));
     let counts = metropolis::chains_per_target(bootstrap, settings);
-    let weights = metropolis::target_weights(bootstrap, settings);
-    let _ = writeln!(text, "chains per depth {counts:?}");
-    let _ = writeln!(
-        text,
-        "depth weights    {:?} ((b_d / b) / (chain share); they calibrate each depth by its own b_d)",
-        weights.iter().map(|w| (w * 1000.0).round() / 1000.0).collect::<Vec<_>>()
-    );
+    let _ = writeln!(text, "chains per depth {counts:?} (each depth calibrated by its own pooled b_d and mutations)");
+    let prior = session.prior().expect("a chains render");
+    let rare: Vec<String> = session
+        .targets()
+        .iter()
+        .zip(&prior.targets)
+        .filter(|(_, p)| p.selection < 1.0)
+        .filter_map(|(t, p)| t.depth().map(|d| format!("{d}: {:.3}", p.selection)))
+        .collect();
+    if !rare.is_empty() {
+        let _ = writeln!(
+            text,
+            "rare depths      owed under one chain, drew one with probability (its light divided by it): {}",
+            rare.join(", ")
+        );
+    }
     let lost = metropolis::lost_share(bootstrap, settings);
     if lost > 0.0 {
         let _ = writeln!(text, "warning          depths without any chain in this render carry {:.3e} of b: absent from this image (present in expectation over seeds, so noisy, not biased); use more chains", lost);

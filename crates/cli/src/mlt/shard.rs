@@ -1,12 +1,15 @@
 //! Shard files: the exact splat sums of a range of chains and what they were rendered with, so
 //! `caustic merge` can add shards into the image a single process would have made, bit for bit.
 //!
-//! A shard written as `out.exr` (its own calibrated preview) comes with `out.mlt.ron` (this record) and
-//! `out.sums` (the fixed-point sums: three little-endian i128 per pixel, row-major).
+//! A shard written as `out.exr` (its own calibrated preview) comes with `out.mlt.ron` (this record,
+//! with the bootstrap's part of the normalisation, [`metropolis::Prior`]) and `out.sums` (the
+//! chains' exact per-target sums, mutations and large-step tallies, [`metropolis::TargetSums`], in
+//! postcard; energy redistribution's deposits as one layer), so the merge pools every shard's large
+//! steps into b_d as the single process would.
 
 use anyhow::{bail, Context, Result};
 use metropolis::render::Session;
-use metropolis::{MltSettings, MltTarget, SplatSums};
+use metropolis::{MltSettings, MltTarget, Prior, TargetSums};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -48,6 +51,10 @@ pub struct ShardRecord {
     /// calibrated by their sum.
     #[serde(default)]
     pub erpt_seeds: u64,
+    /// The bootstrap's part of every depth's normalisation (multiplexed chains; None for energy
+    /// redistribution).
+    #[serde(default)]
+    pub prior: Option<Prior>,
 }
 
 impl ShardRecord {
@@ -61,6 +68,7 @@ impl ShardRecord {
             && self.b.to_bits() == o.b.to_bits()
             && self.shard.1 == o.shard.1
             && self.direct_spp == o.direct_spp
+            && self.prior == o.prior
     }
 }
 
@@ -80,17 +88,24 @@ pub fn direct_path(image: &Path) -> PathBuf {
 }
 
 /// Writes the record and sums beside `image`.
-pub fn write(image: &Path, record: &ShardRecord, sums: &SplatSums) -> Result<()> {
+pub fn write(image: &Path, record: &ShardRecord, sums: &TargetSums) -> Result<()> {
     let (rec, bin) = paths(image);
     let text =
         ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
     pathspace::film::write_atomic(&rec, text.as_bytes())?;
-    let mut bytes = Vec::with_capacity(sums.width() as usize * sums.height() as usize * 48);
-    for v in sums.fixed_values() {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
+    let bytes = postcard::to_stdvec(sums).context("encoding the shard sums")?;
     pathspace::film::write_atomic(&bin, &bytes)?;
     Ok(())
+}
+
+/// The prior a chains shard was rendered with (refused when absent: a shard of an older format).
+pub fn prior(record: &ShardRecord) -> Result<&Prior> {
+    record.prior.as_ref().with_context(|| {
+        format!(
+            "the shard record of {} has no normalisation prior: it was written by an older caustic; render it again",
+            record.scene
+        )
+    })
 }
 
 /// The shard files of a finished session: for a complete shard its record and sums (and, for shard
@@ -110,7 +125,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
     let erpt = session.erpt_state();
     if let Some(e) = erpt {
         // The seed indices take the place of the chains.
-        total.sums = e.sums();
+        total.sums = TargetSums::single(e.sums());
         range = e.start as usize..(e.start + e.seeds) as usize;
     }
     let record = ShardRecord {
@@ -130,6 +145,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         dropped: total.sums.dropped(),
         direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
+        prior: session.prior().cloned(),
     };
     write(job.output, &record, &total.sums)?;
     // The direct pass belongs to the render once: shard 0 carries it.
@@ -140,27 +156,27 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
 }
 
 /// Reads a shard given its image, record or sums path.
-pub fn read(path: &Path) -> Result<(ShardRecord, SplatSums)> {
+pub fn read(path: &Path) -> Result<(ShardRecord, TargetSums)> {
     let image = path.with_extension("").with_extension("exr");
     let base = if path.extension().is_some_and(|e| e == "ron") { image } else { path.with_extension("exr") };
     let (rec, bin) = paths(&base);
     let text = std::fs::read_to_string(&rec).with_context(|| format!("cannot read shard record {}", rec.display()))?;
     let record: ShardRecord = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))?;
     let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
-    let n = record.width as usize * record.height as usize * 3;
-    if bytes.len() != n * 16 {
+    let sums: TargetSums =
+        postcard::from_bytes(&bytes).with_context(|| format!("{} does not hold shard sums", bin.display()))?;
+    if (sums.width(), sums.height()) != (record.width, record.height) {
         bail!(
-            "{} holds {} bytes, expected {} for a {}x{} image",
+            "{} holds sums of a {}x{} image, its record says {}x{}",
             bin.display(),
-            bytes.len(),
-            n * 16,
+            sums.width(),
+            sums.height(),
             record.width,
             record.height
         );
     }
-    let values: Vec<i128> =
-        bytes.chunks_exact(16).map(|c| i128::from_le_bytes(c.try_into().expect("16 bytes"))).collect();
-    let sums = SplatSums::from_fixed(record.width, record.height, &values, record.dropped)
-        .context("shard sums of the wrong size")?;
+    if sums.dropped() != record.dropped {
+        bail!("{} does not match its record (dropped splats differ)", bin.display());
+    }
     Ok((record, sums))
 }

@@ -9,9 +9,22 @@ use std::ops::Range;
 /// Independent groups of chains of a render (or of a shard), for R-hat and the error image.
 pub const GROUPS: usize = 8;
 
-/// Upper bound of a render's per-pixel buffers in bytes: fixed-point splat sums of every chain group
-/// and their merge, the group images, the error and direct-pass images.
-pub const MLT_BYTES_PER_PIXEL: u64 = 768;
+/// Per-pixel bytes of a render besides its chains' splat-sum layers: the group images, the error and
+/// direct-pass images and the image's f64 accumulation (upper bound).
+pub const MLT_BYTES_PER_PIXEL: u64 = 384;
+
+/// Per-pixel bytes of one layer of fixed-point splat sums (three 128-bit channels).
+pub const LAYER_BYTES_PER_PIXEL: u64 = 48;
+
+/// Upper bound of a render's per-pixel bytes with `targets` targets. The chains' sums are kept per
+/// target ([`crate::TargetSums`]) and a group holds only the targets its chains run on; chains take
+/// their starts target by target, so the groups hold at most [`GROUPS`] + targets - 1 layers, their
+/// merge at most `targets`, and one group's round at most `targets` more: [`LAYER_BYTES_PER_PIXEL`]
+/// times [`GROUPS`] + 3 targets, plus [`MLT_BYTES_PER_PIXEL`].
+pub fn bytes_per_pixel(targets: u64) -> u64 {
+    LAYER_BYTES_PER_PIXEL.saturating_mul((GROUPS as u64).saturating_add(targets.saturating_mul(3)))
+        + MLT_BYTES_PER_PIXEL
+}
 
 /// Shard `index` of `count`: the chains split into `count` contiguous ranges.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,8 +61,10 @@ pub struct SessionConfig {
 /// The bytes a render needs, by buffer (upper bounds).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MemoryEstimate {
-    /// Per-pixel buffers ([`MLT_BYTES_PER_PIXEL`] per pixel).
+    /// Per-pixel buffers ([`bytes_per_pixel`] per pixel).
     pub image: u64,
+    /// Bytes per pixel counted in `image`.
+    pub bytes_per_pixel: u64,
     /// Every chain's state.
     pub chains: u64,
     /// The bootstrap's values (8 bytes per sample and target) and the targets.
@@ -100,8 +115,10 @@ impl SessionConfig {
     pub fn memory(&self, pixels: u64) -> MemoryEstimate {
         let s = &self.settings;
         let targets = self.target.target_count(self.max_depth);
+        let per_pixel = bytes_per_pixel(targets);
         MemoryEstimate {
-            image: pixels.saturating_mul(MLT_BYTES_PER_PIXEL),
+            image: pixels.saturating_mul(per_pixel),
+            bytes_per_pixel: per_pixel,
             chains: (s.chains as u64).saturating_mul(chain_bytes(self.max_depth)),
             bootstrap: (s.bootstrap as u64)
                 .saturating_mul(targets)
@@ -126,5 +143,8 @@ mod tests {
         assert!(!c.runs_direct());
         assert_eq!(chain_bytes(u32::MAX), chain_bytes(64));
         assert!(chain_bytes(1) < chain_bytes(16));
+        // Depth 5: five chain targets (depths 1 to 5), 8 + 15 layers of 48 bytes and the rest.
+        let m = SessionConfig::new(MltSettings::default(), 5).memory(10);
+        assert_eq!((m.targets, m.bytes_per_pixel, m.image), (5, 23 * 48 + 384, 10 * (23 * 48 + 384)));
     }
 }

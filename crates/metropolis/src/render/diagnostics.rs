@@ -7,8 +7,8 @@
 //! rounds of the render. R-hat near 1 says the groups agree; well above 1 (say 1.1) says the chains
 //! have not mixed.
 
-use crate::splat_sums::SplatSums;
 use glam::DVec3;
+use pathspace::color::Rgb;
 
 /// Names of the entries of [`statistics`].
 pub const STATISTICS: [&str; 5] =
@@ -41,16 +41,17 @@ impl Diagnostics {
     }
 }
 
-/// Statistics of an image used by the convergence check: mean luminance of the whole image and of its
-/// four quadrants.
-pub fn statistics(sums: &SplatSums, scale: f64) -> [f64; 5] {
-    let (w, h) = (sums.width() as usize, sums.height() as usize);
+/// Statistics of an image (row-major, `w` pixels wide) used by the convergence check: mean luminance
+/// of the whole image and of its four quadrants.
+pub fn statistics(image: &[Rgb], w: usize) -> [f64; 5] {
+    let w = w.max(1);
+    let h = image.len() / w;
     let lum = pathspace::color::LUMINANCE_WEIGHTS;
     let mut out = [0.0; 5];
     let mut counts = [0usize; 5];
-    for (i, s) in sums.sums().iter().enumerate() {
+    for (i, s) in image.iter().enumerate() {
         let (x, y) = (i % w, i / w);
-        let v = s.dot(lum) * scale;
+        let v = s.as_dvec3().dot(lum);
         let q = 1 + (x * 2 / w.max(1)) + 2 * (y * 2 / h.max(1));
         out[0] += v;
         counts[0] += 1;

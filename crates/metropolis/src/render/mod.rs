@@ -51,7 +51,10 @@ pub mod state;
 pub mod targets;
 
 pub use calibrate::{calibrate, calibrate_erpt};
-pub use config::{chain_bytes, MemoryEstimate, SessionConfig, Shard, GROUPS, MLT_BYTES_PER_PIXEL};
+pub use config::{
+    bytes_per_pixel, chain_bytes, MemoryEstimate, SessionConfig, Shard, GROUPS, LAYER_BYTES_PER_PIXEL,
+    MLT_BYTES_PER_PIXEL,
+};
 pub use diagnostics::Diagnostics;
 pub use schedule::{rounds_for, Budget, Plan, Schedule};
 pub use session::{Observer, Session, Unobserved};

@@ -10,6 +10,7 @@ use super::targets::RenderTarget;
 use crate::bootstrap::Bootstrap;
 use crate::chain::ChainStats;
 use crate::direct::DirectPass;
+use crate::normalisation::{Normalisation, Prior};
 use crate::run::ChainsResult;
 use pathspace::color::Rgb;
 use std::time::Duration;
@@ -105,28 +106,47 @@ impl<'a> Session<'a> {
         total
     }
 
-    /// The chains' calibrated image so far, without the direct pass (black without light).
+    /// The bootstrap's part of the normalisation (None before [`start`](Self::start), without
+    /// light, or for energy redistribution).
+    pub fn prior(&self) -> Option<&Prior> {
+        self.chains.as_ref().map(|c| &c.prior)
+    }
+
+    /// Every target's normalisation so far: the bootstrap's pooled with this process's large steps
+    /// (None as for [`prior`](Self::prior)).
+    pub fn normalisation(&self) -> Option<Normalisation> {
+        Some(Normalisation::new(self.prior()?, &self.chains_result().sums))
+    }
+
+    /// The chains' calibrated image so far, without the direct pass (black without light). A
+    /// shard's own preview is calibrated by its chains' mutations and large steps, a whole render by
+    /// all.
     pub fn chains_image(&self) -> Vec<Rgb> {
         let (w, h) = (self.scene.camera.width, self.scene.camera.height);
-        let Ok(bootstrap) = &self.bootstrap else { return vec![Rgb::ZERO; w as usize * h as usize] };
+        if self.bootstrap.is_err() {
+            return vec![Rgb::ZERO; w as usize * h as usize];
+        }
         if let Some(e) = &self.erpt {
             return e.state.image();
         }
-        let total = self.chains_result();
-        let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
-        calibrate(&total.sums, bootstrap.b.mean, mutations, None)
+        match self.prior() {
+            Some(prior) => calibrate(&self.chains_result().sums, prior, None),
+            None => vec![Rgb::ZERO; w as usize * h as usize],
+        }
     }
 
-    /// The calibrated image so far: the chains' (a shard's own preview is calibrated by the
-    /// mutations its chains ran, a whole render by all) plus the direct pass's.
+    /// The calibrated image so far: the chains' plus the direct pass's.
     pub fn image(&self) -> Vec<Rgb> {
-        let Ok(bootstrap) = &self.bootstrap else { return self.direct.image() };
+        if self.bootstrap.is_err() {
+            return self.direct.image();
+        }
         if let Some(e) = &self.erpt {
             return super::calibrate::calibrate_erpt(&e.state.sums(), e.state.seeds, Some(&self.direct.image()));
         }
-        let total = self.chains_result();
-        let mutations = if self.config.shard.is_some() { total.mutations } else { self.all_mutations() };
-        calibrate(&total.sums, bootstrap.b.mean, mutations, Some(&self.direct.image()))
+        match self.prior() {
+            Some(prior) => calibrate(&self.chains_result().sums, prior, Some(&self.direct.image())),
+            None => self.direct.image(),
+        }
     }
 
     /// The resumable state after the rounds run so far (None before [`start`](Self::start) or
@@ -156,9 +176,16 @@ impl<'a> Session<'a> {
             return self.with_direct_error(d);
         }
         let groups = self.chains.iter().flat_map(|c| &c.groups);
-        let b = self.bootstrap.as_ref().map_or(0.0, |b| b.b.mean);
         let series: Vec<Vec<[f64; 5]>> = groups.clone().map(|g| g.series.clone()).collect();
-        let images: Vec<Vec<Rgb>> = groups.map(|g| g.result.image(b, g.result.mutations)).collect();
+        let total = self.chains_result();
+        let images: Vec<Vec<Rgb>> = match self.prior() {
+            Some(prior) => {
+                let norm = Normalisation::new(prior, &total.sums);
+                let whole = |t: usize| total.sums.layer(t).map_or(0, |l| l.mutations);
+                groups.map(|g| norm.part_image(&g.result.sums, whole, total.sums.mutations())).collect()
+            }
+            None => Vec::new(),
+        };
         self.with_direct_error(Diagnostics::new(&series, &images))
     }
 

@@ -20,7 +20,8 @@ use super::targets::{render_targets, RenderTarget};
 use crate::bootstrap::Bootstrap;
 use crate::direct::{direct_spp_for, DirectPass};
 use crate::error::MltError;
-use crate::run::{calibration_scale, ChainSet, ChainsResult};
+use crate::normalisation::{Normalisation, Prior};
+use crate::run::{ChainSet, ChainsResult};
 use crate::settings::Estimator;
 use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
@@ -60,6 +61,8 @@ pub(super) struct Chains {
     pub(super) all_mutations: u64,
     pub(super) started: Instant,
     pub(super) time: Duration,
+    /// The bootstrap's part of every target's normalisation.
+    pub(super) prior: Prior,
 }
 
 /// One Metropolis render (or one shard of it); see the module documentation.
@@ -159,8 +162,8 @@ impl<'a> Session<'a> {
                 (groups, plan, m.rounds, m.all_mutations)
             }
         };
-        let time = Duration::ZERO;
-        self.chains = Some(Chains { plan, budget, groups, round, all_mutations, started, time });
+        let (time, prior) = (Duration::ZERO, Prior::of(bootstrap, settings));
+        self.chains = Some(Chains { plan, budget, groups, round, all_mutations, started, time, prior });
         Ok(())
     }
 
@@ -199,15 +202,23 @@ impl<'a> Session<'a> {
     /// Runs the next round of every group, then advances the direct pass to the mutations run.
     pub fn run_round(&mut self) {
         let Some(c) = &mut self.chains else { return };
-        let Ok(bootstrap) = &self.bootstrap else { return };
         let (settings, scene) = (&self.config.settings, self.scene);
         let (w, h) = (scene.camera.width, scene.camera.height);
         let pixels = w as u64 * h as u64;
         let (r, plan) = (c.round, &c.plan);
+        // The round's mutations per target over this process's chains: each group's round image
+        // in the convergence series is calibrated as an estimate of the whole, under the bootstrap's
+        // normalisation (fixed, so the series depends on the group's own chains alone).
+        let mut per_target = vec![0u64; self.targets.len()];
+        for ch in c.groups.iter().flat_map(|g| g.set.chains()) {
+            per_target[ch.target()] += plan.chain_mutations(r, ch.index());
+        }
+        let round_total = per_target.iter().sum();
+        let norm = Normalisation::bootstrap_only(&c.prior);
         for g in &mut c.groups {
             let res = g.set.run_counts(&self.targets, settings, |i| plan.chain_mutations(r, i), w, h);
-            let scale = calibration_scale(bootstrap.b.mean, pixels, res.mutations);
-            g.series.push(statistics(&res.sums, scale));
+            let image = norm.part_image(&res.sums, |t| per_target[t], round_total);
+            g.series.push(statistics(&image, w as usize));
             g.result.merge(&res);
         }
         c.all_mutations += plan.round_mutations(r);

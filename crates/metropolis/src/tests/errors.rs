@@ -33,7 +33,7 @@ fn invalid_proposals_are_counted_and_never_splatted() {
     // state), within f32 rounding of the weights.
     let total: f64 = sums.iter().map(|v| v.y).sum();
     assert!((total - 40_000.0).abs() < 40_000.0 * 4.0 * f32::EPSILON as f64);
-    assert!(r.image(boot.b.mean, 40_000).iter().all(|c| c.is_finite()));
+    assert!(r.image(&crate::Prior::of(&boot, &s)).iter().all(|c| c.is_finite()));
 }
 
 /// A target whose value changes on every call: not a function of its numbers.
@@ -80,12 +80,14 @@ fn a_chain_whose_start_is_the_only_lit_state_stays_finite_and_calibrated() {
     assert!((boot.b.mean * 20_000.0 - 1.0).abs() < 1e-12, "{}", boot.b.mean);
     let mutations = 20_000;
     let r = run_chains(&targets, &boot, &s, 0..4, mutations, (10, 1)).unwrap();
-    let image = r.image(boot.b.mean, mutations);
+    let image = r.image(&crate::Prior::of(&boot, &s));
     assert!(image.iter().all(|c| c.is_finite()));
-    // All light stays in the lit bin, and the image integrates to b (mean over 10 bins = b).
+    // All light stays in the lit bin, and the image integrates to b (mean over 10 bins = b, the
+    // bootstrap pooled with the large steps, which all missed the lit interval or found it).
     assert!(image.iter().enumerate().all(|(i, c)| i == 5 || c.y == 0.0), "{image:?}");
     let mean = image.iter().map(|c| c.y as f64).sum::<f64>() / 10.0;
-    assert!((mean - boot.b.mean).abs() < 1e-6 * boot.b.mean, "{mean} vs b {}", boot.b.mean);
+    let b = crate::Normalisation::new(&crate::Prior::of(&boot, &s), &r.sums).b().mean;
+    assert!((mean - b).abs() < 1e-6 * b, "{mean} vs b {b}");
     // With sigma 0.01 against a support of 1e-5, almost every proposal falls off it and is rejected.
     let st = r.total_stats();
     assert!(st.accepted() < st.proposed() / 10, "{st:?}");

@@ -26,7 +26,7 @@ fn calibrated_histograms(target: &Analytic, groups: usize, seed: u64) -> Vec<Vec
             assert_eq!(result.mutations, total);
             // Pixel value = b * pixels / N * sums = pixels * (integral over the pixel), so divide
             // by the pixel count to compare with the bin integrals.
-            result.image(boot.b.mean, total).iter().map(|c| c.y as f64 / pixels as f64).collect()
+            result.image(&crate::Prior::of(&boot, &settings)).iter().map(|c| c.y as f64 / pixels as f64).collect()
         })
         .collect()
 }

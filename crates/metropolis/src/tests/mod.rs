@@ -10,6 +10,7 @@ mod erpt;
 mod errors;
 mod histogram;
 mod lazy;
+mod normalisation;
 mod session;
 mod starts;
 mod stats;

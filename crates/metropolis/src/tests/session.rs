@@ -3,7 +3,7 @@
 //! render bit for bit.
 
 use crate::render::{calibrate, Budget, Observer, Session, SessionConfig, SessionState, Shard, Unobserved};
-use crate::{MltSettings, SplatSums};
+use crate::{MltSettings, TargetSums};
 use pathspace::scene::Scene;
 
 fn scene() -> Scene {
@@ -58,13 +58,16 @@ fn a_stopped_and_resumed_session_gives_the_straight_image() {
     assert_eq!(resumed.rounds_done(), straight.rounds_done());
     assert_eq!(resumed.image(), straight.image());
     assert!(straight.image().iter().any(|p| p.max_element() > 0.0));
+    // The per-depth sums, mutations and large-step tallies, and so the refined b, are the same.
+    assert_eq!(resumed.chains_result().sums, straight.chains_result().sums);
+    assert_eq!(resumed.normalisation(), straight.normalisation());
 }
 
 #[test]
 fn merged_shards_give_the_unsharded_image() {
     let scene = scene();
     let whole = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
-    let mut sums = SplatSums::new(8, 6);
+    let mut sums = TargetSums::new(8, 6);
     let mut mutations = 0;
     let mut direct = None;
     for index in 0..3 {
@@ -77,7 +80,16 @@ fn merged_shards_give_the_unsharded_image() {
             direct = Some(s.direct().image());
         }
     }
-    let b = whole.bootstrap().unwrap().b.mean;
+    let prior = whole.prior().unwrap();
     assert_eq!(mutations, TOTAL);
-    assert_eq!(calibrate(&sums, b, mutations, direct.as_deref()), whole.image());
+    // Every depth's sums, mutations and large-step tally add up to the whole render's exactly, so
+    // the merge pools the same large steps into b_d.
+    let whole_sums = whole.chains_result().sums;
+    assert_eq!(sums, whole_sums);
+    assert!(whole_sums.layers().values().all(|l| l.large.count > 0));
+    assert!(whole_sums.layers().values().any(|l| l.large.sum > 0));
+    let norm = crate::Normalisation::new(prior, &sums);
+    assert_eq!(Some(&norm), whole.normalisation().as_ref());
+    assert!(norm.targets.iter().any(|t| t.large_samples > 0 && t.combined != t.bootstrap));
+    assert_eq!(calibrate(&sums, prior, direct.as_deref()), whole.image());
 }

@@ -84,7 +84,7 @@ fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
             let total = settings.total_mutations(pixels);
             let boot = Bootstrap::new(&targets, &settings).unwrap();
             let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
-            result.image(boot.b.mean, total).iter().map(|c| c.y as f64 / pixels as f64).collect()
+            result.image(&crate::Prior::of(&boot, &settings)).iter().map(|c| c.y as f64 / pixels as f64).collect()
         })
         .collect();
     let (t2, p) = hotelling(&hist, &expected);
@@ -129,7 +129,7 @@ fn a_target_owed_less_than_one_chain_keeps_its_light_in_expectation() {
             let share = boot.per_target[1].mean / boot.b.mean * settings.chains as f64;
             assert!(share < 1.0, "the rare target is owed {share} chains");
             let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
-            result.image(boot.b.mean, total).iter().map(|c| c.y as f64 / pixels as f64).sum()
+            result.image(&crate::Prior::of(&boot, &settings)).iter().map(|c| c.y as f64 / pixels as f64).sum()
         })
         .collect();
     let n = totals.len() as f64;

@@ -1,0 +1,266 @@
+//! The chains' splat sums kept per target (path depth), with each target's mutation count and the
+//! tally of its large steps, so the image can be calibrated by a normalisation refined while the
+//! chains run ([`crate::normalisation`]) rather than the bootstrap's alone.
+//!
+//! Every large step a chain proposes redraws every coordinate uniformly: its f is an independent
+//! sample of the same integral b_d as the bootstrap's samples of that target. [`LargeSteps`] counts
+//! them and sums f and f^2 as exact fixed-point integers (f with [`SUM_FRAC_BITS`] fractional bits,
+//! f^2 with [`SQUARE_FRAC_BITS`]), so any split of the chains into threads, rounds or shards gives
+//! the same tally bit for bit, like [`SplatSums`]. An invalid proposal counts as a sample of f = 0,
+//! as it does in the bootstrap. A sample of f >= 2^[`MAX_F_BITS`] (far beyond any scene's) or a sum
+//! that would overflow is counted in `out_of_range`, and the refinement of that target is then not
+//! used (the report says so).
+//!
+//! [`TargetSums`] holds only the targets whose chains a result covers: chains take their starts
+//! target by target ([`crate::starts`]), so a contiguous range of chains (a group or a shard) spans a
+//! contiguous run of targets and the layers of all groups together number at most groups + targets.
+
+use crate::splat_sums::SplatSums;
+use glam::{DVec3, Vec2};
+use pathspace::color::Rgb;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Fractional bits of the fixed-point sum of f.
+pub const SUM_FRAC_BITS: i32 = 64;
+/// Fractional bits of the fixed-point sum of f^2.
+pub const SQUARE_FRAC_BITS: i32 = 40;
+/// A large-step sample of f at or above 2^this is out of range.
+pub const MAX_F_BITS: i32 = 40;
+
+/// Count and exact sums of one target's large-step samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LargeSteps {
+    /// Samples (large-step proposals, invalid ones included as f = 0).
+    pub count: u64,
+    /// Sum of f in units of 2^-[`SUM_FRAC_BITS`].
+    pub sum: i128,
+    /// Sum of f^2 in units of 2^-[`SQUARE_FRAC_BITS`].
+    pub sum_sq: i128,
+    /// Bits of the largest f (an f32; non-negative floats order as their bits).
+    pub max_bits: u32,
+    /// Samples or sums beyond the fixed-point range (the refinement is then not used).
+    pub out_of_range: u64,
+}
+
+impl LargeSteps {
+    /// Adds one sample (NaN, infinite or negative f counts as 0).
+    pub fn push(&mut self, f: f32) {
+        let f = if f.is_finite() && f >= 0.0 { f } else { 0.0 };
+        self.count += 1;
+        let v = f as f64;
+        if v >= 2f64.powi(MAX_F_BITS) {
+            self.out_of_range += 1;
+            return;
+        }
+        let s = (v * 2f64.powi(SUM_FRAC_BITS)).round() as i128;
+        let q = (v * v * 2f64.powi(SQUARE_FRAC_BITS)).round() as i128;
+        self.add_sums(s, q);
+        self.max_bits = self.max_bits.max(f.to_bits());
+    }
+
+    fn add_sums(&mut self, s: i128, q: i128) {
+        match (self.sum.checked_add(s), self.sum_sq.checked_add(q)) {
+            (Some(s), Some(q)) => (self.sum, self.sum_sq) = (s, q),
+            _ => self.out_of_range += 1,
+        }
+    }
+
+    /// Adds another tally (exact: every part is a non-negative integer sum).
+    pub fn merge(&mut self, o: &LargeSteps) {
+        self.count += o.count;
+        self.out_of_range += o.out_of_range;
+        self.add_sums(o.sum, o.sum_sq);
+        self.max_bits = self.max_bits.max(o.max_bits);
+    }
+
+    /// Sum of f in f64.
+    pub fn sum_f64(&self) -> f64 {
+        self.sum as f64 * 2f64.powi(-SUM_FRAC_BITS)
+    }
+
+    /// Sum of f^2 in f64.
+    pub fn sum_sq_f64(&self) -> f64 {
+        self.sum_sq as f64 * 2f64.powi(-SQUARE_FRAC_BITS)
+    }
+
+    /// The largest f.
+    pub fn max(&self) -> f64 {
+        f32::from_bits(self.max_bits) as f64
+    }
+}
+
+/// One target's part of a result: its splat sums (unweighted), mutations and large steps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TargetLayer {
+    /// Exact splat sums of the chains on this target.
+    pub sums: SplatSums,
+    /// Mutations those chains ran.
+    pub mutations: u64,
+    /// Their large-step samples.
+    pub large: LargeSteps,
+}
+
+/// Per-target layers of splat sums over one image; see the module documentation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TargetSums {
+    width: u32,
+    height: u32,
+    layers: BTreeMap<usize, TargetLayer>,
+}
+
+impl TargetSums {
+    /// No layers over a `width` x `height` image.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self { width, height, layers: BTreeMap::new() }
+    }
+
+    /// Zero layers for each of `targets` (for a round of chains on them).
+    pub fn with_targets(width: u32, height: u32, targets: impl IntoIterator<Item = usize>) -> Self {
+        let mut s = Self::new(width, height);
+        for t in targets {
+            s.layer_mut(t);
+        }
+        s
+    }
+
+    /// One layer holding `sums` as target 0 (an estimator without targets, e.g. energy
+    /// redistribution's deposits).
+    pub fn single(sums: SplatSums) -> Self {
+        let (width, height) = (sums.width(), sums.height());
+        let layer = TargetLayer { sums, mutations: 0, large: LargeSteps::default() };
+        Self { width, height, layers: BTreeMap::from([(0, layer)]) }
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The layers, by target.
+    pub fn layers(&self) -> &BTreeMap<usize, TargetLayer> {
+        &self.layers
+    }
+
+    /// Target `t`'s layer, if any chain on it splatted here.
+    pub fn layer(&self, t: usize) -> Option<&TargetLayer> {
+        self.layers.get(&t)
+    }
+
+    /// Target `t`'s layer, created empty if absent.
+    pub fn layer_mut(&mut self, t: usize) -> &mut TargetLayer {
+        let (w, h) = (self.width, self.height);
+        self.layers.entry(t).or_insert_with(|| TargetLayer {
+            sums: SplatSums::new(w, h),
+            mutations: 0,
+            large: LargeSteps::default(),
+        })
+    }
+
+    /// Adds `value` to target `t`'s layer at raster position `p` (safe from many threads; the layer
+    /// must exist, see [`with_targets`](Self::with_targets)).
+    pub fn add(&self, t: usize, p: Vec2, value: Rgb) {
+        if let Some(l) = self.layers.get(&t) {
+            l.sums.add(p, value);
+        }
+    }
+
+    /// Adds other layers of the same size into these (exact).
+    pub fn merge(&mut self, other: &TargetSums) {
+        assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
+        for (&t, o) in &other.layers {
+            let l = self.layer_mut(t);
+            l.sums.merge(&o.sums);
+            l.mutations += o.mutations;
+            l.large.merge(&o.large);
+        }
+    }
+
+    /// Splats dropped (non-finite or out of range) over every layer.
+    pub fn dropped(&self) -> u64 {
+        self.layers.values().map(|l| l.sums.dropped()).sum()
+    }
+
+    /// Mutations over every layer.
+    pub fn mutations(&self) -> u64 {
+        self.layers.values().map(|l| l.mutations).sum()
+    }
+
+    /// The layers added into one (exact), unweighted.
+    pub fn total(&self) -> SplatSums {
+        let mut s = SplatSums::new(self.width, self.height);
+        for l in self.layers.values() {
+            s.merge(&l.sums);
+        }
+        s
+    }
+
+    /// Per-pixel unweighted sums over every layer, in f64.
+    pub fn sums(&self) -> Vec<DVec3> {
+        self.total().sums()
+    }
+
+    /// The image sum over targets t of `scale(t)` times target t's sums (row-major), formed in f64
+    /// target by target in index order, so equal layers give equal images bit for bit.
+    pub fn image(&self, scale: impl Fn(usize) -> f64) -> Vec<Rgb> {
+        let mut acc = vec![DVec3::ZERO; self.width as usize * self.height as usize];
+        for (&t, l) in &self.layers {
+            let k = scale(t);
+            if k != 0.0 {
+                for (a, s) in acc.iter_mut().zip(l.sums.sums()) {
+                    *a += s * k;
+                }
+            }
+        }
+        acc.into_iter().map(|v| v.as_vec3()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn large_step_tallies_merge_exactly_in_any_grouping() {
+        let values: Vec<f32> =
+            (0..200u32).map(|i| ((i * 7919) % 1000) as f32 * 1.37e-3 + (i % 3) as f32 * 1e4).collect();
+        let mut whole = LargeSteps::default();
+        values.iter().for_each(|&f| whole.push(f));
+        let (mut a, mut b) = (LargeSteps::default(), LargeSteps::default());
+        values[..77].iter().for_each(|&f| a.push(f));
+        values[77..].iter().rev().for_each(|&f| b.push(f));
+        b.merge(&a);
+        assert_eq!(b, whole);
+        let sum: f64 = values.iter().map(|&f| f as f64).sum();
+        let sq: f64 = values.iter().map(|&f| (f as f64).powi(2)).sum();
+        assert!((whole.sum_f64() - sum).abs() < 1e-9 * sum);
+        assert!((whole.sum_sq_f64() - sq).abs() < 1e-9 * sq);
+        assert_eq!(whole.max(), values.iter().fold(0f32, |m, &f| m.max(f)) as f64);
+        let mut odd = LargeSteps::default();
+        odd.push(f32::NAN);
+        odd.push(-1.0);
+        odd.push(1e13);
+        assert_eq!((odd.count, odd.sum, odd.out_of_range), (3, 0, 1));
+    }
+
+    #[test]
+    fn layers_merge_and_scale_per_target() {
+        let mut a = TargetSums::with_targets(2, 1, [1, 3]);
+        a.add(1, Vec2::new(0.5, 0.5), Rgb::ONE);
+        a.add(3, Vec2::new(1.5, 0.5), Rgb::splat(2.0));
+        a.layer_mut(1).mutations = 5;
+        let mut b = TargetSums::with_targets(2, 1, [3]);
+        b.add(3, Vec2::new(1.5, 0.5), Rgb::splat(1.0));
+        b.layer_mut(3).mutations = 2;
+        a.merge(&b);
+        assert_eq!(a.mutations(), 7);
+        let img = a.image(|t| if t == 1 { 10.0 } else { 0.5 });
+        assert_eq!(img, vec![Rgb::splat(10.0), Rgb::splat(1.5)]);
+        assert_eq!(a.sums()[1], DVec3::splat(3.0));
+    }
+}

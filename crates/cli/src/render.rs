@@ -126,9 +126,9 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         .with("sigma", m.sigma)
         .with("direct ratio", m.direct_ratio)
         .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""));
-    // Multiplexed chains keep the fingerprint they always had.
+    // Multiplexed chains keep the fingerprint they always had (Kelemen's weights added when on).
     if m.mlt_estimator == metropolis::Estimator::Chains {
-        return f;
+        return if m.kelemen_weights { f.with("kelemen weights", true) } else { f };
     }
     f.with("mlt estimator", m.mlt_estimator)
         .with("erpt chain length", m.erpt_chain_length)

@@ -208,6 +208,24 @@ impl Chain {
         settings: &MltSettings,
         splat: &mut impl FnMut(Vec2, Rgb),
     ) -> Option<f32> {
+        self.step_weighted(target, settings, None, &mut |p, v, _| splat(p, v))
+    }
+
+    /// One mutation as [`step`](Self::step), with Kelemen's weights for large steps under the
+    /// target's normalisation `b` when given ([`MltSettings::kelemen_weights`]): the chain's splats
+    /// weigh a / (f* + p b) (proposal) and (1 - a) / (f + p b) (current), and a large step's
+    /// proposal also splats 1 / (f* + p b) as an independent sample, told apart by the third
+    /// argument of `splat` (true), p being the large-step probability. The chain's splats are
+    /// calibrated by the refined b_d, the large steps' by this `b`
+    /// ([`Normalisation`](crate::Normalisation)); their weights sum to one for every path, so the
+    /// image is unbiased for any fixed `b`.
+    pub fn step_weighted<T: Target + ?Sized>(
+        &mut self,
+        target: &T,
+        settings: &MltSettings,
+        kelemen: Option<f64>,
+        splat: &mut impl FnMut(Vec2, Rgb, bool),
+    ) -> Option<f32> {
         self.steps += 1;
         let large = uniform_f64(&mut self.rng) < settings.large_step_prob as f64;
         if large {
@@ -218,19 +236,25 @@ impl Chain {
         self.sample.start_iteration(large);
         let proposal = target.evaluate(&mut self.sample);
         let f = self.current.f;
+        // The denominators' offset p b (0 without Kelemen's weights).
+        let offset = kelemen.map_or(0.0, |b| settings.large_step_prob as f64 * b);
+        let mut chain = |p: Vec2, v: Rgb| splat(p, v, false);
         if !proposal.is_valid() {
             self.stats.invalid += 1;
             self.sample.reject();
-            splat_all(&self.current, weight(1.0, f), splat);
+            splat_all(&self.current, weight(1.0, f, offset), &mut chain);
             return large.then_some(0.0);
         }
         let fp = proposal.f;
         let a = if f > 0.0 { (fp as f64 / f as f64).min(1.0) } else { 1.0 };
         if a > 0.0 {
-            splat_all(&proposal, weight(a, fp), splat);
+            splat_all(&proposal, weight(a, fp, offset), &mut chain);
         }
         if a < 1.0 {
-            splat_all(&self.current, weight(1.0 - a, f), splat);
+            splat_all(&self.current, weight(1.0 - a, f, offset), &mut chain);
+        }
+        if large && kelemen.is_some() {
+            splat_all(&proposal, weight(1.0, fp, offset), &mut |p, v| splat(p, v, true));
         }
         if a >= 1.0 || uniform_f64(&mut self.rng) < a {
             self.sample.accept();
@@ -247,11 +271,11 @@ impl Chain {
     }
 }
 
-/// `share / f`, or 0 when f is not positive (a state without light splats nothing).
+/// `share / (f + offset)`, or 0 when f is not positive (a state without light splats nothing).
 #[inline]
-fn weight(share: f64, f: f32) -> f32 {
+fn weight(share: f64, f: f32, offset: f64) -> f32 {
     if f > 0.0 {
-        (share / f as f64) as f32
+        (share / (f as f64 + offset)) as f32
     } else {
         0.0
     }

@@ -181,10 +181,27 @@ impl Normalisation {
         }
     }
 
+    /// The factor from target `t`'s large-step sums (Kelemen's weights) to pixels:
+    /// pixels · b'_t / (`mutations` · q_t), with b'_t the bootstrap's b_t the weights were formed
+    /// with (a large step's part is an independent-sample estimate and carries no b of its own).
+    pub fn large_scale(&self, t: usize, pixels: u64, mutations: u64) -> f64 {
+        match self.targets.get(t) {
+            Some(n) if mutations > 0 && n.selection > 0.0 => {
+                pixels as f64 * n.bootstrap.mean / (mutations as f64 * n.selection)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The factors of target `t`'s chain and large-step sums.
+    fn scales(&self, t: usize, pixels: u64, mutations: u64) -> (f64, f64) {
+        (self.scale(t, pixels, mutations), self.large_scale(t, pixels, mutations))
+    }
+
     /// The chains' image of `sums`, each target calibrated by its own mutations.
     pub fn image(&self, sums: &TargetSums) -> Vec<Rgb> {
         let pixels = sums.width() as u64 * sums.height() as u64;
-        sums.image(|t| self.scale(t, pixels, sums.layer(t).map_or(0, |l| l.mutations)))
+        sums.image(|t| self.scales(t, pixels, sums.layer(t).map_or(0, |l| l.mutations)))
     }
 
     /// The image of `part` (some of the chains of a whole render or process) as an estimate of the
@@ -195,6 +212,9 @@ impl Normalisation {
         let pixels = part.width() as u64 * part.height() as u64;
         let mp = part.mutations();
         let extra = if mp > 0 { whole_total as f64 / mp as f64 } else { 0.0 };
-        part.image(|t| extra * self.scale(t, pixels, whole_mutations(t)))
+        part.image(|t| {
+            let (k, kl) = self.scales(t, pixels, whole_mutations(t));
+            (extra * k, extra * kl)
+        })
     }
 }

@@ -91,6 +91,14 @@ impl ChainsResult {
 pub struct ChainSet {
     range: Range<usize>,
     chains: Vec<Chain>,
+    /// Each target's bootstrap b_d: the fixed normalisation of Kelemen's weights.
+    normalisers: Vec<f64>,
+}
+
+/// Each target's bootstrap b_d as the normalisation computes it (sum over samples), for Kelemen's
+/// weights.
+fn normalisers(bootstrap: &Bootstrap) -> Vec<f64> {
+    bootstrap.spread.iter().map(|sp| sp.sum / bootstrap.samples as f64).collect()
 }
 
 /// How many of the render's chains start on each target.
@@ -136,7 +144,7 @@ impl ChainSet {
             .into_par_iter()
             .map(|i| Chain::start(targets, bootstrap, settings, i))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { range, chains })
+        Ok(Self { range, chains, normalisers: normalisers(bootstrap) })
     }
 
     /// Chains `range` restored from their states (e.g. from a checkpoint), which must be those
@@ -152,7 +160,7 @@ impl ChainSet {
         if range.end > settings.chains || !in_order || chains.iter().any(|c| c.target() >= bootstrap.targets) {
             return Err(MltError::ChainRange { start: range.start, end: range.end, chains: settings.chains });
         }
-        Ok(Self { range, chains })
+        Ok(Self { range, chains, normalisers: normalisers(bootstrap) })
     }
 
     /// The chain indices held.
@@ -188,7 +196,8 @@ impl ChainSet {
         width: u32,
         height: u32,
     ) -> ChainsResult {
-        let sums = TargetSums::with_targets(width, height, self.chains.iter().map(|c| c.target()));
+        let kelemen = settings.kelemen_weights;
+        let sums = TargetSums::with_targets(width, height, self.chains.iter().map(|c| c.target()), kelemen);
         let per_chain = self
             .chains
             .par_iter_mut()
@@ -197,8 +206,16 @@ impl ChainSet {
                 let n = mutations(chain.index());
                 let before = chain.stats;
                 let (t, mut large) = (chain.target(), LargeSteps::default());
+                let b = kelemen.then(|| self.normalisers[t]);
+                let mut splat = |p, v, is_large: bool| {
+                    if is_large {
+                        sums.add_large(t, p, v)
+                    } else {
+                        sums.add(t, p, v)
+                    }
+                };
                 for _ in 0..n {
-                    if let Some(f) = chain.step(&targets[t], settings, &mut |p, v| sums.add(t, p, v)) {
+                    if let Some(f) = chain.step_weighted(&targets[t], settings, b, &mut splat) {
                         large.push(f);
                     }
                 }

@@ -13,6 +13,7 @@
 //! | `erpt_chain_length` | small steps of each energy-redistribution chain | 30 |
 //! | `erpt_max_chains` | most chains one energy-redistribution seed starts | 16 |
 //! | `erpt_chains_per_seed` | chains per seed on average (sets the deposit quantum) | 0.1 |
+//! | `kelemen_weights` | large steps also count as independent samples under Kelemen's MIS weights | false |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -29,6 +30,7 @@
 //!     erpt_chain_length: 30,
 //!     erpt_max_chains: 16,
 //!     erpt_chains_per_seed: 0.1,
+//!     kelemen_weights: false,
 //! )
 //! ```
 
@@ -107,6 +109,11 @@ pub struct MltSettings {
     /// seeds of one chain per seed (on `door` at length 100, 0.02, 0.1 and 1 gave 0.016, 0.011 and
     /// 0.035/0.14).
     pub erpt_chains_per_seed: f64,
+    /// Kelemen's multiple-importance weights for large steps (Kelemen et al. 2002): a large step's
+    /// proposal counts both as a Metropolis proposal and as an independent sample of its depth,
+    /// each weighted so the two add up to one per path ([`Chain::step_weighted`](crate::Chain::step_weighted)).
+    /// Default false (see the README's measurement).
+    pub kelemen_weights: bool,
 }
 
 impl Default for MltSettings {
@@ -123,6 +130,7 @@ impl Default for MltSettings {
             erpt_chain_length: 30,
             erpt_max_chains: 16,
             erpt_chains_per_seed: 0.1,
+            kelemen_weights: false,
         }
     }
 }

@@ -99,6 +99,9 @@ pub struct TargetLayer {
     pub mutations: u64,
     /// Their large-step samples.
     pub large: LargeSteps,
+    /// With Kelemen's weights ([`MltSettings::kelemen_weights`](crate::MltSettings)): the exact sums
+    /// of the large steps' splats as independent samples, calibrated apart from the chain's.
+    pub large_sums: Option<SplatSums>,
 }
 
 /// Per-target layers of splat sums over one image; see the module documentation.
@@ -115,11 +118,15 @@ impl TargetSums {
         Self { width, height, layers: BTreeMap::new() }
     }
 
-    /// Zero layers for each of `targets` (for a round of chains on them).
-    pub fn with_targets(width: u32, height: u32, targets: impl IntoIterator<Item = usize>) -> Self {
+    /// Zero layers for each of `targets` (for a round of chains on them), with large-step sums when
+    /// `large_sums` (Kelemen's weights).
+    pub fn with_targets(width: u32, height: u32, targets: impl IntoIterator<Item = usize>, large_sums: bool) -> Self {
         let mut s = Self::new(width, height);
         for t in targets {
-            s.layer_mut(t);
+            let l = s.layer_mut(t);
+            if large_sums && l.large_sums.is_none() {
+                l.large_sums = Some(SplatSums::new(width, height));
+            }
         }
         s
     }
@@ -128,7 +135,7 @@ impl TargetSums {
     /// redistribution's deposits).
     pub fn single(sums: SplatSums) -> Self {
         let (width, height) = (sums.width(), sums.height());
-        let layer = TargetLayer { sums, mutations: 0, large: LargeSteps::default() };
+        let layer = TargetLayer { sums, mutations: 0, large: LargeSteps::default(), large_sums: None };
         Self { width, height, layers: BTreeMap::from([(0, layer)]) }
     }
 
@@ -159,6 +166,7 @@ impl TargetSums {
             sums: SplatSums::new(w, h),
             mutations: 0,
             large: LargeSteps::default(),
+            large_sums: None,
         })
     }
 
@@ -170,6 +178,13 @@ impl TargetSums {
         }
     }
 
+    /// Adds `value` to target `t`'s large-step sums at `p` (ignored without them).
+    pub fn add_large(&self, t: usize, p: Vec2, value: Rgb) {
+        if let Some(s) = self.layers.get(&t).and_then(|l| l.large_sums.as_ref()) {
+            s.add(p, value);
+        }
+    }
+
     /// Adds other layers of the same size into these (exact).
     pub fn merge(&mut self, other: &TargetSums) {
         assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
@@ -178,12 +193,15 @@ impl TargetSums {
             l.sums.merge(&o.sums);
             l.mutations += o.mutations;
             l.large.merge(&o.large);
+            if let Some(os) = &o.large_sums {
+                l.large_sums.get_or_insert_with(|| SplatSums::new(os.width(), os.height())).merge(os);
+            }
         }
     }
 
     /// Splats dropped (non-finite or out of range) over every layer.
     pub fn dropped(&self) -> u64 {
-        self.layers.values().map(|l| l.sums.dropped()).sum()
+        self.layers.values().map(|l| l.sums.dropped() + l.large_sums.as_ref().map_or(0, |s| s.dropped())).sum()
     }
 
     /// Mutations over every layer.
@@ -191,7 +209,7 @@ impl TargetSums {
         self.layers.values().map(|l| l.mutations).sum()
     }
 
-    /// The layers added into one (exact), unweighted.
+    /// The layers' chain sums added into one (exact), unweighted (large-step sums left out).
     pub fn total(&self) -> SplatSums {
         let mut s = SplatSums::new(self.width, self.height);
         for l in self.layers.values() {
@@ -205,15 +223,18 @@ impl TargetSums {
         self.total().sums()
     }
 
-    /// The image sum over targets t of `scale(t)` times target t's sums (row-major), formed in f64
-    /// target by target in index order, so equal layers give equal images bit for bit.
-    pub fn image(&self, scale: impl Fn(usize) -> f64) -> Vec<Rgb> {
+    /// The image sum over targets t of `scale(t).0` times target t's chain sums and `scale(t).1`
+    /// times its large-step sums (row-major), formed in f64 target by target in index order, so
+    /// equal layers give equal images bit for bit.
+    pub fn image(&self, scale: impl Fn(usize) -> (f64, f64)) -> Vec<Rgb> {
         let mut acc = vec![DVec3::ZERO; self.width as usize * self.height as usize];
         for (&t, l) in &self.layers {
-            let k = scale(t);
-            if k != 0.0 {
-                for (a, s) in acc.iter_mut().zip(l.sums.sums()) {
-                    *a += s * k;
+            let (k, kl) = scale(t);
+            for (sums, k) in [(Some(&l.sums), k), (l.large_sums.as_ref(), kl)] {
+                if let (Some(sums), true) = (sums, k != 0.0) {
+                    for (a, s) in acc.iter_mut().zip(sums.sums()) {
+                        *a += s * k;
+                    }
                 }
             }
         }
@@ -250,17 +271,21 @@ mod tests {
 
     #[test]
     fn layers_merge_and_scale_per_target() {
-        let mut a = TargetSums::with_targets(2, 1, [1, 3]);
+        let mut a = TargetSums::with_targets(2, 1, [1, 3], false);
         a.add(1, Vec2::new(0.5, 0.5), Rgb::ONE);
         a.add(3, Vec2::new(1.5, 0.5), Rgb::splat(2.0));
+        // Without large-step sums, a large-step splat is ignored.
+        a.add_large(3, Vec2::new(0.5, 0.5), Rgb::splat(100.0));
         a.layer_mut(1).mutations = 5;
-        let mut b = TargetSums::with_targets(2, 1, [3]);
+        let mut b = TargetSums::with_targets(2, 1, [3], true);
         b.add(3, Vec2::new(1.5, 0.5), Rgb::splat(1.0));
+        b.add_large(3, Vec2::new(0.5, 0.5), Rgb::splat(4.0));
         b.layer_mut(3).mutations = 2;
         a.merge(&b);
+        a.merge(&TargetSums::new(2, 1));
         assert_eq!(a.mutations(), 7);
-        let img = a.image(|t| if t == 1 { 10.0 } else { 0.5 });
-        assert_eq!(img, vec![Rgb::splat(10.0), Rgb::splat(1.5)]);
+        let img = a.image(|t| if t == 1 { (10.0, 7.0) } else { (0.5, 0.25) });
+        assert_eq!(img, vec![Rgb::splat(11.0), Rgb::splat(1.5)]);
         assert_eq!(a.sums()[1], DVec3::splat(3.0));
     }
 }

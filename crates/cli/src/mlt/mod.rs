@@ -71,6 +71,10 @@ pub struct MltArgs {
     /// Chains an energy-redistribution seed starts on average (sets the deposit quantum).
     #[arg(long, default_value_t = MltSettings::default().erpt_chains_per_seed)]
     pub erpt_chains_per_seed: f64,
+    /// Kelemen's weights for large steps: a large step's proposal also counts as an independent
+    /// sample of its depth (multiplexed chains).
+    #[arg(long)]
+    pub kelemen_weights: bool,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -95,6 +99,7 @@ impl MltArgs {
             erpt_chain_length: self.erpt_chain_length,
             erpt_max_chains: self.erpt_max_chains,
             erpt_chains_per_seed: self.erpt_chains_per_seed,
+            kelemen_weights: self.kelemen_weights,
         }
     }
 }

@@ -65,6 +65,18 @@ fn a_stopped_and_resumed_session_gives_the_straight_image() {
 
 #[test]
 fn merged_shards_give_the_unsharded_image() {
+    merged_shards_of(config());
+}
+
+#[test]
+fn merged_shards_with_kelemen_weights_give_the_unsharded_image() {
+    let mut c = config();
+    c.settings.kelemen_weights = true;
+    merged_shards_of(c);
+}
+
+fn merged_shards_of(config: SessionConfig) {
+    let config = || config;
     let scene = scene();
     let whole = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
     let mut sums = TargetSums::new(8, 6);

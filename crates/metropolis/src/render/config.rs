@@ -20,10 +20,12 @@ pub const LAYER_BYTES_PER_PIXEL: u64 = 48;
 /// target ([`crate::TargetSums`]) and a group holds only the targets its chains run on; chains take
 /// their starts target by target, so the groups hold at most [`GROUPS`] + targets - 1 layers, their
 /// merge at most `targets`, and one group's round at most `targets` more: [`LAYER_BYTES_PER_PIXEL`]
-/// times [`GROUPS`] + 3 targets, plus [`MLT_BYTES_PER_PIXEL`].
-pub fn bytes_per_pixel(targets: u64) -> u64 {
-    LAYER_BYTES_PER_PIXEL.saturating_mul((GROUPS as u64).saturating_add(targets.saturating_mul(3)))
-        + MLT_BYTES_PER_PIXEL
+/// times [`GROUPS`] + 3 targets, plus [`MLT_BYTES_PER_PIXEL`]. Kelemen's weights (`kelemen`) give
+/// every layer a second set of sums, for the large steps.
+pub fn bytes_per_pixel(targets: u64, kelemen: bool) -> u64 {
+    let layers = (GROUPS as u64).saturating_add(targets.saturating_mul(3));
+    let layer = LAYER_BYTES_PER_PIXEL * if kelemen { 2 } else { 1 };
+    layer.saturating_mul(layers) + MLT_BYTES_PER_PIXEL
 }
 
 /// Shard `index` of `count`: the chains split into `count` contiguous ranges.
@@ -115,7 +117,7 @@ impl SessionConfig {
     pub fn memory(&self, pixels: u64) -> MemoryEstimate {
         let s = &self.settings;
         let targets = self.target.target_count(self.max_depth);
-        let per_pixel = bytes_per_pixel(targets);
+        let per_pixel = bytes_per_pixel(targets, s.kelemen_weights);
         MemoryEstimate {
             image: pixels.saturating_mul(per_pixel),
             bytes_per_pixel: per_pixel,
@@ -146,5 +148,7 @@ mod tests {
         // Depth 5: five chain targets (depths 1 to 5), 8 + 15 layers of 48 bytes and the rest.
         let m = SessionConfig::new(MltSettings::default(), 5).memory(10);
         assert_eq!((m.targets, m.bytes_per_pixel, m.image), (5, 23 * 48 + 384, 10 * (23 * 48 + 384)));
+        let k = SessionConfig::new(MltSettings { kelemen_weights: true, ..MltSettings::default() }, 5).memory(1);
+        assert_eq!(k.bytes_per_pixel, 23 * 96 + 384);
     }
 }

@@ -271,7 +271,7 @@ pub fn bench_equal_time(
     let run = |kind: Integrator, seed: u64, secs: f64| -> anyhow::Result<_> {
         let plan = PassPlan::new(PassBudget::Time(Duration::from_secs_f64(secs)), seed);
         let state = kind.render_pixels(scene, plan)?.state;
-        Ok((state.image(), state.done, state.film.dropped()))
+        Ok((state.image(), state.done, state.sums.dropped()))
     };
     let reference_image = match reference {
         Some(p) if p.exists() => {

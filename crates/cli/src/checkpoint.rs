@@ -12,8 +12,8 @@
 //! pairs: scene file hash, integrator, seed, max depth, resolution, and for Metropolis its target,
 //! chains, bootstrap size, large-step probability, sigma, direct ratio and shard; resuming with any of them
 //! different is refused, naming each difference) and the payload, the library's own resumable state:
-//! [`pathspace::integrators::PassState`] for path tracing and BDPT (samples per pixel done, the
-//! film's f64 sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
+//! [`pathspace::integrators::PassState`] for path tracing and BDPT (the sample range done, its exact
+//! fixed-point sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
 //! exact splat sums, statistics and convergence series, every chain's full state, the direct pass's
 //! sample count and exact sums). This file frames them and knows nothing of their layout. The
 //! Metropolis bootstrap is recomputed on resume rather than stored, and the recomputed b is checked
@@ -27,8 +27,9 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Version of the format written (4: the whole body is postcard, the film payload the library's
-/// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds).
-pub const VERSION: u32 = 5;
+/// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds; 6: the film payload
+/// holds exact fixed-point sums and the first sample of its run).
+pub const VERSION: u32 = 6;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.

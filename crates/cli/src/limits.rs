@@ -4,8 +4,8 @@
 //! The budget is `--max-memory-mib`, or by default half the machine's memory (`MemTotal` in
 //! `/proc/meminfo`), or 8 GiB where that cannot be read. The estimates are upper bounds of the
 //! buffers that grow with the image, the chains and the bootstrap:
-//! - path tracing and BDPT: [`FILM_BYTES_PER_PIXEL`] per pixel (film sums and splats in f64, a pass's
-//!   band sums, the image and the PNG);
+//! - path tracing and BDPT: [`FILM_BYTES_PER_PIXEL`] per pixel (the exact fixed-point sums of
+//!   samples and splats, a pass's f64 film and band sums, the image and the PNG);
 //! - Metropolis: the session's own estimate ([`SessionConfig::memory`]): [`MLT_BYTES_PER_PIXEL`] per
 //!   pixel, a bound per chain and 8 bytes per bootstrap sample and target (plus the targets).
 
@@ -14,7 +14,7 @@ use metropolis::render::{SessionConfig, MLT_BYTES_PER_PIXEL};
 use pathspace::scene::Scene;
 
 /// Bytes per pixel of a path-tracing or BDPT render (upper bound).
-pub const FILM_BYTES_PER_PIXEL: u64 = 128;
+pub const FILM_BYTES_PER_PIXEL: u64 = 320;
 /// Budget when the machine's memory cannot be read: 8 GiB.
 pub const FALLBACK_BUDGET: u64 = 8 << 30;
 

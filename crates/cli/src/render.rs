@@ -3,6 +3,7 @@
 //! continues from to the image of one uninterrupted render ([`crate::checkpoint`]).
 
 mod pixels;
+pub mod shard;
 
 use crate::checkpoint::{self, Fingerprint, Payload};
 use crate::integrator::Integrator;
@@ -115,7 +116,13 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         .with("max depth", max_depth)
         .with("resolution", format!("{w}x{h}"));
     if a.integrator != Integrator::Mlt {
-        return f;
+        // A shard's checkpoint holds its share of the passes of one sample count.
+        return match &a.mlt.shard {
+            Some(sh) => f
+                .with("shard", sh.replace(' ', ""))
+                .with("samples per pixel", a.spp.map_or("scene".into(), |n| n.to_string())),
+            None => f,
+        };
     }
     let m = &a.mlt;
     let f = f

@@ -106,7 +106,7 @@ fn renders_over_the_memory_budget_are_refused_before_they_start() {
     std::fs::write(&scene, scene_with_mesh("m.obj", (4096, 4096))).unwrap();
     let out = d.join("o.exr");
     let s = scene.to_str().unwrap();
-    // 4096 x 4096 x 128 bytes = 2 GiB of film buffers against a 100 MiB budget.
+    // 4096 x 4096 x 320 bytes = 5 GiB of film buffers against a 100 MiB budget.
     let o = caustic(&["render", s, "-o", out.to_str().unwrap(), "--spp", "1", "--quiet", "--max-memory-mib", "100"]);
     let e = stderr(&o);
     assert!(!o.status.success() && e.contains("4096x4096") && e.contains("memory budget of 100 MiB"), "{e}");

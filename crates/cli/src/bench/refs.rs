@@ -123,7 +123,7 @@ fn render_batches(a: &RefsArgs, scene: &Scene) -> anyhow::Result<(Vec<Batch>, u6
         }
         let plan = PassPlan::new(PassBudget::Time(Duration::from_secs_f64(per_batch)), seed);
         let state = a.integrator.render_pixels(scene, plan)?.state;
-        dropped += state.film.dropped();
+        dropped += state.sums.dropped();
         batches.push((state.image(), state.done));
     }
     Ok((batches, dropped))

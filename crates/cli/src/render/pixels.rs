@@ -1,15 +1,18 @@
 //! `caustic render --integrator pt|bdpt`: the pixel passes
 //! ([`pathspace::integrators::render_passes`]) on the worker threads while this thread moves the
-//! progress bar and turns a signal into a stop; the periodic and final checkpoints, the images and
-//! the report.
+//! progress bar and turns a signal into a stop; the periodic and final checkpoints, the images, the
+//! files of a shard ([`super::shard`]) and the report.
 
 use super::{png_path, Outcome, RenderArgs, Setup};
 use crate::checkpoint::{self, Checkpoint, Fingerprint, Payload};
 use crate::interrupt::Interrupt;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use pathspace::film::{write_exr, write_png};
-use pathspace::integrators::{render_passes, PassOutcome, PassPlan, PassState, PixelEstimator, Progress, ResumeError};
+use pathspace::integrators::{
+    render_passes, shard_range, PassBudget, PassOutcome, PassPlan, PassSize, PassState, PixelEstimator, Progress,
+    ResumeError,
+};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -17,16 +20,16 @@ use std::time::{Duration, Instant};
 /// Renders with the path tracer or BDPT and writes the images and, short of the total, the
 /// checkpoint.
 pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Result<Outcome> {
-    if a.mlt.shard.is_some() {
-        bail!("--shard belongs to --integrator mlt");
-    }
+    let shard = a.mlt.shard.as_deref().map(crate::mlt::parse_shard).transpose()?;
+    let shard = shard.map(|sh| (sh.index as u32, sh.count as u32));
     let checkpoint_every = match a.mlt.snapshot_every {
         Some(s) if !(s.is_finite() && s > 0.0) => {
             bail!("--snapshot-every must be a positive number of seconds, got {s}")
         }
         s => s.map(Duration::from_secs_f64),
     };
-    let plan = plan(&mut s)?;
+    let plan = plan(&mut s, shard)?;
+    let (first, end) = (plan.first, s.spp.map(|_| plan_end(&plan)));
     let estimator = a.integrator.pixel_estimator(s.settings.max_depth).expect("pt and bdpt render by pixel passes");
     let progress = Progress::default();
     let interrupt = Interrupt::install();
@@ -34,17 +37,16 @@ pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Res
     let watch = Watch {
         progress: &progress,
         interrupt: &interrupt,
-        bar: progress_bar(a.quiet, pixels, s.spp, s.time),
+        bar: progress_bar(a.quiet, pixels, end.map(|e| e - first), s.time),
         counted: s.spp.is_some(),
         pixels,
         start: Instant::now(),
     };
     let saver = Saver { path: &s.ckpt_path, scene: a.scene.display().to_string(), fingerprint: &s.print };
     let mut last_save = Instant::now();
-    let spp = s.spp;
     let mut periodic = |state: &PassState| {
         let due = checkpoint_every.is_some_and(|e| last_save.elapsed() >= e);
-        if due && spp.is_none_or(|n| state.done < n) {
+        if due && end.is_none_or(|n| state.done < n) {
             if let Err(e) = saver.save(state) {
                 eprintln!("warning: {e:#}");
             }
@@ -55,20 +57,52 @@ pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Res
     watch.bar.finish_and_clear();
     let elapsed = watch.start.elapsed().as_secs_f64();
     let interrupted = progress.cancel.load(Ordering::Relaxed);
-    if interrupted && out.state.done == 0 {
+    if interrupted && out.state.samples() == 0 {
         eprintln!("interrupted before the first pass finished: no sample completed, no image written");
         return Ok(Outcome::Interrupted);
     }
-    let png = write_outputs(a, spp, &saver, &out.state)?;
+    let png = write_outputs(a, end, &saver, &out.state)?;
+    if let Some(sh) = shard {
+        if end == Some(out.state.done) {
+            super::shard::write(&super::shard::Finished { args: a, setup: &s, shard: sh, state: &out.state })?;
+            eprintln!(
+                "shard {}/{}: samples {first}..{} per pixel; merge the parts with `caustic merge`",
+                sh.0, sh.1, out.state.done
+            );
+        } else {
+            super::shard::remove_stale(&a.output);
+            eprintln!("an unfinished shard writes its preview and checkpoint but not its record and sums; complete it with --resume");
+        }
+    }
     let threads = pool.current_num_threads();
     report(&out, pixels, elapsed, threads, interrupted);
     eprintln!("wrote {} and {}", a.output.display(), png.display());
     Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
 }
 
-/// The passes to run: to the sample count or for the time, from the checkpoint's state with
-/// `--resume` (refused when it cannot be continued exactly).
-fn plan(s: &mut Setup) -> Result<PassPlan> {
+/// The last sample of a plan with a sample count.
+fn plan_end(plan: &PassPlan) -> u32 {
+    match plan.budget {
+        PassBudget::Samples(n) => n,
+        PassBudget::Time(_) => unreachable!("only plans with a sample count have an end"),
+    }
+}
+
+/// The sample range `first..end` of shard `(index, count)` of the render's sample count.
+fn shard_plan(s: &Setup, (index, count): (u32, u32)) -> Result<(u32, u32)> {
+    let Some(total) = s.spp else {
+        bail!("--shard splits the passes of a sample count, so it takes --spp (or the scene's render.spp), not --time: a time-limited shard would not render a known share of the passes; bound a task's time with the scheduler's limit and continue it with --resume");
+    };
+    let pass = PassSize::Image.samples(s.scene.camera.width, s.scene.camera.height);
+    shard_range(total, pass, index, count).with_context(|| {
+        format!("--shard {index}/{count}: {total} spp in passes of {pass} make {} passes, fewer than {count} shards; use fewer shards or more samples", total.div_ceil(pass))
+    })
+}
+
+/// The passes to run: to the sample count or for the time (a shard's share of the sample count),
+/// from the checkpoint's state with `--resume` (refused when it cannot be continued exactly).
+fn plan(s: &mut Setup, shard: Option<(u32, u32)>) -> Result<PassPlan> {
+    let range = shard.map(|sh| shard_plan(s, sh)).transpose()?;
     let path = s.ckpt_path.display();
     let resume = match s.resumed.take() {
         Some(Payload::Mlt(_)) => bail!("{path} is a Metropolis checkpoint"),
@@ -76,12 +110,18 @@ fn plan(s: &mut Setup) -> Result<PassPlan> {
         None => None,
     };
     let resumed_at = resume.as_ref().map(|r| r.done);
-    let plan = PassPlan { resume, ..PassPlan::new(s.pass_budget(), s.settings.seed) };
+    let mut plan = PassPlan { resume, ..PassPlan::new(s.pass_budget(), s.settings.seed) };
+    if let Some((first, end)) = range {
+        (plan.first, plan.budget) = (first, PassBudget::Samples(end));
+    }
     let (w, h) = (s.scene.camera.width, s.scene.camera.height);
     match plan.check(w, h) {
         Ok(()) => {}
         Err(ResumeError::Size { film: (fw, fh), .. }) => bail!("{path} holds a {fw}x{fh} film, the scene is {w}x{h}"),
         Err(ResumeError::Beyond { done, total }) => bail!("{path} already holds {done} spp, more than --spp {total}"),
+        Err(ResumeError::Start { state, plan }) => {
+            bail!("{path} holds samples from {state} on, this shard's start at {plan}: it is another shard's")
+        }
         Err(ResumeError::Partial { done, pass }) => {
             bail!("{path} holds {done} spp, not a whole number of passes of {pass}: it cannot be continued exactly")
         }
@@ -92,7 +132,8 @@ fn plan(s: &mut Setup) -> Result<PassPlan> {
     Ok(plan)
 }
 
-/// The bar: pixel samples towards the total, or tenths of a second towards `--time`.
+/// The bar: pixel samples towards the run's samples per pixel `spp`, or tenths of a second towards
+/// `--time`.
 fn progress_bar(quiet: bool, pixels: u64, spp: Option<u32>, time: Option<Duration>) -> ProgressBar {
     let bar = if quiet {
         ProgressBar::hidden()
@@ -145,7 +186,7 @@ fn drive(
     watch: &Watch,
     after_pass: &mut (dyn FnMut(&PassState) + Send),
 ) -> Result<PassOutcome> {
-    let resumed_at = plan.resume.as_ref().map_or(0, |r| r.done);
+    let resumed_at = plan.resume.as_ref().map_or(0, |r| r.samples());
     let out = std::thread::scope(|scope| {
         let worker =
             scope.spawn(|| pool.install(|| render_passes(&s.scene, estimator, plan, watch.progress, after_pass)));
@@ -173,15 +214,15 @@ impl Saver<'_> {
     }
 }
 
-/// Writes the EXR and the PNG (returned), and the checkpoint of a render short of its total; a
-/// complete one removes any stale checkpoint of this output.
-fn write_outputs(a: &RenderArgs, spp: Option<u32>, saver: &Saver, state: &PassState) -> Result<PathBuf> {
-    let (w, h, done) = (state.film.width, state.film.height, state.done);
+/// Writes the EXR and the PNG (returned), and the checkpoint of a render short of its last sample
+/// `end`; a complete one removes any stale checkpoint of this output.
+fn write_outputs(a: &RenderArgs, end: Option<u32>, saver: &Saver, state: &PassState) -> Result<PathBuf> {
+    let (w, h, done) = (state.sums.width, state.sums.height, state.done);
     let image = state.image();
     write_exr(&a.output, w, h, &image)?;
     let png = png_path(&a.output);
     write_png(&png, w, h, &image, a.exposure)?;
-    if spp.is_some_and(|n| done >= n) {
+    if end.is_some_and(|n| done >= n) {
         let _ = std::fs::remove_file(saver.path);
     } else {
         saver.save(state)?;
@@ -192,7 +233,8 @@ fn write_outputs(a: &RenderArgs, spp: Option<u32>, saver: &Saver, state: &PassSt
 
 /// Prints what was rendered, how fast, and the samples dropped.
 fn report(out: &PassOutcome, pixels: u64, elapsed: f64, threads: usize, interrupted: bool) {
-    let (done, done0, rays) = (out.state.done, out.resumed_at, out.rays);
+    let first = out.state.first;
+    let (done, done0, rays) = (out.state.samples(), out.resumed_at - first, out.rays);
     let samples = pixels * (done - done0) as u64;
     let total_rays = rays.extension + rays.shadow;
     if interrupted {
@@ -213,5 +255,5 @@ fn report(out: &PassOutcome, pixels: u64, elapsed: f64, threads: usize, interrup
         rays.extension,
         rays.shadow
     );
-    eprintln!("  dropped non-finite samples: {}", out.state.film.dropped());
+    eprintln!("  dropped non-finite samples: {}", out.state.sums.dropped());
 }

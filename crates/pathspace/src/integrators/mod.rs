@@ -8,13 +8,17 @@
 
 pub mod bdpt;
 mod orchestrator;
+mod pass_sums;
 mod passes;
 mod path_class;
 pub mod pt;
 mod shading;
 
 pub use orchestrator::{render_pass, run_bands, Progress, BAND_HEIGHT};
-pub use passes::{pass_size, render_passes, PassBudget, PassOutcome, PassPlan, PassSize, PassState, ResumeError};
+pub use pass_sums::{PassSums, WORDS};
+pub use passes::{
+    pass_size, render_passes, shard_range, PassBudget, PassOutcome, PassPlan, PassSize, PassState, ResumeError,
+};
 pub use path_class::{has_specular_prefix, is_specular, PathClass};
 pub use shading::ShadingPoint;
 

@@ -5,11 +5,14 @@
 //!
 //! Passes start at multiples of a pass size (by default [`pass_size`], a function of the image size
 //! alone), the last one cut short at the total. So the passes a render stopped early completed are
-//! exactly those of a render to that count, and a render resumed from its [`PassState`] adds the same
-//! per-pass sums in the same order as one uninterrupted render: the film is the same bit for bit. A
-//! stop request ([`Progress::cancel`]) abandons the pass under way; the state is then the one the
-//! last completed pass left.
+//! exactly those of a render to that count. Each pass is rendered into a fresh film and added to the
+//! state's exact sums ([`PassSums`]), so passes add to the same bits in any grouping: a render resumed
+//! from its [`PassState`] equals one uninterrupted render, and the passes of a render split into
+//! shards ([`shard_range`]: contiguous runs of whole passes, each shard a plan starting at its first
+//! sample) add to the single render's sums. A stop request ([`Progress::cancel`]) abandons the pass
+//! under way; the state is then the one the last completed pass left.
 
+use super::pass_sums::PassSums;
 use super::{render_pass, PixelEstimator, Progress, RayStats};
 use crate::color::Rgb;
 use crate::film::Film;
@@ -27,26 +30,51 @@ pub fn pass_size(pixels: u64) -> u32 {
     (PASS_SAMPLES / pixels.max(1)).clamp(1, 64) as u32
 }
 
-/// What a run of passes has done, and all a resumed run needs: the film holding samples `0..done`
-/// of every pixel.
+/// The passes of shard `index` of `count` of a render to `total` samples per pixel in passes of
+/// `pass`: the sample range `first..end` of its contiguous run of whole passes (shard i takes passes
+/// `i P / count .. (i + 1) P / count` of the P passes). None when there are more shards than passes
+/// (a shard would be empty) or the index is out of range.
+pub fn shard_range(total: u32, pass: u32, index: u32, count: u32) -> Option<(u32, u32)> {
+    let passes = total.div_ceil(pass.max(1)) as u64;
+    if index >= count || count as u64 > passes {
+        return None;
+    }
+    let at = |i: u32| ((i as u64 * passes / count as u64) * pass as u64).min(total as u64) as u32;
+    Some((at(index), at(index + 1)))
+}
+
+/// What a run of passes has done, and all a resumed run needs: the exact sums of samples
+/// `first..done` of every pixel (`first` is 0 but for a shard).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PassState {
-    /// Samples per pixel done.
+    /// The first sample per pixel of the run (a multiple of the pass size).
+    pub first: u32,
+    /// Samples per pixel done: the run holds samples `first..done`.
     pub done: u32,
     /// Their sums.
-    pub film: Film,
+    pub sums: PassSums,
 }
 
 impl PassState {
-    /// No sample yet, on a black film of this size.
+    /// No sample yet, on black sums of this size.
     pub fn new(width: u32, height: u32) -> Self {
-        Self { done: 0, film: Film::new(width, height) }
+        Self::starting_at(width, height, 0)
+    }
+
+    /// No sample yet of a run starting at sample `first`.
+    pub fn starting_at(width: u32, height: u32, first: u32) -> Self {
+        Self { first, done: first, sums: PassSums::new(width, height) }
+    }
+
+    /// Samples per pixel the state holds.
+    pub fn samples(&self) -> u32 {
+        self.done - self.first
     }
 
     /// The image: the mean of the samples done (black before the first).
     pub fn image(&self) -> Vec<Rgb> {
-        let s = 1.0 / self.done.max(1) as f64;
-        self.film.image(s, s)
+        let s = 1.0 / self.samples().max(1) as f64;
+        self.sums.film().image(s, s)
     }
 }
 
@@ -80,15 +108,18 @@ impl PassSize {
     }
 }
 
-/// A run of passes: its budget, the seed of every sample, the pass size and the state resumed from.
+/// A run of passes: its budget, the seed of every sample, the pass size, where it starts and the
+/// state resumed from.
 #[derive(Clone, Debug)]
 pub struct PassPlan {
-    /// When the run ends.
+    /// When the run ends (a sample count counts from sample 0, not from `first`).
     pub budget: PassBudget,
     /// The render seed (every sample's sampler is seeded by it, the pixel and the sample index).
     pub seed: u64,
     /// Samples per pixel of each pass.
     pub pass: PassSize,
+    /// The first sample of the run: 0, or a shard's first ([`shard_range`]).
+    pub first: u32,
     /// The state of an earlier run to continue (`done` a multiple of the pass size, or the total).
     pub resume: Option<PassState>,
 }
@@ -96,14 +127,17 @@ pub struct PassPlan {
 impl PassPlan {
     /// A fresh run to `budget` with the image's pass size.
     pub fn new(budget: PassBudget, seed: u64) -> Self {
-        Self { budget, seed, pass: PassSize::Image, resume: None }
+        Self { budget, seed, pass: PassSize::Image, first: 0, resume: None }
     }
 
     /// Fails when the state resumed from cannot be continued exactly to this plan's image.
     pub fn check(&self, width: u32, height: u32) -> Result<(), ResumeError> {
         let Some(s) = &self.resume else { return Ok(()) };
-        if (s.film.width, s.film.height) != (width, height) {
-            return Err(ResumeError::Size { film: (s.film.width, s.film.height), image: (width, height) });
+        if (s.sums.width, s.sums.height) != (width, height) {
+            return Err(ResumeError::Size { film: (s.sums.width, s.sums.height), image: (width, height) });
+        }
+        if s.first != self.first || s.done < s.first {
+            return Err(ResumeError::Start { state: s.first, plan: self.first });
         }
         let total = match self.budget {
             PassBudget::Samples(t) => Some(t),
@@ -139,6 +173,14 @@ pub enum ResumeError {
         /// The total.
         total: u32,
     },
+    /// The state's run starts at another sample (another shard's).
+    #[error("the state's samples start at {state}, this run's at {plan}")]
+    Start {
+        /// The state's first sample.
+        state: u32,
+        /// The plan's.
+        plan: u32,
+    },
     /// The state stopped inside a pass, so the passes of a resumed run would not be a straight one's.
     #[error("the state holds {done} samples per pixel, not a whole number of passes of {pass}")]
     Partial {
@@ -173,7 +215,7 @@ pub fn render_passes(
     let (w, h) = (scene.camera.width, scene.camera.height);
     plan.check(w, h)?;
     let pass = plan.pass.samples(w, h);
-    let mut state = plan.resume.unwrap_or_else(|| PassState::new(w, h));
+    let mut state = plan.resume.unwrap_or_else(|| PassState::starting_at(w, h, plan.first));
     let start = Instant::now();
     let first = state.done;
     let mut rays = RayStats::default();
@@ -184,10 +226,12 @@ pub fn render_passes(
             PassBudget::Time(limit) if start.elapsed() >= limit && state.done > first => break,
             PassBudget::Time(_) => pass,
         };
-        match render_pass(scene, estimator, plan.seed, state.done, count, &mut state.film, progress) {
+        let mut film = Film::new(w, h);
+        match render_pass(scene, estimator, plan.seed, state.done, count, &mut film, progress) {
             Some(r) => rays += r,
             None => break,
         }
+        state.sums.add_film(&film);
         state.done += count;
         after_pass(&state);
     }
@@ -243,7 +287,7 @@ mod tests {
         let resumed = run(&s, plan, &mut |_| {});
         assert_eq!(resumed.resumed_at, 64);
         assert_eq!(resumed.state.done, 80);
-        assert_eq!(resumed.state.film.sample_sums(), straight.state.film.sample_sums());
+        assert_eq!(resumed.state.sums, straight.state.sums);
         assert_eq!(resumed.state.image(), straight.state.image());
     }
 
@@ -257,7 +301,7 @@ mod tests {
         let out = render_passes(&s, &Uniform, PassPlan::new(PassBudget::Samples(5), 1), &stopped, &mut |_| {});
         let out = out.unwrap();
         assert_eq!(out.state.done, 0);
-        assert!(out.state.film.sample_sums().iter().all(|v| *v == glam::DVec3::ZERO));
+        assert_eq!(out.state.sums, PassSums::new(8, 4));
     }
 
     #[test]
@@ -280,18 +324,60 @@ mod tests {
     fn a_state_round_trips_through_serde_bit_for_bit() {
         let s = scene(5, 3);
         let mut state = run(&s, PassPlan::new(PassBudget::Samples(3), 9), &mut |_| {}).state;
-        state.film.add_splat(glam::Vec2::new(1.5, 2.5), Rgb::new(1e-30, -0.0, 3.0));
-        state.film.add_dropped(2);
+        let mut extra = Film::new(5, 3);
+        extra.add_splat(glam::Vec2::new(1.5, 2.5), Rgb::new(1e-30, -0.0, 3.0));
+        extra.add_dropped(2);
+        state.sums.add_film(&extra);
         let text = ron::to_string(&state).unwrap();
         let back: PassState = ron::from_str(&text).unwrap();
-        assert_eq!(back.done, 3);
-        let bits = |f: &Film| -> Vec<u64> {
-            f.sample_sums().iter().chain(f.splat_sums()).flat_map(|v| v.to_array()).map(f64::to_bits).collect()
-        };
-        assert_eq!(bits(&back.film), bits(&state.film));
-        assert_eq!(back.film.dropped(), 2);
+        assert_eq!((back.first, back.done), (0, 3));
+        assert_eq!(back.sums, state.sums);
+        assert_eq!(back.sums.dropped(), 2);
         let short = text.replacen("width:5", "width:6", 1);
         assert_ne!(short, text);
         assert!(ron::from_str::<PassState>(&short).is_err(), "a film of the wrong size was accepted");
+    }
+
+    #[test]
+    fn shard_ranges_cover_the_passes_once_in_order() {
+        // 10 samples in passes of 4: passes 0..4, 4..8, 8..10.
+        assert_eq!(shard_range(10, 4, 0, 1), Some((0, 10)));
+        assert_eq!(shard_range(10, 4, 0, 2), Some((0, 4)));
+        assert_eq!(shard_range(10, 4, 1, 2), Some((4, 10)));
+        assert_eq!((0..3).map(|i| shard_range(10, 4, i, 3).unwrap()).collect::<Vec<_>>(), [(0, 4), (4, 8), (8, 10)]);
+        assert_eq!(shard_range(10, 4, 0, 4), None, "more shards than passes");
+        assert_eq!(shard_range(10, 4, 2, 2), None);
+        for (total, pass, count) in [(1000, 64, 7), (64, 64, 1), (65, 64, 2), (3, 1, 3)] {
+            let ranges: Vec<_> = (0..count).map(|i| shard_range(total, pass, i, count).unwrap()).collect();
+            assert_eq!(ranges[0].0, 0);
+            assert_eq!(ranges[count as usize - 1].1, total);
+            assert!(ranges.windows(2).all(|w| w[0].1 == w[1].0 && w[0].0 < w[0].1));
+            assert!(ranges.iter().all(|r| r.0 % pass == 0));
+        }
+    }
+
+    #[test]
+    fn shards_add_to_the_sums_of_one_run_and_resume_within_their_range() {
+        // 64 x 64 pixels: passes of 32; 160 samples are 5 passes, split 1 / 2 / 2 over three shards.
+        let s = scene(64, 64);
+        let whole = run(&s, PassPlan::new(PassBudget::Samples(160), 5), &mut |_| {});
+        let mut merged = PassSums::new(64, 64);
+        for i in 0..3 {
+            let (first, end) = shard_range(160, 32, i, 3).unwrap();
+            let plan = PassPlan { first, ..PassPlan::new(PassBudget::Samples(end), 5) };
+            let mut part = run(&s, plan.clone(), &mut |_| {});
+            assert_eq!((part.state.first, part.state.done), (first, end));
+            if end - first > 32 {
+                // Stopped after its first pass and resumed: the same sums.
+                let short = PassPlan { first, ..PassPlan::new(PassBudget::Samples(first + 32), 5) };
+                let resumed = PassPlan { resume: Some(run(&s, short, &mut |_| {}).state), ..plan.clone() };
+                let again = run(&s, resumed, &mut |_| {});
+                assert_eq!(again.state.sums, part.state.sums);
+                let other = PassPlan { first: 0, resume: Some(again.state), ..plan };
+                assert_eq!(other.check(64, 64), Err(ResumeError::Start { state: first, plan: 0 }));
+            }
+            merged.merge(&std::mem::replace(&mut part.state.sums, PassSums::new(1, 1))).unwrap();
+        }
+        assert_eq!(merged, whole.state.sums);
     }
 }

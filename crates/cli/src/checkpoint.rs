@@ -150,10 +150,12 @@ mod tests {
         film.add_sample(1, 1, Rgb::new(0.1, 0.2, 0.3));
         film.add_splat(Vec2::new(2.5, 0.5), Rgb::new(1e-30, 5.0, -0.0));
         film.add_dropped(7);
+        let mut state = PassState { first: 4, done: 12, ..PassState::new(3, 2) };
+        state.sums.add_film(&film);
         let ckpt = Checkpoint {
             scene: "a.ron".into(),
             fingerprint: Fingerprint::default().with("seed", 3),
-            payload: Payload::Film(PassState { done: 12, film }),
+            payload: Payload::Film(state),
         };
         let dir = std::env::temp_dir().join(format!("caustic-ckpt-unit-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -162,15 +164,10 @@ mod tests {
         let back = read(&p).unwrap();
         assert_eq!(back.scene, "a.ron");
         assert_eq!(back.fingerprint, ckpt.fingerprint);
-        let (Payload::Film(PassState { done, film: a }), Payload::Film(PassState { film: b, .. })) =
-            (&back.payload, &ckpt.payload)
-        else {
-            panic!("wrong payload")
-        };
-        assert_eq!(*done, 12);
-        assert_eq!(a.sample_sums(), b.sample_sums());
-        assert_eq!(a.splat_sums(), b.splat_sums());
-        assert_eq!(a.dropped(), 7);
+        let (Payload::Film(a), Payload::Film(b)) = (&back.payload, &ckpt.payload) else { panic!("wrong payload") };
+        assert_eq!((a.first, a.done), (4, 12));
+        assert_eq!(a.sums, b.sums);
+        assert_eq!(a.sums.dropped(), 7);
         let bytes = std::fs::read(&p).unwrap();
         for cut in [0, 5, 20, bytes.len() - 1] {
             assert!(parse(&bytes[..cut]).is_err(), "cut at {cut}");

@@ -20,7 +20,7 @@ enum Command {
     Render(render::RenderArgs),
     /// Compare two EXR images: relative MSE, RMSE and mean luminance.
     Compare(compare::CompareArgs),
-    /// Merge Metropolis shards (`render --shard I/N`) into the calibrated image.
+    /// Merge the shards of one render (`render --shard I/N`; files or folders) into its image.
     Merge(merge::MergeArgs),
     /// Measure BVH build and traversal, and integrator throughput.
     Bench(bench::BenchArgs),

@@ -1,19 +1,34 @@
-//! `caustic merge parts... -o image.exr`: adds Metropolis shards into the image the single-process
-//! render gives, bit for bit, after checking that they belong to one render. The calibration itself
-//! is metropolis's ([`metropolis::render::calibrate()`]), the same as `caustic render`'s.
+//! `caustic merge PARTS... -o image.exr`: adds the shards of one render (`render --shard I/N`, any
+//! integrator) into the image the single-process render gives, byte for byte, after checking that
+//! they are all N shards of one render, each once.
+//!
+//! The inputs are files and folders ([`inputs`]); a part is recognised by the record beside its
+//! image, and every other file is skipped with the reason printed. A set with a shard missing or
+//! given twice, a shard of another render (scene, size, seed, settings, shard count), sums of the
+//! wrong length, or no part at all is refused, naming the file. Metropolis shards are calibrated by
+//! metropolis's [`metropolis::render::calibrate()`], the function `caustic render` uses; `pt` and
+//! `bdpt` shards add their exact pass sums into the single render's sums
+//! ([`pathspace::integrators::PassSums`]), whose image is the single render's.
 
-use crate::mlt::shard;
-use anyhow::{bail, Result};
+pub mod inputs;
+
+use crate::mlt::shard::{self, ShardRecord};
+use crate::render::shard::PassShardRecord;
+use anyhow::{bail, Context, Result};
 use clap::Args;
+use inputs::Part;
 use metropolis::render::calibrate;
 use metropolis::ChainsResult;
+use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
-use std::path::PathBuf;
+use pathspace::integrators::{PassState, PassSums};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `caustic merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Shard images (their `.mlt.ron` and `.sums` files are read from beside them).
+    /// Shard parts: their images (`part-N.exr`, with `part-N.mlt.ron` or `part-N.passes.ron` and
+    /// `part-N.sums` beside them) or folders holding them. Other files are skipped, and said so.
     #[arg(required = true)]
     pub parts: Vec<PathBuf>,
     /// Merged EXR (the PNG preview is written beside it).
@@ -27,64 +42,139 @@ pub struct MergeArgs {
 /// Merges the shards.
 pub fn run(a: &MergeArgs) -> Result<()> {
     crate::render::check_writable(&a.output)?;
-    let mut parts = Vec::new();
-    for p in &a.parts {
-        parts.push((p, shard::read(p)?));
+    let found = inputs::find(&a.parts)?;
+    for (file, why) in &found.skipped {
+        eprintln!("skipped {}: {why}", file.display());
     }
-    let (first_path, (first, _)) = &parts[0];
-    let mut seen = vec![false; first.shard.1];
-    for (p, (rec, _)) in &parts {
-        if !first.same_render(rec) {
-            bail!(
-                "{} and {} are shards of different renders (scene, size, seed, settings or shard count differ)",
-                first_path.display(),
-                p.display()
-            );
-        }
-        if std::mem::replace(&mut seen[rec.shard.0], true) {
-            bail!("shard {}/{} is given twice ({})", rec.shard.0, rec.shard.1, p.display());
+    let parts = found.parts;
+    let Some(first) = parts.first() else {
+        let given: Vec<String> = a.parts.iter().map(|p| p.display().to_string()).collect();
+        bail!("no shard parts in {} (a part is an image with its shard record and sums beside it)", given.join(", "));
+    };
+    let (w, h, image, what) = match first {
+        Part::Mlt(..) => merge_mlt(&parts)?,
+        Part::Passes(..) => merge_passes(&parts)?,
+    };
+    write_exr(&a.output, w, h, &image)?;
+    write_png(&a.output.with_extension("png"), w, h, &image, a.exposure)?;
+    eprintln!("merged {} shards ({what}) into {}", parts.len(), a.output.display());
+    Ok(())
+}
+
+/// Fails unless the parts' shard indices are 0..count, each once.
+fn check_indices(parts: &[(&Path, (usize, usize))]) -> Result<()> {
+    let count = parts[0].1 .1;
+    let mut seen: Vec<Option<&Path>> = vec![None; count];
+    for (p, (i, _)) in parts {
+        if let Some(q) = seen[*i].replace(p) {
+            bail!("shard {i}/{count} is given twice: {} and {}", q.display(), p.display());
         }
     }
-    let missing: Vec<usize> = seen.iter().enumerate().filter(|(_, s)| !**s).map(|(i, _)| i).collect();
+    let missing: Vec<String> =
+        seen.iter().enumerate().filter(|(_, s)| s.is_none()).map(|(i, _)| i.to_string()).collect();
     if !missing.is_empty() {
-        eprintln!(
-            "warning: shards {missing:?} of {} are missing; the image is calibrated for the mutations present",
-            first.shard.1
+        bail!(
+            "shard {} of {count} is missing (found {} of {count} parts, such as {}); render it, or complete it with --resume if its task failed",
+            missing.join(", "),
+            count - missing.len(),
+            parts[0].0.display()
         );
     }
+    Ok(())
+}
+
+/// The refusal of a part of another render.
+fn foreign(first: &Path, p: &Path, what: &str) -> anyhow::Error {
+    anyhow::anyhow!(
+        "{} and {} are shards of different renders ({what} differs); merge the parts of one render only",
+        first.display(),
+        p.display()
+    )
+}
+
+/// The parts as Metropolis shards, checked against the first.
+fn mlt_records(parts: &[Part]) -> Result<Vec<(&Path, &ShardRecord)>> {
+    let Part::Mlt(first_path, first) = &parts[0] else { unreachable!("called on Metropolis parts") };
+    let mut out = Vec::new();
+    for part in parts {
+        match part {
+            Part::Mlt(p, rec) => {
+                if let Some(what) = first.difference(rec) {
+                    return Err(foreign(first_path, p, what));
+                }
+                out.push((p.as_path(), rec));
+            }
+            Part::Passes(p, rec) => {
+                return Err(foreign(first_path, p, &format!("integrator: mlt and {}", rec.integrator)))
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Metropolis shards: their splat sums and mutations added, calibrated with the direct pass of
+/// shard 0.
+fn merge_mlt(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
+    let records = mlt_records(parts)?;
+    check_indices(&records.iter().map(|(p, r)| (*p, r.shard)).collect::<Vec<_>>())?;
+    let first = records[0].1;
     let mut total = ChainsResult::new(first.width, first.height);
-    for (_, (rec, sums)) in &parts {
-        total.sums.merge(sums);
+    for (p, rec) in &records {
+        total.sums.merge(&shard::read_sums(p, rec)?);
         total.mutations += rec.mutations;
     }
-    let direct = match parts.iter().find(|(_, (rec, _))| rec.shard.0 == 0) {
-        Some((p, _)) => {
-            let direct_path = shard::direct_path(&p.with_extension("exr"));
-            let (dw, dh, direct) = pathspace::film::read_exr(&direct_path).map_err(anyhow::Error::msg)?;
-            if (dw, dh) != (first.width, first.height) {
-                bail!("{} is {dw}x{dh}, the shards are {}x{}", direct_path.display(), first.width, first.height);
-            }
-            Some(direct)
-        }
-        None => {
-            eprintln!("warning: shard 0, which carries the direct pass (emitters seen directly and direct lighting), is missing");
-            None
-        }
-    };
+    let (p0, _) = records.iter().find(|(_, r)| r.shard.0 == 0).expect("every index is present");
+    let direct_path = shard::direct_path(p0);
+    let (dw, dh, direct) = pathspace::film::read_exr(&direct_path)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("shard 0 carries the direct pass in {}", direct_path.display()))?;
+    if (dw, dh) != (first.width, first.height) {
+        bail!("{} is {dw}x{dh}, the shards are {}x{}", direct_path.display(), first.width, first.height);
+    }
     let image = if first.settings.estimator == metropolis::Estimator::Erpt {
-        let seeds = parts.iter().map(|(_, (rec, _))| rec.erpt_seeds).sum();
-        metropolis::render::calibrate_erpt(&total.sums, seeds, direct.as_deref())
+        let seeds = records.iter().map(|(_, rec)| rec.erpt_seeds).sum();
+        metropolis::render::calibrate_erpt(&total.sums, seeds, Some(&direct))
     } else {
-        calibrate(&total.sums, first.b, total.mutations, direct.as_deref())
+        calibrate(&total.sums, first.b, total.mutations, Some(&direct))
     };
-    write_exr(&a.output, first.width, first.height, &image)?;
-    write_png(&a.output.with_extension("png"), first.width, first.height, &image, a.exposure)?;
-    eprintln!(
-        "merged {} shards ({} mutations, b = {:.6e}) into {}",
-        parts.len(),
-        total.mutations,
-        first.b,
-        a.output.display()
-    );
-    Ok(())
+    let what = format!("mlt, {} mutations, b = {:.6e}", total.mutations, first.b);
+    Ok((first.width, first.height, image, what))
+}
+
+/// `pt` and `bdpt` shards: their exact pass sums added; the image of samples 0..spp.
+fn merge_passes(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
+    let Part::Passes(first_path, first) = &parts[0] else { unreachable!("called on pass parts") };
+    let mut records: Vec<(&Path, &PassShardRecord)> = Vec::new();
+    for part in parts {
+        match part {
+            Part::Passes(p, rec) => match first.difference(rec) {
+                Some(what) => return Err(foreign(first_path, p, what)),
+                None => records.push((p, rec)),
+            },
+            Part::Mlt(p, _) => {
+                return Err(foreign(first_path, p, &format!("integrator: {} and mlt", first.integrator)))
+            }
+        }
+    }
+    let indices: Vec<_> = records.iter().map(|(p, r)| (*p, (r.shard.0 as usize, r.shard.1 as usize))).collect();
+    check_indices(&indices)?;
+    let mut sums = PassSums::new(first.width, first.height);
+    for (p, rec) in &records {
+        let range = pathspace::integrators::shard_range(rec.spp, rec.pass, rec.shard.0, rec.shard.1);
+        if range != Some(rec.samples) {
+            bail!(
+                "{} records samples {:?}, not shard {}/{}'s share of {} spp",
+                p.display(),
+                rec.samples,
+                rec.shard.0,
+                rec.shard.1,
+                rec.spp
+            );
+        }
+        let part = crate::render::shard::read_sums(p, rec)?;
+        sums.merge(&part).with_context(|| format!("{}: the sums overflow", p.display()))?;
+    }
+    let state = PassState { first: 0, done: first.spp, sums };
+    let what = format!("{}, {} spp, {} dropped samples", first.integrator, first.spp, state.sums.dropped());
+    Ok((first.width, first.height, state.image(), what))
 }

@@ -300,6 +300,7 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
         seed: settings.seed,
         time,
         output: &a.output,
+        shard: a.mlt.shard.is_some(),
         exposure: a.exposure,
         quiet: a.quiet,
         interrupt: &interrupt,

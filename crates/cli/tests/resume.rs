@@ -110,6 +110,57 @@ fn bdpt_resumes_to_the_straight_image() {
     pixel_integrator_resumes_exactly("bdpt");
 }
 
+/// Starts `args`, which write the checkpoint `ckpt` every 0.1 s, and kills the process (SIGKILL, as a
+/// failed node or a scheduler's hard limit does) once the checkpoint is there. False when the
+/// render finished first.
+fn killed_after_checkpoint(args: &[&str], ckpt: &std::path::Path) -> bool {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(args)
+        .stderr(Stdio::null())
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("spawn caustic");
+    while !ckpt.exists() {
+        if child.try_wait().unwrap().is_some() {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    !child.wait().unwrap().success()
+}
+
+#[test]
+fn a_killed_pt_shard_resumes_from_its_snapshot_and_merges_to_the_single_run() {
+    let d = scratch("pt-shard-killed");
+    let scene = d.join("box.ron");
+    let (single, merged, parts) = (d.join("single.exr"), d.join("merged.exr"), d.join("parts"));
+    let base = ["render", s(&scene), "--quiet", "--threads", "2"];
+    let mut total = 64 * 100;
+    let (p0, p1) = (parts.join("part-0.exr"), parts.join("part-1.exr"));
+    let spp = loop {
+        let spp = total.to_string();
+        let _ = std::fs::remove_file(p0.with_extension("ckpt"));
+        let args = join(&base, &["--spp", &spp, "--shard", "0/2", "--snapshot-every", "0.1", "-o", s(&p0)]);
+        if killed_after_checkpoint(&args, &p0.with_extension("ckpt")) {
+            break spp;
+        }
+        assert!(total < 64 * 10_000, "the shard always finished before its first checkpoint");
+        total *= 4;
+    };
+    assert!(!p0.with_extension("passes.ron").exists() && !p0.with_extension("sums").exists());
+    // Resumed as another shard, the checkpoint is refused.
+    let e = refused(&join(&base, &["--spp", &spp, "--shard", "1/2", "--resume", "-o", s(&p0)]));
+    assert!(e.contains("shard is 1/2 here but 0/2 in the checkpoint"), "{e}");
+    let e = ok(&join(&base, &["--spp", &spp, "--shard", "0/2", "--resume", "-o", s(&p0)]));
+    assert!(e.contains("resuming from"), "{e}");
+    ok(&join(&base, &["--spp", &spp, "--shard", "1/2", "-o", s(&p1)]));
+    ok(&join(&base, &["--spp", &spp, "-o", s(&single)]));
+    ok(&["merge", s(&parts), "-o", s(&merged)]);
+    assert!(bytes(&merged) == bytes(&single), "a killed and resumed shard does not merge into the single run");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn metropolis_resumes_to_the_straight_image_and_interrupted_shards_complete() {
     let d = scratch("mlt");
@@ -155,7 +206,7 @@ fn metropolis_resumes_to_the_straight_image_and_interrupted_shards_complete() {
     assert!(e.contains("complete it with --resume"), "{e}");
     assert!(!p0.with_extension("sums").exists() && !p0.with_extension("mlt.ron").exists());
     let e = refused(&["merge", s(&p0), "-o", s(&merged)]);
-    assert!(e.contains("cannot read shard record"), "{e}");
+    assert!(e.contains("p0.exr: no shard record") && e.contains("no shard parts"), "{e}");
     ok(&join(&base, &[&m[..], &["--shard", "0/2", "-o", s(&p0), "--resume"]].concat()));
     ok(&join(&base, &[&m[..], &["--shard", "1/2", "-o", s(&p1)]].concat()));
     ok(&["merge", s(&p0), s(&p1), "-o", s(&merged)]);

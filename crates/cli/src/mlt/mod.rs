@@ -18,7 +18,7 @@ use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState,
 use metropolis::{Estimator, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// The command-line values of `--mlt-target`: the targets' own names.
@@ -136,6 +136,8 @@ pub struct Job<'a> {
     pub time: Option<Duration>,
     /// Output EXR.
     pub output: &'a Path,
+    /// The render is a shard (`--shard`): its auxiliary files go into its folder.
+    pub shard: bool,
     /// PNG exposure.
     pub exposure: f32,
     /// Progress bar hidden.
@@ -152,6 +154,18 @@ pub struct Job<'a> {
 impl Job<'_> {
     fn pixels(&self) -> u64 {
         self.scene.camera.width as u64 * self.scene.camera.height as u64
+    }
+
+    /// The path of an auxiliary file `name` (`error.exr`, `report.txt`, `direct.exr`): beside the
+    /// output (`out.error.exr`), or for a shard in its folder `out.aux/` (created), so that no glob
+    /// for the parts matches it ([`shard::aux_dir`]).
+    fn aux_file(&self, name: &str) -> Result<PathBuf> {
+        if !self.shard {
+            return Ok(self.output.with_extension(name));
+        }
+        let dir = shard::aux_dir(self.output);
+        std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(dir.join(name))
     }
 
     /// Writes the EXR and its PNG preview.

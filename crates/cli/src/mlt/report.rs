@@ -22,7 +22,7 @@ fn rate(a: u64, p: u64) -> f64 {
 /// Writes the error image and the report of a finished session.
 pub fn write(job: &Job, session: &Session) -> Result<()> {
     let diagnostics = session.diagnostics();
-    let error_path = job.output.with_extension("error.exr");
+    let error_path = job.aux_file("error.exr")?;
     job.write_image(&error_path, &diagnostics.error)?;
     let mut text = String::new();
     match session.erpt_state() {
@@ -57,7 +57,7 @@ pub fn write(job: &Job, session: &Session) -> Result<()> {
         "error image      {} (mean luminance of the per-pixel standard error: {mean_err:.4e})",
         error_path.display()
     );
-    let report_path = job.output.with_extension("report.txt");
+    let report_path = job.aux_file("report.txt")?;
     pathspace::film::write_atomic(&report_path, text.as_bytes())?;
     eprint!("{text}");
     eprintln!(

@@ -2,7 +2,10 @@
 //! `caustic merge` can add shards into the image a single process would have made, bit for bit.
 //!
 //! A shard written as `out.exr` (its own calibrated preview) comes with `out.mlt.ron` (this record) and
-//! `out.sums` (the fixed-point sums: three little-endian i128 per pixel, row-major).
+//! `out.sums` (the fixed-point sums: three little-endian i128 per pixel, row-major). Its auxiliary
+//! images go into the folder `out.aux/` ([`aux_dir`]: `direct.exr`, the direct pass, for shard 0;
+//! `error.exr` and `report.txt`), so no glob for the parts (`parts/*.exr`, `parts/part-*.exr`)
+//! matches them.
 
 use anyhow::{bail, Context, Result};
 use metropolis::render::Session;
@@ -51,16 +54,20 @@ pub struct ShardRecord {
 }
 
 impl ShardRecord {
-    /// True when `other` belongs to the same render.
-    pub fn same_render(&self, o: &ShardRecord) -> bool {
-        self.scene_hash == o.scene_hash
-            && (self.width, self.height) == (o.width, o.height)
-            && self.settings == o.settings
-            && self.target == o.target
-            && self.max_depth == o.max_depth
-            && self.b.to_bits() == o.b.to_bits()
-            && self.shard.1 == o.shard.1
-            && self.direct_spp == o.direct_spp
+    /// The first field in which `o` belongs to another render than this, if any.
+    pub fn difference(&self, o: &ShardRecord) -> Option<&'static str> {
+        let checks = [
+            (self.scene_hash == o.scene_hash, "scene file contents"),
+            ((self.width, self.height) == (o.width, o.height), "resolution"),
+            (self.settings.seed == o.settings.seed, "seed"),
+            (self.settings == o.settings, "Metropolis settings"),
+            (self.target == o.target, "target"),
+            (self.max_depth == o.max_depth, "max depth"),
+            (self.b.to_bits() == o.b.to_bits(), "normalisation b"),
+            (self.shard.1 == o.shard.1, "shard count"),
+            (self.direct_spp == o.direct_spp, "direct pass samples"),
+        ];
+        checks.iter().find(|(same, _)| !same).map(|(_, what)| *what)
     }
 }
 
@@ -74,9 +81,14 @@ pub fn paths(image: &Path) -> (PathBuf, PathBuf) {
     (image.with_extension("mlt.ron"), image.with_extension("sums"))
 }
 
-/// The direct-pass image of shard 0 beside `image`.
+/// The folder of a shard's auxiliary images: `parts/part-3.exr` has `parts/part-3.aux/`.
+pub fn aux_dir(image: &Path) -> PathBuf {
+    image.with_extension("aux")
+}
+
+/// The direct-pass image of shard 0 of `image`.
 pub fn direct_path(image: &Path) -> PathBuf {
-    image.with_extension("direct.exr")
+    aux_dir(image).join("direct.exr")
 }
 
 /// Writes the record and sums beside `image`.
@@ -84,12 +96,12 @@ pub fn write(image: &Path, record: &ShardRecord, sums: &SplatSums) -> Result<()>
     let (rec, bin) = paths(image);
     let text =
         ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
-    pathspace::film::write_atomic(&rec, text.as_bytes())?;
     let mut bytes = Vec::with_capacity(sums.width() as usize * sums.height() as usize * 48);
     for v in sums.fixed_values() {
         bytes.extend_from_slice(&v.to_le_bytes());
     }
     pathspace::film::write_atomic(&bin, &bytes)?;
+    pathspace::film::write_atomic(&rec, text.as_bytes())?;
     Ok(())
 }
 
@@ -131,26 +143,30 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
     };
-    write(job.output, &record, &total.sums)?;
-    // The direct pass belongs to the render once: shard 0 carries it.
+    // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
+    // record is only ever beside the files it describes.
     if s.index == 0 {
-        job.write_image(&direct_path(job.output), &session.direct().image())?;
+        job.write_image(&job.aux_file("direct.exr")?, &session.direct().image())?;
     }
+    write(job.output, &record, &total.sums)?;
     Ok(())
 }
 
-/// Reads a shard given its image, record or sums path.
-pub fn read(path: &Path) -> Result<(ShardRecord, SplatSums)> {
-    let image = path.with_extension("").with_extension("exr");
-    let base = if path.extension().is_some_and(|e| e == "ron") { image } else { path.with_extension("exr") };
-    let (rec, bin) = paths(&base);
+/// Reads the record beside `image`.
+pub fn read_record(image: &Path) -> Result<ShardRecord> {
+    let rec = paths(image).0;
     let text = std::fs::read_to_string(&rec).with_context(|| format!("cannot read shard record {}", rec.display()))?;
-    let record: ShardRecord = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))?;
+    ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))
+}
+
+/// Reads the sums beside `image` for `record`, refusing a file of the wrong length.
+pub fn read_sums(image: &Path, record: &ShardRecord) -> Result<SplatSums> {
+    let bin = paths(image).1;
     let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
     let n = record.width as usize * record.height as usize * 3;
     if bytes.len() != n * 16 {
         bail!(
-            "{} holds {} bytes, expected {} for a {}x{} image",
+            "{} holds {} bytes, expected {} for a {}x{} image (truncated or not this shard's)",
             bin.display(),
             bytes.len(),
             n * 16,
@@ -160,7 +176,6 @@ pub fn read(path: &Path) -> Result<(ShardRecord, SplatSums)> {
     }
     let values: Vec<i128> =
         bytes.chunks_exact(16).map(|c| i128::from_le_bytes(c.try_into().expect("16 bytes"))).collect();
-    let sums = SplatSums::from_fixed(record.width, record.height, &values, record.dropped)
-        .context("shard sums of the wrong size")?;
-    Ok((record, sums))
+    SplatSums::from_fixed(record.width, record.height, &values, record.dropped)
+        .with_context(|| format!("{}: shard sums of the wrong size", bin.display()))
 }

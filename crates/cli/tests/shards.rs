@@ -150,6 +150,8 @@ fn shards_that_cannot_split_the_passes_are_refused() {
     assert!(e.contains("make 3 passes, fewer than 4 shards"), "{e}");
     let e = refused(&[&base[..], &["--time", "1", "--shard", "0/2"]].concat());
     assert!(e.contains("--shard splits the passes of a sample count") && e.contains("--resume"), "{e}");
+    let e = refused(&[&base[..], &["--integrator", "mlt", "--time", "1", "--shard", "0/2"]].concat());
+    assert!(e.contains("--shard splits the chains of a mutation budget") && e.contains("--resume"), "{e}");
     let e = refused(&[&base[..], &["--spp", SPP, "--shard", "3/3"]].concat());
     assert!(e.contains("need 0 <= I < N"), "{e}");
 }

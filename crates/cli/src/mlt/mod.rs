@@ -195,6 +195,10 @@ fn config(job: &Job, a: &MltArgs) -> Result<SessionConfig> {
     let settings = a.settings(job.seed);
     settings.validate()?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some() && job.time.is_some() {
+        // Time-limited shards would run different rounds, and their direct passes would differ.
+        bail!("--shard splits the chains of a mutation budget: give --mutations-per-pixel, not --time; bound a task's time with the scheduler's limit and continue it with --resume");
+    }
     if let Some(s) = a.snapshot_every {
         if !(s.is_finite() && s > 0.0) {
             bail!("--snapshot-every must be a positive number of seconds, got {s}");

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # The README's cluster workflow on a real one-node Slurm: starts munged, slurmctld and slurmd with a
 # generated configuration, runs the README's lines (between its slurm-smoke markers) as written for
-# pt, bdpt and mlt, compares each merged image with a single-process render by `cmp`, then resubmits
-# one task as the README says to continue a failed one and compares again.
+# pt, bdpt and mlt, compares each merged image with a single-process render by `cmp`, then loses one
+# pt task, resubmits it as the README says (stopping it part-way by SIGTERM, as a time limit does,
+# when it can be caught running, so that the resubmission resumes from its checkpoint) and compares
+# again.
 #
 #   scripts/slurm-smoke.sh [--install] [CAUSTIC_BINARY]
 #
-# Settings the array job reads from the environment (SPP, MPP, SCENE, SEED) apply to its single
+# SMOKE_INTEGRATORS (default "pt bdpt mlt") narrows the renders; the lost task is pt's. Settings
+# the array job reads from the environment (SPP, MPP, SCENE, SEED) apply to its single
 # run too: the test suite passes smaller ones. --install lets it install Debian's `slurm-wlm` and `munge` with apt-get when they are missing
 # (root only). Without them, or without root, it prints why it skipped and exits 0. The daemons it
 # starts run from a temporary folder (their own configuration, state, logs and ports) and are
@@ -107,7 +110,7 @@ mkdir -p "$tmp/bin"
 ln -s "$bin" "$tmp/bin/caustic"
 export PATH=$tmp/bin:$PATH
 status=0
-for integrator in pt bdpt mlt; do
+for integrator in ${SMOKE_INTEGRATORS:-pt bdpt mlt}; do
     work=$tmp/work/$integrator
     mkdir -p "$work"
     ln -s "$repo/examples" "$repo/scenes" "$work/"
@@ -136,10 +139,29 @@ if caustic merge parts/ -o image.exr > refused.log 2>&1; then
 else
     echo "slurm-smoke: without shard 2: $(grep -o 'error: .*' refused.log)"
 fi
-sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+# Resubmitted, and stopped part-way by SIGTERM (what Slurm's time limit sends) when it can be
+# caught running: the task then leaves its checkpoint, and submitting it again resumes it.
+job=$(sbatch --parsable --array=2 examples/cluster/slurm-array.sh)
+for _ in $(seq 200); do
+    [ -n "$(squeue -h -j "$job" -t R -o %i 2> /dev/null)" ] && break
+    [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break
+    sleep 0.05
+done
+sleep 1.5
+scancel --batch --signal=TERM "$job" 2> /dev/null || true
+for _ in $(seq 600); do [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break; sleep 0.1; done
+if [ -f parts/part-2.ckpt ]; then
+    echo "slurm-smoke: pt: task 2 stopped by SIGTERM: $(grep -ho 'interrupted: completed [0-9]* spp' caustic-"${job}"_2.out || echo 'checkpoint written')"
+    sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+    how="stopped by SIGTERM and resubmitted with 'sbatch --array=2' (resumed from its checkpoint)"
+else
+    echo "slurm-smoke: pt: task 2 finished before SIGTERM reached it ($(tail -n 3 caustic-"${job}"_2.out | tr '\n' ' ')); resubmitting it from scratch"
+    sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+    how="resubmitted with 'sbatch --array=2'"
+fi
 caustic merge parts/ -o image.exr > merge2.log 2>&1
 if cmp image.exr single.exr; then
-    echo "slurm-smoke: pt: task 2 resubmitted with 'sbatch --array=2', merged again: identical to the single run"
+    echo "slurm-smoke: pt: task 2 $how, merged again: identical to the single run"
 else
     echo "slurm-smoke: pt: after resubmitting task 2 the merge differs"
     status=1

@@ -65,7 +65,10 @@ pub fn run(a: &MergeArgs) -> Result<()> {
 fn check_indices(parts: &[(&Path, (usize, usize))]) -> Result<()> {
     let count = parts[0].1 .1;
     let mut seen: Vec<Option<&Path>> = vec![None; count];
-    for (p, (i, _)) in parts {
+    for (p, (i, n)) in parts {
+        if i >= n {
+            bail!("{} records shard {i}/{n}, which cannot be", p.display());
+        }
         if let Some(q) = seen[*i].replace(p) {
             bail!("shard {i}/{count} is given twice: {} and {}", q.display(), p.display());
         }

@@ -47,13 +47,18 @@ fn part_image(path: &Path) -> Option<PathBuf> {
 /// Why a file that is not a part was skipped.
 fn skip_reason(path: &Path) -> String {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    match () {
-        _ if path.is_dir() => "a folder (the parts of a folder given are its own files, not its sub-folders')".into(),
-        _ if name.ends_with(".png") => "a PNG preview".into(),
-        _ if name.ends_with(".ckpt") => "a checkpoint: its shard is unfinished (complete it with --resume)".into(),
-        _ if name.ends_with(".report.txt") => "a report".into(),
-        _ => "not a shard part's image, record or sums".into(),
-    }
+    let why = if path.is_dir() {
+        "a folder (the parts of a folder given are its own files, not its sub-folders')"
+    } else if name.ends_with(".png") {
+        "a PNG preview"
+    } else if name.ends_with(".ckpt") {
+        "a checkpoint: its shard is unfinished (complete it with --resume)"
+    } else if name.ends_with(".report.txt") {
+        "a report"
+    } else {
+        "not a shard part's image, record or sums"
+    };
+    why.to_string()
 }
 
 /// The files `inputs` stand for: files as given, a folder's files in name order.

@@ -12,8 +12,8 @@
 //! pairs: scene file hash, integrator, seed, max depth, resolution, and for Metropolis its target,
 //! chains, bootstrap size, large-step probability, sigma, direct ratio and shard; resuming with any of them
 //! different is refused, naming each difference) and the payload, the library's own resumable state:
-//! [`pathspace::integrators::PassState`] for path tracing and BDPT (samples per pixel done, the
-//! film's f64 sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
+//! [`pathspace::integrators::PassState`] for path tracing and BDPT (the sample range done, its exact
+//! fixed-point sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
 //! exact per-depth splat sums and large-step tallies, statistics and convergence series, every chain's full state, the direct pass's
 //! sample count and exact sums). This file frames them and knows nothing of their layout. The
 //! Metropolis bootstrap is recomputed on resume rather than stored, and the recomputed b is checked
@@ -27,9 +27,10 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Version of the format written (4: the whole body is postcard, the film payload the library's
-/// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds; 6: the chain groups'
-/// sums are per depth, with each depth's mutations and large-step tally).
-pub const VERSION: u32 = 6;
+/// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds; 6: the film payload
+/// holds exact fixed-point sums and the first sample of its run; 7: the chain groups' sums are per
+/// depth, with each depth's mutations and large-step tally).
+pub const VERSION: u32 = 7;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.
@@ -150,10 +151,12 @@ mod tests {
         film.add_sample(1, 1, Rgb::new(0.1, 0.2, 0.3));
         film.add_splat(Vec2::new(2.5, 0.5), Rgb::new(1e-30, 5.0, -0.0));
         film.add_dropped(7);
+        let mut state = PassState { first: 4, done: 12, ..PassState::new(3, 2) };
+        state.sums.add_film(&film);
         let ckpt = Checkpoint {
             scene: "a.ron".into(),
             fingerprint: Fingerprint::default().with("seed", 3),
-            payload: Payload::Film(PassState { done: 12, film }),
+            payload: Payload::Film(state),
         };
         let dir = std::env::temp_dir().join(format!("caustic-ckpt-unit-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -162,15 +165,10 @@ mod tests {
         let back = read(&p).unwrap();
         assert_eq!(back.scene, "a.ron");
         assert_eq!(back.fingerprint, ckpt.fingerprint);
-        let (Payload::Film(PassState { done, film: a }), Payload::Film(PassState { film: b, .. })) =
-            (&back.payload, &ckpt.payload)
-        else {
-            panic!("wrong payload")
-        };
-        assert_eq!(*done, 12);
-        assert_eq!(a.sample_sums(), b.sample_sums());
-        assert_eq!(a.splat_sums(), b.splat_sums());
-        assert_eq!(a.dropped(), 7);
+        let (Payload::Film(a), Payload::Film(b)) = (&back.payload, &ckpt.payload) else { panic!("wrong payload") };
+        assert_eq!((a.first, a.done), (4, 12));
+        assert_eq!(a.sums, b.sums);
+        assert_eq!(a.sums.dropped(), 7);
         let bytes = std::fs::read(&p).unwrap();
         for cut in [0, 5, 20, bytes.len() - 1] {
             assert!(parse(&bytes[..cut]).is_err(), "cut at {cut}");

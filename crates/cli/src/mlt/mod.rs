@@ -18,7 +18,7 @@ use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState,
 use metropolis::{Estimator, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// The command-line values of `--mlt-target`: the targets' own names.
@@ -141,6 +141,8 @@ pub struct Job<'a> {
     pub time: Option<Duration>,
     /// Output EXR.
     pub output: &'a Path,
+    /// The render is a shard (`--shard`): its auxiliary files go into its folder.
+    pub shard: bool,
     /// PNG exposure.
     pub exposure: f32,
     /// Progress bar hidden.
@@ -157,6 +159,18 @@ pub struct Job<'a> {
 impl Job<'_> {
     fn pixels(&self) -> u64 {
         self.scene.camera.width as u64 * self.scene.camera.height as u64
+    }
+
+    /// The path of an auxiliary file `name` (`error.exr`, `report.txt`, `direct.exr`): beside the
+    /// output (`out.error.exr`), or for a shard in its folder `out.aux/` (created), so that no glob
+    /// for the parts matches it ([`shard::aux_dir`]).
+    fn aux_file(&self, name: &str) -> Result<PathBuf> {
+        if !self.shard {
+            return Ok(self.output.with_extension(name));
+        }
+        let dir = shard::aux_dir(self.output);
+        std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(dir.join(name))
     }
 
     /// Writes the EXR and its PNG preview.
@@ -186,6 +200,10 @@ fn config(job: &Job, a: &MltArgs) -> Result<SessionConfig> {
     let settings = a.settings(job.seed);
     settings.validate()?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some() && job.time.is_some() {
+        // Time-limited shards would run different rounds, and their direct passes would differ.
+        bail!("--shard splits the chains of a mutation budget: give --mutations-per-pixel, not --time; bound a task's time with the scheduler's limit and continue it with --resume");
+    }
     if let Some(s) = a.snapshot_every {
         if !(s.is_finite() && s > 0.0) {
             bail!("--snapshot-every must be a positive number of seconds, got {s}");

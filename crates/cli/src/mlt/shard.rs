@@ -5,7 +5,10 @@
 //! with the bootstrap's part of the normalisation, [`metropolis::Prior`]) and `out.sums` (the
 //! chains' exact per-target sums, mutations and large-step tallies, [`metropolis::TargetSums`], in
 //! postcard; energy redistribution's deposits as one layer), so the merge pools every shard's large
-//! steps into b_d as the single process would.
+//! steps into b_d as the single process would. Its auxiliary
+//! images go into the folder `out.aux/` ([`aux_dir`]: `direct.exr`, the direct pass, for shard 0;
+//! `error.exr` and `report.txt`), so no glob for the parts (`parts/*.exr`, `parts/part-*.exr`)
+//! matches them.
 
 use anyhow::{bail, Context, Result};
 use metropolis::render::Session;
@@ -58,17 +61,21 @@ pub struct ShardRecord {
 }
 
 impl ShardRecord {
-    /// True when `other` belongs to the same render.
-    pub fn same_render(&self, o: &ShardRecord) -> bool {
-        self.scene_hash == o.scene_hash
-            && (self.width, self.height) == (o.width, o.height)
-            && self.settings == o.settings
-            && self.target == o.target
-            && self.max_depth == o.max_depth
-            && self.b.to_bits() == o.b.to_bits()
-            && self.shard.1 == o.shard.1
-            && self.direct_spp == o.direct_spp
-            && self.prior == o.prior
+    /// The first field in which `o` belongs to another render than this, if any.
+    pub fn difference(&self, o: &ShardRecord) -> Option<&'static str> {
+        let checks = [
+            (self.scene_hash == o.scene_hash, "scene file contents"),
+            ((self.width, self.height) == (o.width, o.height), "resolution"),
+            (self.settings.seed == o.settings.seed, "seed"),
+            (self.settings == o.settings, "Metropolis settings"),
+            (self.target == o.target, "target"),
+            (self.max_depth == o.max_depth, "max depth"),
+            (self.b.to_bits() == o.b.to_bits(), "normalisation b"),
+            (self.shard.1 == o.shard.1, "shard count"),
+            (self.direct_spp == o.direct_spp, "direct pass samples"),
+            (self.prior == o.prior, "bootstrap normalisation"),
+        ];
+        checks.iter().find(|(same, _)| !same).map(|(_, what)| *what)
     }
 }
 
@@ -82,9 +89,14 @@ pub fn paths(image: &Path) -> (PathBuf, PathBuf) {
     (image.with_extension("mlt.ron"), image.with_extension("sums"))
 }
 
-/// The direct-pass image of shard 0 beside `image`.
+/// The folder of a shard's auxiliary images: `parts/part-3.exr` has `parts/part-3.aux/`.
+pub fn aux_dir(image: &Path) -> PathBuf {
+    image.with_extension("aux")
+}
+
+/// The direct-pass image of shard 0 of `image`.
 pub fn direct_path(image: &Path) -> PathBuf {
-    image.with_extension("direct.exr")
+    aux_dir(image).join("direct.exr")
 }
 
 /// Writes the record and sums beside `image`.
@@ -92,20 +104,10 @@ pub fn write(image: &Path, record: &ShardRecord, sums: &TargetSums) -> Result<()
     let (rec, bin) = paths(image);
     let text =
         ron::ser::to_string_pretty(record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;
-    pathspace::film::write_atomic(&rec, text.as_bytes())?;
     let bytes = postcard::to_stdvec(sums).context("encoding the shard sums")?;
     pathspace::film::write_atomic(&bin, &bytes)?;
+    pathspace::film::write_atomic(&rec, text.as_bytes())?;
     Ok(())
-}
-
-/// The prior a chains shard was rendered with (refused when absent: a shard of an older format).
-pub fn prior(record: &ShardRecord) -> Result<&Prior> {
-    record.prior.as_ref().with_context(|| {
-        format!(
-            "the shard record of {} has no normalisation prior: it was written by an older caustic; render it again",
-            record.scene
-        )
-    })
 }
 
 /// The shard files of a finished session: for a complete shard its record and sums (and, for shard
@@ -147,24 +149,28 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
         prior: session.prior().cloned(),
     };
-    write(job.output, &record, &total.sums)?;
-    // The direct pass belongs to the render once: shard 0 carries it.
+    // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
+    // record is only ever beside the files it describes.
     if s.index == 0 {
-        job.write_image(&direct_path(job.output), &session.direct().image())?;
+        job.write_image(&job.aux_file("direct.exr")?, &session.direct().image())?;
     }
+    write(job.output, &record, &total.sums)?;
     Ok(())
 }
 
-/// Reads a shard given its image, record or sums path.
-pub fn read(path: &Path) -> Result<(ShardRecord, TargetSums)> {
-    let image = path.with_extension("").with_extension("exr");
-    let base = if path.extension().is_some_and(|e| e == "ron") { image } else { path.with_extension("exr") };
-    let (rec, bin) = paths(&base);
+/// Reads the record beside `image`.
+pub fn read_record(image: &Path) -> Result<ShardRecord> {
+    let rec = paths(image).0;
     let text = std::fs::read_to_string(&rec).with_context(|| format!("cannot read shard record {}", rec.display()))?;
-    let record: ShardRecord = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))?;
+    ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", rec.display()))
+}
+
+/// Reads the sums beside `image` for `record`, refusing a file of the wrong length.
+pub fn read_sums(image: &Path, record: &ShardRecord) -> Result<TargetSums> {
+    let bin = paths(image).1;
     let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
-    let sums: TargetSums =
-        postcard::from_bytes(&bytes).with_context(|| format!("{} does not hold shard sums", bin.display()))?;
+    let sums: TargetSums = postcard::from_bytes(&bytes)
+        .with_context(|| format!("{} does not hold shard sums (truncated or not this shard's)", bin.display()))?;
     if (sums.width(), sums.height()) != (record.width, record.height) {
         bail!(
             "{} holds sums of a {}x{} image, its record says {}x{}",
@@ -178,5 +184,15 @@ pub fn read(path: &Path) -> Result<(ShardRecord, TargetSums)> {
     if sums.dropped() != record.dropped {
         bail!("{} does not match its record (dropped splats differ)", bin.display());
     }
-    Ok((record, sums))
+    Ok(sums)
+}
+
+/// The prior a chains shard was rendered with (refused when absent: a shard of an older format).
+pub fn prior(record: &ShardRecord) -> Result<&Prior> {
+    record.prior.as_ref().with_context(|| {
+        format!(
+            "the shard record of {} has no normalisation prior: it was written by an older caustic; render it again",
+            record.scene
+        )
+    })
 }

@@ -4,6 +4,7 @@
 mod bvh;
 #[cfg(test)]
 mod bvh_tests;
+mod differential;
 mod frame;
 mod hit;
 mod leaf;
@@ -18,6 +19,7 @@ mod traversal;
 mod triangle;
 
 pub use bvh::{Bvh, BvhStats};
+pub use differential::{tangent_frame, SurfaceDiff};
 pub use frame::Frame;
 pub use hit::{spawn_ray_between, SurfaceHit, SHADOW_EPSILON};
 pub use offset::{gamma, next_float_down, next_float_up, offset_ray_origin};

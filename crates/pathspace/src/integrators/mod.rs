@@ -7,6 +7,7 @@
 //! pass to a sample count or a time budget, stoppable and resumable.
 
 pub mod bdpt;
+pub mod manifold;
 mod orchestrator;
 mod passes;
 mod path_class;
@@ -30,12 +31,15 @@ pub struct RayStats {
     pub extension: u64,
     /// Any-hit visibility rays.
     pub shadow: u64,
+    /// What specular manifold sampling did.
+    pub manifold: manifold::ManifoldCounters,
 }
 
 impl std::ops::AddAssign for RayStats {
     fn add_assign(&mut self, o: Self) {
         self.extension += o.extension;
         self.shadow += o.shadow;
+        self.manifold += o.manifold;
     }
 }
 

@@ -120,8 +120,10 @@ impl SceneBuilder {
         }
         lights.extend(self.other_lights);
         let powers: Vec<f32> = lights.iter().map(|l| l.power(&geometry)).collect();
+        let casters = crate::integrators::manifold::Casters::new(&geometry, &self.materials, &self.shapes);
         Scene {
             camera,
+            casters,
             geometry,
             materials: self.materials,
             shapes: self.shapes,

@@ -293,7 +293,7 @@ impl LightDesc {
 /// Render settings; the command line overrides them.
 ///
 /// ```ron render
-/// (max_depth: 8, spp: 256, seed: 3)
+/// (max_depth: 8, spp: 256, seed: 3, manifold: true)
 /// ```
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(rename = "Render", deny_unknown_fields, default)]
@@ -304,18 +304,21 @@ pub struct RenderDesc {
     pub spp: u32,
     /// Random seed. Default 0.
     pub seed: u64,
+    /// Whether the path tracer samples caustics through mirrors and glass by specular manifold
+    /// sampling (the command line's `--no-manifold` turns it off too). Default true.
+    pub manifold: bool,
 }
 
 impl Default for RenderDesc {
     fn default() -> Self {
         let s = RenderSettings::default();
-        Self { max_depth: s.max_depth, spp: s.spp, seed: s.seed }
+        Self { max_depth: s.max_depth, spp: s.spp, seed: s.seed, manifold: s.manifold }
     }
 }
 
 impl From<RenderDesc> for RenderSettings {
     fn from(r: RenderDesc) -> Self {
-        RenderSettings { max_depth: r.max_depth, spp: r.spp, seed: r.seed }
+        RenderSettings { max_depth: r.max_depth, spp: r.spp, seed: r.seed, manifold: r.manifold }
     }
 }
 

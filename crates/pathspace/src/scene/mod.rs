@@ -46,11 +46,13 @@ pub struct RenderSettings {
     pub spp: u32,
     /// Seed of every random number. Default 0.
     pub seed: u64,
+    /// Whether the path tracer uses specular manifold sampling. Default true.
+    pub manifold: bool,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { max_depth: 16, spp: 64, seed: 0 }
+        Self { max_depth: 16, spp: 64, seed: 0, manifold: true }
     }
 }
 
@@ -73,6 +75,8 @@ pub struct Scene {
     pub settings: RenderSettings,
     /// Degenerate triangles dropped while loading.
     pub dropped_triangles: usize,
+    /// The specular shapes that manifold sampling solves chains on.
+    pub casters: crate::integrators::manifold::Casters,
 }
 
 impl Scene {

@@ -1,5 +1,6 @@
 //! Settings of the path tracer.
 
+use crate::integrators::manifold::ManifoldSettings;
 use crate::integrators::PathClass;
 use serde::Deserialize;
 
@@ -18,10 +19,14 @@ pub struct PtSettings {
     pub min_depth: u32,
     /// Which paths are counted (see [`PathClass`]). Default all.
     pub paths: PathClass,
+    /// Specular manifold sampling at non-specular vertices (see
+    /// [`manifold`](crate::integrators::manifold)). Default off here; the `caustic` binary turns it
+    /// on.
+    pub manifold: ManifoldSettings,
 }
 
 impl Default for PtSettings {
     fn default() -> Self {
-        Self { max_depth: 16, rr_depth: 3, min_depth: 0, paths: PathClass::All }
+        Self { max_depth: 16, rr_depth: 3, min_depth: 0, paths: PathClass::All, manifold: ManifoldSettings::default() }
     }
 }

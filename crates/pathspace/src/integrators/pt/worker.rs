@@ -3,6 +3,7 @@
 use super::PtSettings;
 use crate::color::Rgb;
 use crate::geometry::Ray;
+use crate::integrators::manifold::{self, Partition};
 use crate::integrators::{is_specular, power_heuristic, PixelEstimator, RayStats, SampleOutput, ShadingPoint};
 use crate::materials::TransportMode;
 use crate::sampling::{Sampler, Stream};
@@ -33,6 +34,7 @@ impl PathTracer {
         // hit, and of the path that emission from it, would complete.
         let mut all_specular = true;
         let mut all_but_last_specular = true;
+        let mut partition = Partition::new(self.manifold_chain(scene));
         sampler.start_stream(Stream::Camera);
         loop {
             rays.extension += 1;
@@ -40,7 +42,7 @@ impl PathTracer {
                 break;
             };
             let wo = -ray.dir.normalize();
-            if bounces >= self.settings.min_depth && paths.counts(all_but_last_specular) {
+            if bounces >= self.settings.min_depth && paths.counts(all_but_last_specular) && !partition.covered() {
                 if let Some((li, light)) = scene.area_light(&hit) {
                     let le = light.le(hit.ng, wo);
                     if le != Rgb::ZERO {
@@ -68,6 +70,9 @@ impl PathTracer {
             if !sp.material.is_delta() && bounces + 1 >= self.settings.min_depth && paths.counts(all_specular) {
                 l += beta * self.next_event(scene, &sp, u_light, u_prim, u_point, rays);
             }
+            if !sp.material.is_delta() && paths.counts(false) {
+                l += beta * self.manifold_events(scene, &sp, bounces, sampler, rays);
+            }
 
             let Some((wi, bs)) = sp.sample(u_lobe, u_dir) else {
                 break;
@@ -83,6 +88,7 @@ impl PathTracer {
             }
             all_but_last_specular = all_specular;
             all_specular &= is_specular(sp.material);
+            partition.scatter(!sp.material.is_delta(), scene.casters.kind(hit.shape).is_some());
             if paths.needs_specular_prefix() && !all_but_last_specular {
                 // No path through here has a specular prefix any more.
                 break;
@@ -105,6 +111,35 @@ impl PathTracer {
                     }
                     beta /= 1.0 - q;
                 }
+            }
+        }
+        l
+    }
+
+    /// Longest chain manifold sampling solves in `scene` (0 when it is off or there is no caster).
+    fn manifold_chain(&self, scene: &Scene) -> u32 {
+        if scene.casters.is_empty() {
+            0
+        } else {
+            self.settings.manifold.longest_chain()
+        }
+    }
+
+    /// Manifold next-event estimates at the non-specular vertex `sp` (the path's `bounces + 1`-th
+    /// scattering vertex), one per chain length whose whole path respects the depth limits.
+    fn manifold_events(
+        &self,
+        scene: &Scene,
+        sp: &ShadingPoint,
+        bounces: u32,
+        sampler: &mut dyn Sampler,
+        rays: &mut RayStats,
+    ) -> Rgb {
+        let mut l = Rgb::ZERO;
+        for k in 1..=self.manifold_chain(scene) {
+            let depth = bounces + 1 + k;
+            if depth >= self.settings.min_depth && depth <= self.settings.max_depth {
+                l += manifold::next_event(scene, &self.settings.manifold, sp, k as usize, sampler, rays);
             }
         }
         l

@@ -1,0 +1,65 @@
+//! What specular manifold sampling did, counted per sample and summed over a render: Newton solves
+//! and their steps, solutions found, failures and rejections, and the Bernoulli trials spent on the
+//! reciprocal probabilities.
+
+/// Counters of the manifold next-event estimates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ManifoldCounters {
+    /// Manifold next-event estimates started (one per chain length per shading point).
+    pub estimates: u64,
+    /// Newton solves run (first solves and trials).
+    pub solves: u64,
+    /// Newton steps taken over all solves.
+    pub newton_iterations: u64,
+    /// Solves that did not reach the tolerance.
+    pub failed: u64,
+    /// Converged solves that were not the physical event they claimed (wrong side, shading-normal
+    /// disagreement).
+    pub rejected: u64,
+    /// Estimates whose first solve gave a physical solution.
+    pub solutions: u64,
+    /// Solutions that carried no light (blocked, facing away from the light, or outside the BSDF).
+    pub blocked: u64,
+    /// Bernoulli trials spent estimating reciprocal probabilities.
+    pub trials: u64,
+    /// Estimates whose trials reached the cap (each one a small downward bias).
+    pub capped: u64,
+    /// Estimates dropped because their value was not finite.
+    pub nonfinite: u64,
+}
+
+impl std::ops::AddAssign for ManifoldCounters {
+    fn add_assign(&mut self, o: Self) {
+        self.estimates += o.estimates;
+        self.solves += o.solves;
+        self.newton_iterations += o.newton_iterations;
+        self.failed += o.failed;
+        self.rejected += o.rejected;
+        self.solutions += o.solutions;
+        self.blocked += o.blocked;
+        self.trials += o.trials;
+        self.capped += o.capped;
+        self.nonfinite += o.nonfinite;
+    }
+}
+
+impl ManifoldCounters {
+    /// Mean Bernoulli trials per solution that carried light (0 when none did).
+    pub fn trials_per_solution(&self) -> f64 {
+        let lit = self.solutions.saturating_sub(self.blocked);
+        if lit == 0 {
+            0.0
+        } else {
+            self.trials as f64 / lit as f64
+        }
+    }
+
+    /// Mean Newton steps per solve (0 when none ran).
+    pub fn iterations_per_solve(&self) -> f64 {
+        if self.solves == 0 {
+            0.0
+        } else {
+            self.newton_iterations as f64 / self.solves as f64
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! The exact partition between manifold sampling and the path tracer's own light hits.
+//!
+//! Manifold sampling at a non-specular vertex x renders every path x, c1 .. ck, light with k caster
+//! vertices (1 <= k <= `max_chain`). The path tracer follows the same paths by sampling the casters'
+//! BSDFs and hitting the light; [`Partition`] tracks, along the tracer's path, how many caster vertices
+//! followed the last non-specular vertex, so that exactly those emission hits are dropped.
+
+/// Where the path stands relative to the paths manifold sampling renders.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Partition {
+    /// Longest chain manifold sampling solves (0 when it is off).
+    max_chain: u32,
+    /// Caster vertices since the last non-specular vertex; None when another specular vertex (not a
+    /// caster) intervened or no non-specular vertex came yet.
+    run: Option<u32>,
+}
+
+impl Partition {
+    /// A path start, with manifold sampling solving chains of up to `max_chain` vertices (0: off).
+    pub fn new(max_chain: u32) -> Self {
+        Self { max_chain, run: None }
+    }
+
+    /// True when light reached by the path now is rendered by manifold sampling instead.
+    #[inline]
+    pub fn covered(&self) -> bool {
+        self.run.is_some_and(|n| n >= 1 && n <= self.max_chain)
+    }
+
+    /// Records a scattering vertex: non-specular (manifold sampling ran there), a caster, or
+    /// another specular surface.
+    #[inline]
+    pub fn scatter(&mut self, non_specular: bool, caster: bool) {
+        self.run = if self.max_chain == 0 {
+            None
+        } else if non_specular {
+            Some(0)
+        } else if caster {
+            self.run.map(|n| n + 1)
+        } else {
+            None
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_short_caster_chains_after_a_diffuse_vertex_are_covered() {
+        let walk = |max: u32, vs: &[(bool, bool)]| {
+            let mut p = Partition::new(max);
+            for &(d, c) in vs {
+                p.scatter(d, c);
+            }
+            p.covered()
+        };
+        let (diffuse, caster, smooth) = ((true, false), (false, true), (false, false));
+        assert!(!walk(2, &[diffuse]));
+        assert!(walk(2, &[diffuse, caster]));
+        assert!(walk(2, &[diffuse, caster, caster]));
+        assert!(!walk(2, &[diffuse, caster, caster, caster]));
+        assert!(!walk(1, &[diffuse, caster, caster]));
+        assert!(!walk(2, &[caster]));
+        assert!(!walk(2, &[diffuse, smooth, caster]));
+        assert!(walk(2, &[caster, diffuse, caster]));
+        assert!(!walk(0, &[diffuse, caster]));
+    }
+}

@@ -1,0 +1,147 @@
+//! Newton's method on the specular manifold: move the chain's vertices along their surfaces until the
+//! constraint vanishes, with the endpoints held fixed; then the generalized geometry term and the
+//! physical checks of the solution.
+//!
+//! Each step solves J d = -C for the coordinate offsets of all vertices, moves every vertex by a
+//! fraction beta of its offset in its tangent plane and projects it back onto its shape
+//! ([`project`]). A step whose projection leaves a shape is retried at half the size; a successful one
+//! doubles beta again, up to 1. A solve that has not reached the tolerance after the allotted
+//! iterations fails (and is counted by the caller), never yielding a non-finite chain.
+
+use super::casters::project;
+use super::constraint::{linearize, solve, unit, ChainVertex, Event, Linearized, Rows, MAX_DIM};
+use crate::geometry::{tangent_frame, Geometry};
+use glam::DVec3;
+
+/// What the Newton solver is allowed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonSettings {
+    /// Most steps before a solve fails.
+    pub max_iterations: u32,
+    /// Largest |C_i| (sine-like, dimensionless) accepted as a solution.
+    pub tolerance: f64,
+}
+
+/// How a solve ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SolveOutcome {
+    /// Newton steps taken (successful or not).
+    pub iterations: u32,
+    /// Whether the constraint reached the tolerance.
+    pub converged: bool,
+}
+
+/// Runs Newton's method on `chain` (moved in place) between `x0` and `y`.
+pub fn newton(geometry: &Geometry, x0: DVec3, y: DVec3, chain: &mut [ChainVertex], s: &NewtonSettings) -> SolveOutcome {
+    let mut beta = 1.0f64;
+    let mut iterations = 0;
+    while iterations < s.max_iterations {
+        let Some(lin) = linearize(x0, chain, y) else { break };
+        if lin.residual() <= s.tolerance {
+            return SolveOutcome { iterations, converged: true };
+        }
+        iterations += 1;
+        let mut rhs: Rows<1> = [[0.0]; MAX_DIM];
+        for (r, c) in rhs.iter_mut().zip(lin.c) {
+            r[0] = -c;
+        }
+        let Some(step) = solve(lin.dim, &lin.j, &rhs) else { break };
+        match propose(geometry, x0, chain, &step, beta) {
+            Some(next) => {
+                chain.copy_from_slice(&next[..chain.len()]);
+                beta = (2.0 * beta).min(1.0);
+            }
+            None => {
+                beta *= 0.5;
+                if beta < 1e-4 {
+                    break;
+                }
+            }
+        }
+    }
+    let converged = linearize(x0, chain, y).is_some_and(|l| l.residual() <= s.tolerance);
+    SolveOutcome { iterations, converged }
+}
+
+/// The chain after a step of `beta` times `step`, each vertex projected back onto its shape.
+fn propose(
+    geometry: &Geometry,
+    x0: DVec3,
+    chain: &[ChainVertex],
+    step: &Rows<1>,
+    beta: f64,
+) -> Option<[ChainVertex; super::constraint::MAX_CHAIN]> {
+    let mut out = [chain[0]; super::constraint::MAX_CHAIN];
+    let mut from = x0;
+    for (i, v) in chain.iter().enumerate() {
+        let (du, dv) = (step[2 * i][0], step[2 * i + 1][0]);
+        let target = v.diff.p + beta * (du * v.diff.dp_du + dv * v.diff.dp_dv);
+        if !target.is_finite() {
+            return None;
+        }
+        out[i] = project(geometry, from, v, target)?;
+        from = out[i].diff.p;
+    }
+    Some(out)
+}
+
+/// The solid angle at `x0` per unit area of `y`'s motion in the plane spanned by the unit tangents
+/// `ty` (|dω1 / dA_y|, with ω1 the direction from x0 to the first vertex), at a solution. None when
+/// the constraint is singular there.
+pub fn generalized_geometry(x0: DVec3, chain: &[ChainVertex], y: DVec3, ty: (DVec3, DVec3)) -> Option<f64> {
+    let lin: Linearized = linearize(x0, chain, y)?;
+    // dC/d(a, b) for y = y0 + a ty.0 + b ty.1, negated: the right-hand side of J dX = -dC/dy dy.
+    let mut rhs: Rows<2> = [[0.0; 2]; MAX_DIM];
+    for (r, g) in rhs.iter_mut().zip(lin.dc_dy) {
+        let g = DVec3::from_array(g);
+        *r = [-g.dot(ty.0), -g.dot(ty.1)];
+    }
+    let dx = solve(lin.dim, &lin.j, &rhs)?;
+    let v1 = &chain[0].diff;
+    let (w1, l1) = unit(v1.p - x0)?;
+    let proj = |d: DVec3| (d - w1 * w1.dot(d)) / l1;
+    let dwa = proj(dx[0][0] * v1.dp_du + dx[1][0] * v1.dp_dv);
+    let dwb = proj(dx[0][1] * v1.dp_du + dx[1][1] * v1.dp_dv);
+    let g = dwa.cross(dwb).length();
+    g.is_finite().then_some(g)
+}
+
+/// Unit tangents of the plane in which a light point moves: the light's surface for an area light
+/// (normal `n`), the plane facing the chain's last vertex for a point or spot light.
+pub fn light_tangents(y: DVec3, n: Option<DVec3>, last: DVec3) -> Option<(DVec3, DVec3)> {
+    let n = match n {
+        Some(n) => n,
+        None => unit(last - y)?.0,
+    };
+    Some(tangent_frame(n))
+}
+
+/// True when the converged chain is the physical event it claims at every vertex: a reflection keeps
+/// both directions on one side of the surface, a refraction crosses it, and at each vertex the
+/// shading and geometric normals agree on the side of both directions (as the path tracer requires).
+pub fn is_physical(x0: DVec3, chain: &[ChainVertex], y: DVec3) -> bool {
+    let k = chain.len();
+    chain.iter().enumerate().all(|(i, v)| {
+        let prev = if i == 0 { x0 } else { chain[i - 1].diff.p };
+        let next = if i + 1 == k { y } else { chain[i + 1].diff.p };
+        let (Some((wo, _)), Some((wi, _))) = (unit(prev - v.diff.p), unit(next - v.diff.p)) else {
+            return false;
+        };
+        let (go, gi) = (wo.dot(v.diff.ng), wi.dot(v.diff.ng));
+        let agree = go * wo.dot(v.diff.n) > 0.0 && gi * wi.dot(v.diff.n) > 0.0;
+        let sides = match v.event {
+            Event::Reflect => go * gi > 0.0,
+            Event::Refract => go * gi < 0.0,
+        };
+        agree && sides
+    })
+}
+
+/// True when two chains are the same solution: same events and primitives' shapes, and every vertex
+/// within `rel` of its distance from `x0`.
+pub fn same_solution(x0: DVec3, a: &[ChainVertex], b: &[ChainVertex], rel: f64) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(u, v)| u.event == v.event && (u.diff.p - v.diff.p).length() <= rel * (u.diff.p - x0).length())
+}

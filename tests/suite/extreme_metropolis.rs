@@ -30,6 +30,7 @@ fn reference(scene: &Scene, depth: u32, spp: u32) -> PixelStats {
         rr_depth: 3,
         min_depth: metropolis::CHAIN_MIN_DEPTH,
         paths: metropolis::CHAIN_PATHS,
+        ..PtSettings::default()
     };
     pixel_stats(scene, &PathTracer { settings }, spp, 1)
 }

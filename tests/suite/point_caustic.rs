@@ -13,7 +13,7 @@ use pathspace::lights::Light;
 use pathspace::scene::{load_scene, Scene};
 use std::path::Path;
 
-fn scene(res: u32) -> Scene {
+pub fn scene(res: u32) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/point-caustic.ron");
     let mut s = load_scene(&path).expect("point-caustic.ron loads");
     s.camera.width = res;
@@ -22,7 +22,7 @@ fn scene(res: u32) -> Scene {
 }
 
 /// Pixels whose whole footprint sees the floor inside the sphere's shadow.
-fn shadow_mask(scene: &Scene) -> Vec<bool> {
+pub fn shadow_mask(scene: &Scene) -> Vec<bool> {
     let Light::Point(light) = scene.lights[0] else { panic!("the scene's light is a point light") };
     let (w, h) = (scene.camera.width, scene.camera.height);
     (0..w * h)
@@ -40,7 +40,7 @@ fn shadow_mask(scene: &Scene) -> Vec<bool> {
         .collect()
 }
 
-fn masked(stats: &PixelStats, mask: &[bool]) -> (f64, f64) {
+pub fn masked(stats: &PixelStats, mask: &[bool]) -> (f64, f64) {
     let n = mask.iter().filter(|&&m| m).count() as f64;
     let (mut m, mut v) = (0.0, 0.0);
     for (i, &inside) in mask.iter().enumerate() {

@@ -4,6 +4,7 @@
 //! option (`--mlt-target`).
 
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
+use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{render_passes, PassOutcome, PassPlan, PixelEstimator, Progress};
 use pathspace::scene::Scene;
@@ -52,9 +53,16 @@ impl Integrator {
     /// The pixel estimator of `pt` or `bdpt` with paths of at most `max_depth` bounces; None for
     /// `mlt`, which renders through its chains.
     pub fn pixel_estimator(self, max_depth: u32) -> Option<Box<dyn PixelEstimator>> {
+        self.pixel_estimator_with(max_depth, false)
+    }
+
+    /// [`Integrator::pixel_estimator`], the path tracer with specular manifold sampling when
+    /// `manifold` is set (the scene's `render.manifold`, or the command line's override).
+    pub fn pixel_estimator_with(self, max_depth: u32, manifold: bool) -> Option<Box<dyn PixelEstimator>> {
         match self {
             Integrator::Pt => {
-                Some(Box::new(PathTracer { settings: PtSettings { max_depth, ..PtSettings::default() } }))
+                let manifold = ManifoldSettings { enabled: manifold, ..ManifoldSettings::default() };
+                Some(Box::new(PathTracer { settings: PtSettings { max_depth, manifold, ..PtSettings::default() } }))
             }
             Integrator::Bdpt => Some(Box::new(Bdpt { settings: BdptSettings { max_depth } })),
             Integrator::Mlt => None,
@@ -66,7 +74,7 @@ impl Integrator {
     /// renders. Fails for `mlt`.
     pub fn render_pixels(self, scene: &Scene, plan: PassPlan) -> anyhow::Result<PassOutcome> {
         let estimator = self
-            .pixel_estimator(scene.settings.max_depth)
+            .pixel_estimator_with(scene.settings.max_depth, scene.settings.manifold)
             .ok_or_else(|| anyhow::anyhow!("{self} does not render by pixel passes"))?;
         Ok(render_passes(scene, estimator.as_ref(), plan, &Progress::default(), &mut |_| {})?)
     }

@@ -65,6 +65,13 @@ pub struct RenderArgs {
     /// `--time` more seconds. Every setting that shapes the image must be the checkpoint's.
     #[arg(long)]
     pub resume: bool,
+    /// Path tracer: sample caustics through mirrors and glass by specular manifold sampling
+    /// (overrides the scene's `render.manifold`).
+    #[arg(long, conflicts_with = "no_manifold")]
+    pub manifold: bool,
+    /// Path tracer: no specular manifold sampling (overrides the scene's `render.manifold`).
+    #[arg(long)]
+    pub no_manifold: bool,
     /// Metropolis settings.
     #[command(flatten)]
     pub mlt: crate::mlt::MltArgs,
@@ -200,11 +207,15 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
     if let Some(s) = a.seed {
         settings.seed = s;
     }
+    settings.manifold = (settings.manifold || a.manifold) && !a.no_manifold;
     let spp = if a.time.is_some() { None } else { Some(a.spp.unwrap_or(settings.spp)) };
     let time = a.time.map(Duration::from_secs_f64);
     let (w, h) = (scene.camera.width, scene.camera.height);
     let scene_bytes = std::fs::read(&a.scene).with_context(|| format!("cannot read {}", a.scene.display()))?;
-    let print = fingerprint(a, &scene_bytes, settings.seed, settings.max_depth, w, h);
+    let mut print = fingerprint(a, &scene_bytes, settings.seed, settings.max_depth, w, h);
+    if a.integrator == Integrator::Pt && settings.manifold {
+        print = print.with("manifold sampling", true);
+    }
     let ckpt_path = checkpoint::path(&a.output);
     if a.resume && a.strategies.is_some() {
         bail!("--strategies cannot be resumed");

@@ -27,7 +27,10 @@ pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Res
         s => s.map(Duration::from_secs_f64),
     };
     let plan = plan(&mut s)?;
-    let estimator = a.integrator.pixel_estimator(s.settings.max_depth).expect("pt and bdpt render by pixel passes");
+    let estimator = a
+        .integrator
+        .pixel_estimator_with(s.settings.max_depth, s.settings.manifold)
+        .expect("pt and bdpt render by pixel passes");
     let progress = Progress::default();
     let interrupt = Interrupt::install();
     let pixels = s.scene.camera.width as u64 * s.scene.camera.height as u64;
@@ -214,4 +217,20 @@ fn report(out: &PassOutcome, pixels: u64, elapsed: f64, threads: usize, interrup
         rays.shadow
     );
     eprintln!("  dropped non-finite samples: {}", out.state.film.dropped());
+    let m = rays.manifold;
+    if m.estimates > 0 {
+        eprintln!(
+            "  manifold sampling: {} estimates, {} solves ({:.2} Newton steps each), {} solutions ({} carried no light), {} failed, {} rejected, {:.2} trials per solution, {} capped, {} non-finite dropped",
+            m.estimates,
+            m.solves,
+            m.iterations_per_solve(),
+            m.solutions,
+            m.blocked,
+            m.failed,
+            m.rejected,
+            m.trials_per_solution(),
+            m.capped,
+            m.nonfinite
+        );
+    }
 }

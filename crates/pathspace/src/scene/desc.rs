@@ -305,7 +305,7 @@ pub struct RenderDesc {
     /// Random seed. Default 0.
     pub seed: u64,
     /// Whether the path tracer samples caustics through mirrors and glass by specular manifold
-    /// sampling (the command line's `--no-manifold` turns it off too). Default true.
+    /// sampling (the command line's `--manifold` and `--no-manifold` override it). Default false.
     pub manifold: bool,
 }
 

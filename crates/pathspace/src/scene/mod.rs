@@ -46,13 +46,14 @@ pub struct RenderSettings {
     pub spp: u32,
     /// Seed of every random number. Default 0.
     pub seed: u64,
-    /// Whether the path tracer uses specular manifold sampling. Default true.
+    /// Whether the path tracer uses specular manifold sampling. Default false (not yet exact on every
+    /// caustic: see `integrators::manifold`).
     pub manifold: bool,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { max_depth: 16, spp: 64, seed: 0, manifold: true }
+        Self { max_depth: 16, spp: 64, seed: 0, manifold: false }
     }
 }
 

@@ -89,16 +89,21 @@ impl Casters {
         self.kinds.get(shape as usize).copied().flatten()
     }
 
-    /// A point uniformly distributed by area over all casters, from three uniform numbers.
-    pub fn sample_point(&self, geometry: &Geometry, uc: f32, u: Vec2) -> Option<Vec3> {
+    /// A point uniformly distributed by area over all casters, from three uniform numbers: its
+    /// primitive and position.
+    pub fn sample_point(&self, geometry: &Geometry, uc: f32, u: Vec2) -> Option<(u32, Vec3)> {
         let (k, _, _) = self.dist.as_ref()?.sample(uc)?;
-        Some(match geometry.primitives()[self.prims[k] as usize] {
-            Primitive::Triangle(t) => {
-                let b = warp::sample_uniform_triangle(u);
-                (1.0 - b.x - b.y) * t.p[0] + b.x * t.p[1] + b.y * t.p[2]
-            }
-            Primitive::Sphere(s) => s.center + s.radius * warp::sample_uniform_sphere(u),
-        })
+        let prim = self.prims[k];
+        Some((
+            prim,
+            match geometry.primitives()[prim as usize] {
+                Primitive::Triangle(t) => {
+                    let b = warp::sample_uniform_triangle(u);
+                    (1.0 - b.x - b.y) * t.p[0] + b.x * t.p[1] + b.y * t.p[2]
+                }
+                Primitive::Sphere(s) => s.center + s.radius * warp::sample_uniform_sphere(u),
+            },
+        ))
     }
 }
 

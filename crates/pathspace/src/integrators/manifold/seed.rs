@@ -1,7 +1,9 @@
-//! Seed chains: a point drawn uniformly by area on the casters, the ray from the shading point
-//! towards it, and the specular chain that ray starts: each caster it meets takes a random event
-//! (mirrors reflect; glass reflects or refracts with probability one half) until the chain has the
-//! length asked for. A seed that meets a surface that is not a caster, meets nothing, or is totally
+//! Seed chains: the first vertex is where the ray from the shading point towards a point drawn
+//! uniformly by area on the casters first meets a caster, the rest follow by tracing on from it: each
+//! vertex takes a random event
+//! (mirrors reflect; glass reflects or refracts with probability one half) and the ray continues in
+//! the direction that event gives the ray arriving from the previous point, until the chain has the
+//! length asked for. A trace that meets a surface that is not a caster, meets nothing, or is totally
 //! reflected where it should refract gives no chain.
 //!
 //! Every seed draws 3 + k numbers from the sampler whatever happens, so trials stay aligned.
@@ -12,6 +14,19 @@ use crate::geometry::SurfaceHit;
 use crate::materials::refract;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
+use glam::Vec3;
+
+/// The direction leaving a vertex with shading normal `n` after `event`, for light arriving along
+/// `wo` (pointing back towards where it came from); None under total internal reflection.
+fn scatter(event: Event, wo: Vec3, n: Vec3, ior: f32) -> Option<Vec3> {
+    match event {
+        Event::Reflect => Some(2.0 * wo.dot(n) * n - wo),
+        Event::Refract => {
+            let (nn, eta) = if wo.dot(n) > 0.0 { (n, ior) } else { (-n, 1.0 / ior) };
+            refract(wo, nn, eta)
+        }
+    }
+}
 
 /// A seed chain of `len` vertices from the shading point `x` (None when the trace leaves the casters).
 pub fn seed_chain(
@@ -27,34 +42,23 @@ pub fn seed_chain(
     for e in events.iter_mut().take(len) {
         *e = sampler.next_1d();
     }
-    let target = casters.sample_point(&scene.geometry, uc, u)?;
-    let mut ray = x.spawn_ray(target - x.p);
-    let mut chain = [None; MAX_CHAIN];
-    for (i, slot) in chain.iter_mut().enumerate().take(len) {
-        let hit = scene.intersect(&ray)?;
-        let kind = casters.kind(hit.shape)?;
-        let event = choose_event(kind, events[i]);
-        let diff = differential_at(&scene.geometry, hit.prim, hit.p.as_dvec3());
-        *slot = Some(ChainVertex { prim: hit.prim, event, ior: kind.ior(), diff });
-        if i + 1 == len {
-            break;
-        }
-        let wo = -ray.dir.normalize();
-        let n = hit.ns;
-        let wi = match event {
-            Event::Reflect => 2.0 * wo.dot(n) * n - wo,
-            Event::Refract => {
-                let ior = kind.ior() as f32;
-                let (nn, eta) = if wo.dot(n) > 0.0 { (n, ior) } else { (-n, 1.0 / ior) };
-                refract(wo, nn, eta)?
-            }
-        };
-        ray = hit.spawn_ray(wi);
-    }
-    let first = chain[0]?;
+    let geometry = &scene.geometry;
+    let (_, target) = casters.sample_point(geometry, uc, u)?;
+    let mut hit = scene.intersect(&x.spawn_ray(target - x.p))?;
+    let mut kind = casters.kind(hit.shape)?;
+    let diff = differential_at(geometry, hit.prim, hit.p.as_dvec3());
+    let first = ChainVertex { prim: hit.prim, event: choose_event(kind, events[0]), ior: kind.ior(), diff };
     let mut out = [first; MAX_CHAIN];
-    for (o, c) in out.iter_mut().zip(chain).take(len) {
-        *o = c?;
+    let p = hit.p;
+    let mut wo = (x.p - p).normalize();
+    for i in 1..len {
+        let wi = scatter(out[i - 1].event, wo, hit.ns, kind.ior() as f32)?;
+        let ray = hit.spawn_ray(wi);
+        hit = scene.intersect(&ray)?;
+        kind = casters.kind(hit.shape)?;
+        let diff = differential_at(geometry, hit.prim, hit.p.as_dvec3());
+        out[i] = ChainVertex { prim: hit.prim, event: choose_event(kind, events[i]), ior: kind.ior(), diff };
+        wo = -wi;
     }
-    Some((out, len))
+    wo.is_finite().then_some((out, len))
 }

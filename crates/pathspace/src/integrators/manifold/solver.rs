@@ -2,6 +2,10 @@
 //! constraint vanishes, with the endpoints held fixed; then the generalized geometry term and the
 //! physical checks of the solution.
 //!
+//! Newton runs on the direction constraint ([`direction_constraint`]: the direction towards the next
+//! point against the one the vertex's event gives), whose basins proved wider than the half-vector
+//! constraint's on a glass sphere, with a central-difference Jacobian in f64; both constraints vanish
+//! at the same chains, and the geometry term takes the half-vector constraint's analytic Jacobian.
 //! Each step solves J d = -C for the coordinate offsets of all vertices, moves every vertex by a
 //! fraction beta of its offset in its tangent plane and projects it back onto its shape
 //! ([`project`]). A step whose projection leaves a shape is retried at half the size; a successful one
@@ -31,21 +35,24 @@ pub struct SolveOutcome {
     pub converged: bool,
 }
 
-/// Runs Newton's method on `chain` (moved in place) between `x0` and `y`.
+/// Runs Newton's method on `chain` (moved in place) between `x0` and `y`, on the direction
+/// constraint ([`direction_constraint`]) with a finite-difference Jacobian.
 pub fn newton(geometry: &Geometry, x0: DVec3, y: DVec3, chain: &mut [ChainVertex], s: &NewtonSettings) -> SolveOutcome {
     let mut beta = 1.0f64;
     let mut iterations = 0;
+    let dim = 2 * chain.len();
     while iterations < s.max_iterations {
-        let Some(lin) = linearize(x0, chain, y) else { break };
-        if lin.residual() <= s.tolerance {
+        let Some(c) = direction_constraint(x0, chain, y) else { break };
+        if residual(&c[..dim]) <= s.tolerance {
             return SolveOutcome { iterations, converged: true };
         }
         iterations += 1;
+        let Some(j) = fd_jacobian(geometry, x0, chain, y) else { break };
         let mut rhs: Rows<1> = [[0.0]; MAX_DIM];
-        for (r, c) in rhs.iter_mut().zip(lin.c) {
+        for (r, c) in rhs.iter_mut().zip(c) {
             r[0] = -c;
         }
-        let Some(step) = solve(lin.dim, &lin.j, &rhs) else { break };
+        let Some(step) = solve(dim, &j, &rhs) else { break };
         match propose(geometry, x0, chain, &step, beta) {
             Some(next) => {
                 chain.copy_from_slice(&next[..chain.len()]);
@@ -59,8 +66,73 @@ pub fn newton(geometry: &Geometry, x0: DVec3, y: DVec3, chain: &mut [ChainVertex
             }
         }
     }
-    let converged = linearize(x0, chain, y).is_some_and(|l| l.residual() <= s.tolerance);
+    let converged = direction_constraint(x0, chain, y).is_some_and(|c| residual(&c[..dim]) <= s.tolerance);
     SolveOutcome { iterations, converged }
+}
+
+fn residual(c: &[f64]) -> f64 {
+    c.iter().fold(0.0f64, |m, c| m.max(c.abs()))
+}
+
+/// The direction the specular event of `v` sends light arriving along `wo`, in f64.
+fn scatter(v: &ChainVertex, wo: DVec3) -> Option<DVec3> {
+    let n = v.diff.n;
+    match v.event {
+        Event::Reflect => Some(2.0 * wo.dot(n) * n - wo),
+        Event::Refract => {
+            let (nn, eta) = if wo.dot(n) > 0.0 { (n, v.ior) } else { (-n, 1.0 / v.ior) };
+            let cos_i = nn.dot(wo);
+            let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
+            if sin2_t >= 1.0 {
+                return None;
+            }
+            let cos_t = (1.0 - sin2_t).sqrt();
+            Some(-wo / eta + (cos_i / eta - cos_t) * nn)
+        }
+    }
+}
+
+/// The direction constraint: at each vertex, the tangential part of the difference between the
+/// direction towards the next point and the direction the vertex's event sends the light arriving
+/// from the previous one. Zero exactly where the half-vector constraint is, on the right side;
+/// Newton converges from farther away on it. None under total internal reflection.
+pub fn direction_constraint(x0: DVec3, chain: &[ChainVertex], y: DVec3) -> Option<[f64; MAX_DIM]> {
+    let k = chain.len();
+    let mut c = [0.0; MAX_DIM];
+    for (i, v) in chain.iter().enumerate() {
+        let prev = if i == 0 { x0 } else { chain[i - 1].diff.p };
+        let next = if i + 1 == k { y } else { chain[i + 1].diff.p };
+        let (wo, _) = unit(prev - v.diff.p)?;
+        let (wi, _) = unit(next - v.diff.p)?;
+        let d = wi - scatter(v, wo)?;
+        let (s, t) = tangent_frame(v.diff.n);
+        c[2 * i] = d.dot(s);
+        c[2 * i + 1] = d.dot(t);
+    }
+    Some(c)
+}
+
+/// Central differences of [`direction_constraint`] along each vertex's coordinates.
+fn fd_jacobian(geometry: &Geometry, x0: DVec3, chain: &[ChainVertex], y: DVec3) -> Option<Rows<MAX_DIM>> {
+    let mut j: Rows<MAX_DIM> = [[0.0; MAX_DIM]; MAX_DIM];
+    let mut moved = [chain[0]; super::constraint::MAX_CHAIN];
+    moved[..chain.len()].copy_from_slice(chain);
+    for var in 0..2 * chain.len() {
+        let v = chain[var / 2];
+        let d = if var % 2 == 0 { v.diff.dp_du } else { v.diff.dp_dv };
+        let h = 1e-6 * (v.diff.p - x0).length() / d.length();
+        let mut eval = |sign: f64| {
+            moved[var / 2].diff = super::casters::differential_at(geometry, v.prim, v.diff.p + sign * h * d);
+            let c = direction_constraint(x0, &moved[..chain.len()], y);
+            moved[var / 2] = v;
+            c
+        };
+        let (p, m) = (eval(1.0)?, eval(-1.0)?);
+        for row in 0..2 * chain.len() {
+            j[row][var] = (p[row] - m[row]) / (2.0 * h);
+        }
+    }
+    Some(j)
 }
 
 /// The chain after a step of `beta` times `step`, each vertex projected back onto its shape.

@@ -95,3 +95,22 @@ fn scene_readme_example_loads() {
     assert_eq!(s.settings.spp, 128);
     assert_eq!(s.settings.max_depth, 16);
 }
+
+#[test]
+fn the_water_tank_is_closed_and_faces_out() {
+    let s = load("water-tank.ron");
+    assert!(!s.casters.is_empty(), "the water is a caster");
+    // From a point inside the water every ray leaves through the water's outer side or meets the floor.
+    let inside = glam::Vec3::new(0.1, 0.3, -0.05);
+    let mut sampler = crate::sampling::IndependentSampler::new(5);
+    for _ in 0..2000 {
+        use crate::sampling::Sampler;
+        let d = crate::sampling::warp::sample_uniform_sphere(sampler.next_2d());
+        let hit = s.intersect(&crate::geometry::Ray::new(inside, d)).expect("closed: every ray hits");
+        if s.casters.kind(hit.shape).is_some() {
+            assert!(hit.ng.dot(d) > 0.0, "the water's normal faces out ({d}, {})", hit.ng);
+        } else {
+            assert!(d.y < 0.0 && hit.p.y.abs() < 1e-4, "only the floor closes the water: {d} hit {}", hit.p);
+        }
+    }
+}

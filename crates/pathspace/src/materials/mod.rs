@@ -15,23 +15,37 @@
 //! arms in `validate` and `build`); the materials table of `scenes/README.md`; and its tests
 //! (`materials/tests`). The test of the docs' RON examples fails until the new kind has an example.
 
+pub(crate) mod beckmann;
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod distribution;
 mod fresnel;
+mod metal;
+pub mod metals;
 mod microfacet;
+mod plastic;
 mod rough_conductor;
 mod rough_dielectric;
+mod rough_metal;
+mod rough_plastic;
 #[cfg(test)]
 mod tests;
 
+pub use beckmann::Beckmann;
 pub use conductor::{Mirror, MirrorDesc};
 pub use dielectric::{Glass, GlassDesc};
 pub use diffuse::{Diffuse, DiffuseDesc};
-pub use fresnel::{fresnel_dielectric, fresnel_dielectric_polarized, fresnel_schlick, refract};
+pub use distribution::{Microfacet, MicrofacetKind};
+pub use fresnel::{fresnel_conductor, fresnel_dielectric, fresnel_dielectric_polarized, fresnel_schlick, refract};
+pub use metal::{Metal, MetalDesc};
+pub use metals::MetalName;
 pub use microfacet::Ggx;
+pub use plastic::{mean_fresnel_outside, Plastic, PlasticDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 pub use rough_dielectric::{RoughGlass, RoughGlassDesc};
+pub use rough_metal::{RoughMetal, RoughMetalDesc};
+pub use rough_plastic::{coat_reflectance, RoughPlastic, RoughPlasticDesc};
 
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
@@ -77,6 +91,14 @@ pub enum Material {
     RoughConductor(RoughConductor),
     /// GGX microfacet dielectric.
     RoughGlass(RoughGlass),
+    /// Smooth conductor with a complex index per channel.
+    Metal(Metal),
+    /// Microfacet conductor with a complex index per channel.
+    RoughMetal(RoughMetal),
+    /// Lambertian base under a smooth dielectric coat.
+    Plastic(Plastic),
+    /// Lambertian base under a rough dielectric coat.
+    RoughPlastic(RoughPlastic),
 }
 
 impl Material {
@@ -98,6 +120,10 @@ impl Material {
             Material::Mirror(_) | Material::Glass(_) => Rgb::ZERO,
             Material::RoughConductor(m) => m.eval(wo, wi),
             Material::RoughGlass(m) => m.eval(wo, wi, mode),
+            Material::Metal(_) => Rgb::ZERO,
+            Material::RoughMetal(m) => m.eval(wo, wi),
+            Material::Plastic(m) => m.eval(wo, wi),
+            Material::RoughPlastic(m) => m.eval(wo, wi),
         }
     }
 
@@ -108,6 +134,10 @@ impl Material {
             Material::Mirror(_) | Material::Glass(_) => PdfSolidAngle(0.0),
             Material::RoughConductor(m) => m.pdf(wo, wi),
             Material::RoughGlass(m) => m.pdf(wo, wi, mode),
+            Material::Metal(_) => PdfSolidAngle(0.0),
+            Material::RoughMetal(m) => m.pdf(wo, wi),
+            Material::Plastic(m) => m.pdf(wo, wi),
+            Material::RoughPlastic(m) => m.pdf(wo, wi),
         }
     }
 
@@ -119,6 +149,10 @@ impl Material {
             Material::Glass(m) => m.sample(wo, uc, mode),
             Material::RoughConductor(m) => m.sample(wo, u),
             Material::RoughGlass(m) => m.sample(wo, uc, u, mode),
+            Material::Metal(m) => m.sample(wo),
+            Material::RoughMetal(m) => m.sample(wo, u),
+            Material::Plastic(m) => m.sample(wo, uc, u),
+            Material::RoughPlastic(m) => m.sample(wo, uc, u),
         }
     }
 
@@ -129,6 +163,9 @@ impl Material {
             Material::Mirror(_) | Material::Glass(_) => true,
             Material::RoughConductor(m) => m.distribution.effectively_smooth(),
             Material::RoughGlass(m) => m.distribution.effectively_smooth(),
+            Material::Metal(_) => true,
+            Material::RoughMetal(m) => m.distribution.effectively_smooth(),
+            Material::Plastic(_) | Material::RoughPlastic(_) => false,
         }
     }
 

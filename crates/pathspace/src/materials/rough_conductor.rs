@@ -1,5 +1,5 @@
 //! Rough conductor (brushed or sand-blasted metal): Cook–Torrance microfacet reflection with the GGX
-//! distribution and height-correlated Smith masking-shadowing,
+//! (default) or Beckmann distribution and height-correlated Smith masking-shadowing,
 //!
 //! f(wo, wi) = D(wm) F(wo·wm) G(wo, wi) / (4 |cos o| |cos i|),   wm = normalize(wo + wi).
 //!
@@ -9,7 +9,8 @@
 //!
 //! Parameters ([`RoughConductorDesc`]): `roughness` (GGX alpha, used directly: alpha = roughness, not
 //! squared; in [0, 1]; required, there is no default) and `reflectance` (F0 per channel in [0, 1],
-//! default `(1, 1, 1)`). The surface is two-sided: seen from below
+//! default `(1, 1, 1)`) and `distribution` (`GGX`, the default, or `Beckmann`; see
+//! [`Microfacet`]). The surface is two-sided: seen from below
 //! it behaves like its mirror image from above. Sampling draws normals visible from wo, so the weight
 //! f |cos| / pdf is F G / G1(wo) ≤ 1. Single scattering only: energy reflected more than once between
 //! microfacets is lost, so rough surfaces come out slightly darker than reality.
@@ -20,9 +21,10 @@
 //! ```ron materials
 //! "brushed_gold": RoughConductor(roughness: 0.2, reflectance: (1.0, 0.78, 0.34)),
 //! "satin_white": RoughConductor(roughness: 0.3),
+//! "beckmann_steel": RoughConductor(roughness: 0.15, reflectance: (0.56, 0.57, 0.58), distribution: Beckmann),
 //! ```
 
-use super::{fresnel::fresnel_schlick, BsdfSample, Ggx};
+use super::{fresnel::fresnel_schlick, BsdfSample, Ggx, Microfacet, MicrofacetKind};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
 use crate::scene::check::{Check, Checked};
@@ -34,7 +36,7 @@ use serde::Deserialize;
 #[derive(Clone, Copy, Debug)]
 pub struct RoughConductor {
     /// Microfacet distribution.
-    pub distribution: Ggx,
+    pub distribution: Microfacet,
     /// Reflectance at normal incidence per channel (Schlick's F0).
     pub reflectance: Rgb,
 }
@@ -48,7 +50,7 @@ fn flip(w: Vec3) -> Vec3 {
 impl RoughConductor {
     /// A rough conductor with GGX width `alpha` and Schlick F0 `reflectance`.
     pub fn new(alpha: f32, reflectance: Rgb) -> Self {
-        Self { distribution: Ggx::new(alpha), reflectance }
+        Self { distribution: Microfacet::Ggx(Ggx::new(alpha)), reflectance }
     }
 
     /// Brings (wo, wi) to wo's hemisphere being +z; None when the pair cannot scatter.
@@ -83,7 +85,7 @@ impl RoughConductor {
         if c <= 0.0 {
             return PdfSolidAngle(0.0);
         }
-        PdfSolidAngle(self.distribution.d_visible(wo, wm) / (4.0 * c))
+        PdfSolidAngle(self.distribution.pdf_wm(wo, wm) / (4.0 * c))
     }
 
     /// Samples wi by reflecting wo about a visible normal (or perfectly, when effectively smooth).
@@ -116,7 +118,7 @@ fn default_reflectance() -> V3 {
     RoughConductorDesc::DEFAULT_REFLECTANCE
 }
 
-/// The scene format's `RoughConductor(roughness: a, reflectance: (r, g, b))`.
+/// The scene format's `RoughConductor(roughness: a, reflectance: (r, g, b), distribution: GGX)`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(rename = "RoughConductor", deny_unknown_fields)]
 pub struct RoughConductorDesc {
@@ -126,6 +128,9 @@ pub struct RoughConductorDesc {
     /// [`RoughConductorDesc::DEFAULT_REFLECTANCE`].
     #[serde(default = "default_reflectance")]
     pub reflectance: V3,
+    /// Microfacet distribution. Default GGX.
+    #[serde(default)]
+    pub distribution: MicrofacetKind,
 }
 
 impl RoughConductorDesc {
@@ -140,6 +145,7 @@ impl RoughConductorDesc {
 
     /// The material (the roughness taken as alpha as it is, already checked to lie in [0, 1]).
     pub fn build(&self) -> RoughConductor {
-        RoughConductor { distribution: Ggx { alpha: self.roughness as f32 }, reflectance: rgb(self.reflectance) }
+        let distribution = Microfacet::of(self.distribution, self.roughness as f32);
+        RoughConductor { distribution, reflectance: rgb(self.reflectance) }
     }
 }

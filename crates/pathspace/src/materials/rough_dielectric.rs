@@ -1,5 +1,5 @@
 //! Rough dielectric (frosted glass, etched or ground surfaces): the microfacet model of Walter et al.
-//! 2007 with the GGX distribution, height-correlated Smith masking-shadowing and the exact unpolarised
+//! 2007 with the GGX (default) or Beckmann distribution ([`Microfacet`]), height-correlated Smith masking-shadowing and the exact unpolarised
 //! dielectric Fresnel term at each microfacet.
 //!
 //! With wo on the side of index n_o, wi on the side of n_i and eta = n_i / n_o (1 for reflection), the
@@ -13,13 +13,15 @@
 //! Reciprocity (the convention the tests check): in Importance mode f_imp(wo, wi) = f_rad(wi, wo); hence
 //! in Radiance mode f(wo, wi) / n_o² = f(wi, wo) / n_i², and reflection is symmetric in both modes.
 //!
-//! Sampling draws a normal visible from wo (Dupuy & Benyoub's spherical caps), then reflects with
+//! Sampling draws a normal visible from wo (for GGX by Dupuy & Benyoub's spherical caps), then reflects with
 //! probability F(wo·wm) and refracts otherwise; [`RoughGlass::pdf`] is the density of that whole
 //! procedure, lobe probability included.
 //!
 //! Parameters ([`RoughGlassDesc`]): `roughness` (GGX alpha, used directly: alpha = roughness, not
-//! squared; in [0, 1]; required, there is no default) and `ior` (inside over outside, > 0, default 1.5;
-//! the side the normal points to is outside). An `ior` of exactly 1 is accepted but has no refraction
+//! squared; in [0, 1]; required, there is no default), `ior` (the inside's index, > 0, default 1.5;
+//! the side the normal points to is outside), `exterior_ior` (the outside's index, > 0, default 1:
+//! glass in water is `ior: 1.5, exterior_ior: 1.33`; the interface sees their ratio) and
+//! `distribution` (`GGX`, the default, or `Beckmann`). An `ior` of exactly 1 is accepted but has no refraction
 //! to roughen: the refracted direction is -wo, its half vector is undefined, and the transmitted light
 //! is lost, so use [`Glass`] or a different index. Below roughness 1e-3 ([`Ggx::effectively_smooth`]) the material is the smooth [`Glass`]
 //! (untinted), a Dirac delta that is only ever sampled. Single scattering only: light that would
@@ -28,9 +30,10 @@
 //! ```ron materials
 //! "frosted": RoughGlass(roughness: 0.2, ior: 1.5),
 //! "etched": RoughGlass(roughness: 0.05),
+//! "frosted_in_water": RoughGlass(roughness: 0.1, ior: 1.5, exterior_ior: 1.33, distribution: Beckmann),
 //! ```
 
-use super::{fresnel_dielectric, refract, BsdfSample, Ggx, Glass, TransportMode};
+use super::{fresnel_dielectric, refract, BsdfSample, Ggx, Glass, Microfacet, MicrofacetKind, TransportMode};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
 use crate::scene::check::{Check, Checked};
@@ -41,7 +44,7 @@ use serde::Deserialize;
 #[derive(Clone, Copy, Debug)]
 pub struct RoughGlass {
     /// Microfacet distribution.
-    pub distribution: Ggx,
+    pub distribution: Microfacet,
     /// Index of refraction (inside over outside).
     pub ior: f32,
 }
@@ -68,7 +71,7 @@ fn flip(w: Vec3) -> Vec3 {
 impl RoughGlass {
     /// A rough dielectric with GGX width `alpha` and index of refraction `ior`.
     pub fn new(alpha: f32, ior: f32) -> Self {
-        Self { distribution: Ggx::new(alpha), ior }
+        Self { distribution: Microfacet::Ggx(Ggx::new(alpha)), ior }
     }
 
     /// Mirrors the configuration so that wo lies above; returns (wo, wi, eta) with eta the index on the
@@ -91,7 +94,7 @@ impl RoughGlass {
         }
         let ggx = &self.distribution;
         let fr = fresnel_dielectric(od, eta);
-        let dvis = ggx.d_visible(wo, wm);
+        let dvis = ggx.pdf_wm(wo, wm);
         if wi.z > 0.0 {
             let f = 0.25 * ggx.d(wm) * ggx.g_over_cos2(wo, wi) * fr;
             return (f, dvis / (4.0 * od) * fr);
@@ -178,15 +181,21 @@ fn default_ior() -> f64 {
     RoughGlassDesc::DEFAULT_IOR
 }
 
-/// The scene format's `RoughGlass(roughness: a, ior: 1.5)`.
+/// The scene format's `RoughGlass(roughness: a, ior: 1.5, exterior_ior: 1.0, distribution: GGX)`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(rename = "RoughGlass", deny_unknown_fields)]
 pub struct RoughGlassDesc {
     /// GGX alpha in [0, 1], used directly (not squared). Required.
     pub roughness: f64,
-    /// Index of refraction (inside over outside), > 0. Default [`RoughGlassDesc::DEFAULT_IOR`].
+    /// Index of refraction of the inside, > 0. Default [`RoughGlassDesc::DEFAULT_IOR`].
     #[serde(default = "default_ior")]
     pub ior: f64,
+    /// Index of refraction of the outside, > 0. Default 1.
+    #[serde(default = "super::dielectric::default_exterior_ior")]
+    pub exterior_ior: f64,
+    /// Microfacet distribution. Default GGX.
+    #[serde(default)]
+    pub distribution: MicrofacetKind,
 }
 
 impl RoughGlassDesc {
@@ -196,11 +205,14 @@ impl RoughGlassDesc {
     /// Checks the fields of the material named by `field`.
     pub fn validate(&self, c: &Check, field: &str) -> Checked {
         c.unit(&format!("{field}.roughness"), self.roughness)?;
-        c.ior(&format!("{field}.ior"), self.ior)
+        c.ior(&format!("{field}.ior"), self.ior)?;
+        c.ior(&format!("{field}.exterior_ior"), self.exterior_ior)
     }
 
-    /// The material (the roughness taken as alpha as it is, already checked to lie in [0, 1]).
+    /// The material (the roughness taken as alpha as it is, already checked to lie in [0, 1]; the
+    /// index the ratio of the inside's to the outside's).
     pub fn build(&self) -> RoughGlass {
-        RoughGlass { distribution: Ggx { alpha: self.roughness as f32 }, ior: self.ior as f32 }
+        let distribution = Microfacet::of(self.distribution, self.roughness as f32);
+        RoughGlass { distribution, ior: (self.ior / self.exterior_ior) as f32 }
     }
 }

@@ -10,7 +10,10 @@ use super::variants::described_enum;
 use super::RenderSettings;
 use crate::color::Rgb;
 use crate::lights::{Light, PointDesc, SpotDesc};
-use crate::materials::{DiffuseDesc, GlassDesc, Material, MirrorDesc, RoughConductorDesc, RoughGlassDesc};
+use crate::materials::{
+    DiffuseDesc, GlassDesc, Material, MetalDesc, MirrorDesc, PlasticDesc, RoughConductorDesc, RoughGlassDesc,
+    RoughMetalDesc, RoughPlasticDesc,
+};
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -96,6 +99,14 @@ described_enum! {
         RoughConductor(RoughConductorDesc),
         /// GGX dielectric ([`RoughGlassDesc`]).
         RoughGlass(RoughGlassDesc),
+        /// Smooth conductor with a complex index ([`MetalDesc`]).
+        Metal(MetalDesc),
+        /// Microfacet conductor with a complex index ([`RoughMetalDesc`]).
+        RoughMetal(RoughMetalDesc),
+        /// Diffuse base under a smooth coat ([`PlasticDesc`]).
+        Plastic(PlasticDesc),
+        /// Diffuse base under a rough coat ([`RoughPlasticDesc`]).
+        RoughPlastic(RoughPlasticDesc),
     }
 }
 
@@ -108,6 +119,10 @@ impl MaterialDesc {
             Self::Glass(m) => m.validate(c, field),
             Self::RoughConductor(m) => m.validate(c, field),
             Self::RoughGlass(m) => m.validate(c, field),
+            Self::Metal(m) => m.validate(c, field),
+            Self::RoughMetal(m) => m.validate(c, field),
+            Self::Plastic(m) => m.validate(c, field),
+            Self::RoughPlastic(m) => m.validate(c, field),
         }
     }
 
@@ -119,6 +134,10 @@ impl MaterialDesc {
             Self::Glass(m) => Material::Glass(m.build()),
             Self::RoughConductor(m) => Material::RoughConductor(m.build()),
             Self::RoughGlass(m) => Material::RoughGlass(m.build()),
+            Self::Metal(m) => Material::Metal(m.build()),
+            Self::RoughMetal(m) => Material::RoughMetal(m.build()),
+            Self::Plastic(m) => Material::Plastic(m.build()),
+            Self::RoughPlastic(m) => m.build(),
         }
     }
 }

@@ -4,7 +4,11 @@
 //! deterministic comparisons, from the f32 rounding of the quantities compared.
 
 mod analytic;
+mod beckmann;
+mod conductors;
+mod interfaces;
 mod physics;
+mod plastic;
 mod sampling;
 
 use super::*;
@@ -36,13 +40,38 @@ fn outgoing() -> Vec<Vec3> {
     v
 }
 
-/// Every non-delta material under test, with a name.
+/// A rough metal (copper) with distribution `kind`.
+fn rough_metal(kind: MicrofacetKind, alpha: f32, two_sided: bool) -> Material {
+    let (eta, k) = MetalName::Copper.ior();
+    let (eta, k) = (crate::scene::desc::rgb(eta), crate::scene::desc::rgb(k));
+    Material::RoughMetal(RoughMetal { distribution: Microfacet::of(kind, alpha), eta, k, two_sided })
+}
+
+/// A rough plastic with distribution `kind`.
+fn rough_plastic(kind: MicrofacetKind, alpha: f32, albedo: Vec3) -> Material {
+    Material::RoughPlastic(RoughPlastic::new(Microfacet::of(kind, alpha), albedo, 1.5, true))
+}
+
+/// Every non-delta material under test, with a name. Plastic has a delta lobe beside its diffuse
+/// one: the tests of sampling against `pdf` look at its non-delta samples only.
 fn rough_materials() -> Vec<(String, Material)> {
     let mut v = vec![("diffuse".to_string(), Material::Diffuse(Diffuse { albedo: Vec3::new(0.8, 0.5, 0.2) }))];
     for r in ROUGHNESS {
         v.push((format!("conductor a={r}"), Material::rough_conductor(r, Vec3::new(0.95, 0.6, 0.3))));
         v.push((format!("glass a={r}"), Material::rough_glass(r, 1.5)));
+        let beckmann = Microfacet::of(MicrofacetKind::Beckmann, r);
+        let m = RoughConductor { distribution: beckmann, reflectance: Vec3::new(0.95, 0.6, 0.3) };
+        v.push((format!("conductor beckmann a={r}"), Material::RoughConductor(m)));
+        v.push((
+            format!("glass beckmann a={r}"),
+            Material::RoughGlass(RoughGlass { distribution: beckmann, ior: 1.5 }),
+        ));
+        v.push((format!("metal beckmann a={r}"), rough_metal(MicrofacetKind::Beckmann, r, true)));
+        v.push((format!("plastic a={r}"), rough_plastic(MicrofacetKind::Ggx, r, Vec3::new(0.8, 0.5, 0.2))));
     }
+    v.push(("metal ggx a=0.3".into(), rough_metal(MicrofacetKind::Ggx, 0.3, true)));
+    v.push(("plastic beckmann a=0.3".into(), rough_plastic(MicrofacetKind::Beckmann, 0.3, Vec3::new(0.8, 0.5, 0.2))));
+    v.push(("plastic smooth".into(), Material::Plastic(Plastic::new(Vec3::new(0.8, 0.5, 0.2), 1.5, true))));
     v
 }
 
@@ -55,7 +84,11 @@ fn delta_materials() -> Vec<(String, Material)> {
     for r in [0.0, 1e-4] {
         v.push((format!("conductor a={r}"), Material::rough_conductor(r, Vec3::new(0.95, 0.6, 0.3))));
         v.push((format!("glass a={r}"), Material::rough_glass(r, 1.5)));
+        v.push((format!("metal a={r}"), rough_metal(MicrofacetKind::Beckmann, r, true)));
     }
+    let (eta, k) = MetalName::Gold.ior();
+    let gold = Metal { eta: crate::scene::desc::rgb(eta), k: crate::scene::desc::rgb(k), two_sided: true };
+    v.push(("metal gold".into(), Material::Metal(gold)));
     v
 }
 

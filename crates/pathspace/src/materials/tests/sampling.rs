@@ -122,7 +122,11 @@ fn bin_of(w: Vec3) -> usize {
 }
 
 /// Histogram of `n` draws of `sample` (None = sample lost) against n times the binned `pdf`.
-fn chi2(sample: impl Fn(&mut IndependentSampler) -> Option<Vec3>, pdf: impl Fn(Vec3) -> f64, seed: u64) -> Chi2 {
+pub(super) fn chi2(
+    sample: impl Fn(&mut IndependentSampler) -> Option<Vec3>,
+    pdf: impl Fn(Vec3) -> f64,
+    seed: u64,
+) -> Chi2 {
     let mut s = IndependentSampler::new(seed);
     let mut obs = vec![0.0; THETA_BINS * PHI_BINS];
     for _ in 0..SAMPLES {
@@ -145,7 +149,7 @@ fn chi2_materials(mats: &[(String, Material)]) {
         let r = chi2(
             |s| {
                 let (uc, u) = draw(s);
-                m.sample(*wo, uc, u, *mode).map(|b| b.wi)
+                m.sample(*wo, uc, u, *mode).filter(|b| !b.delta).map(|b| b.wi)
             },
             |wi| m.pdf(*wo, wi, *mode).0 as f64,
             1000 + k as u64,
@@ -159,7 +163,20 @@ fn chi2_materials(mats: &[(String, Material)]) {
 
 #[test]
 fn chi2_diffuse_and_conductors() {
-    let mats: Vec<_> = rough_materials().into_iter().filter(|(n, _)| !n.starts_with("glass")).collect();
+    let other = |n: &str| n.starts_with("glass") || n.starts_with("metal") || n.starts_with("plastic");
+    let mats: Vec<_> = rough_materials().into_iter().filter(|(n, _)| !other(n)).collect();
+    chi2_materials(&mats);
+}
+
+#[test]
+fn chi2_metals() {
+    let mats: Vec<_> = rough_materials().into_iter().filter(|(n, _)| n.starts_with("metal")).collect();
+    chi2_materials(&mats);
+}
+
+#[test]
+fn chi2_plastics() {
+    let mats: Vec<_> = rough_materials().into_iter().filter(|(n, _)| n.starts_with("plastic")).collect();
     chi2_materials(&mats);
 }
 
@@ -212,7 +229,11 @@ fn sample_matches_eval_and_pdf() {
                 for _ in 0..5000 {
                     let (uc, u) = draw(&mut s);
                     let Some(b) = m.sample(wo, uc, u, mode) else { continue };
-                    assert!(!b.delta);
+                    if b.delta {
+                        // Plastic's coat; every other material here has no delta lobe.
+                        assert!(name.starts_with("plastic smooth"), "{name}: delta sample");
+                        continue;
+                    }
                     let (f, pdf) = (m.eval(wo, b.wi, mode), m.pdf(wo, b.wi, mode).0);
                     let ok = (0..3).all(|c| agree(b.f[c], f[c])) && agree(b.pdf.0, pdf);
                     assert!(ok, "{name} wo {wo} wi {} {mode:?}: sample {:?} / eval {f} pdf {pdf}", b.wi, b);

@@ -50,7 +50,7 @@ fn scene_bad_inputs_table() {
             "albdeo",
         ),
         ("unknown top-level field", minimal("shape: []"), Want::Syntax(1), "shape"),
-        ("unknown material kind", with_material("Plastic(albedo: (1, 1, 1))", ""), Want::Syntax(1), "Plastic"),
+        ("unknown material kind", with_material("Velvet(albedo: (1, 1, 1))", ""), Want::Syntax(1), "Velvet"),
         ("wrong type", minimal("render: (spp: \"many\")"), Want::Syntax(1), ""),
         ("negative resolution", "Scene(camera: (position: (0, 1, 3), look_at: (0, 1, 0), resolution: (-1, 2)))".into(), Want::Syntax(1), ""),
         (

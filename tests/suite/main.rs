@@ -18,6 +18,7 @@ mod finite;
 mod furnace;
 mod glass_invisible;
 mod hostile_mesh;
+mod materials;
 mod mis;
 mod mlt;
 mod planted_nan;

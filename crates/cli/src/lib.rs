@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod interrupt;
 pub mod limits;
 pub mod merge;
+pub mod message;
 pub mod mlt;
 pub mod precision;
 pub mod render;

@@ -1,6 +1,6 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
-use caustic::{bench, compare, interrupt, merge, render};
+use caustic::{bench, compare, interrupt, merge, message, render};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -18,7 +18,8 @@ enum Command {
     /// Render a scene to EXR (linear) and PNG (tone-mapped preview). Ctrl-C or SIGTERM writes the
     /// image of the work completed so far and exits with code 130.
     Render(render::RenderArgs),
-    /// Compare two EXR images: relative MSE, RMSE and mean luminance.
+    /// Compare two EXR images: relative MSE, RMSE and mean luminance. Pixels that are not finite
+    /// (NaN, infinite) in either image are left out and counted, and the command then fails.
     Compare(compare::CompareArgs),
     /// Merge Metropolis shards (`render --shard I/N`) into the calibrated image.
     Merge(merge::MergeArgs),
@@ -44,7 +45,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message::one_line(&e));
             ExitCode::FAILURE
         }
     }

@@ -20,7 +20,8 @@ use std::time::Duration;
 pub struct RenderArgs {
     /// The scene file (RON).
     pub scene: PathBuf,
-    /// Output EXR; the PNG preview is written beside it with the same name.
+    /// Output EXR (the name must end in `.exr`); the PNG preview is written beside it with the same
+    /// name.
     #[arg(short, long, default_value = "out.exr")]
     pub output: PathBuf,
     /// Integrator.
@@ -38,7 +39,10 @@ pub struct RenderArgs {
     /// Seed of every random number (overrides the scene's `render.seed`).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Largest number of bounces (overrides the scene's `render.max_depth`).
+    /// Longest path, in bounces (overrides the scene's `render.max_depth`). A path of depth D
+    /// scatters D times and has D + 1 segments: 1 is direct light only, 2 adds one indirect bounce;
+    /// light seen directly (depth 0) is always counted. Mitsuba's `max_depth` and Tungsten's
+    /// `max_bounces` count segments: their N is `--max-depth` N - 1 here.
     #[arg(long)]
     pub max_depth: Option<u32>,
     /// Exposure of the PNG preview in stops.
@@ -82,6 +86,20 @@ pub enum Outcome {
 /// The PNG written beside an EXR.
 pub fn png_path(exr: &Path) -> PathBuf {
     exr.with_extension("png")
+}
+
+/// Refuses an output whose name does not end in `.exr` (any case): the image is always written as
+/// OpenEXR, and its PNG preview beside it under the `.png` name, so `-o out.jpg` or `-o out.png`
+/// would put EXR bytes under another format's name (or the preview over the image).
+pub fn check_exr_name(path: &Path) -> Result<()> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("exr") => Ok(()),
+        _ => bail!(
+            "output {}: the image is written as OpenEXR, so its name must end in .exr (a PNG preview is written beside it as {})",
+            path.display(),
+            png_path(&path.with_extension("exr")).display()
+        ),
+    }
 }
 
 /// Fails early when an output file cannot be created (creating its folder if needed).
@@ -183,6 +201,7 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
 fn setup(a: &RenderArgs) -> Result<Setup> {
     let options = LoadOptions { allow_outside_paths: a.allow_outside_paths, ..LoadOptions::default() };
     let scene = load_scene_with(&a.scene, &options)?;
+    check_exr_name(&a.output)?;
     check_writable(&a.output)?;
     check_writable(&png_path(&a.output))?;
     if let Some(t) = a.time {

@@ -104,6 +104,35 @@ fn bad_input_fails_early_with_a_clear_message() {
 }
 
 #[test]
+fn an_output_not_named_exr_is_refused_before_rendering() {
+    let d = scratch("ext");
+    let scene = d.join("tiny.ron");
+    std::fs::write(&scene, TINY).unwrap();
+    for name in ["out.jpg", "out.png", "out"] {
+        let out = d.join(name);
+        let o = caustic(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "1", "--quiet"]);
+        let e = stderr(&o);
+        assert!(!o.status.success(), "{name} must be refused");
+        assert!(e.contains(name) && e.contains("must end in .exr"), "{name}: {e}");
+        assert!(!out.exists() && !d.join("out.png").exists(), "{name}: nothing is written");
+    }
+    let out = d.join("OUT.EXR");
+    let o = caustic(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "1", "--quiet"]);
+    assert!(o.status.success() && out.exists(), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unreadable_scene_says_why_once() {
+    let d = scratch("utf8");
+    let scene = d.join("utf16.ron");
+    std::fs::write(&scene, [0xff, 0xfe, b'S', 0]).unwrap();
+    let o = caustic(&["render", scene.to_str().unwrap(), "-o", d.join("x.exr").to_str().unwrap()]);
+    let e = stderr(&o);
+    assert!(!o.status.success() && e.contains("utf16.ron"), "{e}");
+    assert_eq!(e.matches("valid UTF-8").count(), 1, "{e}");
+}
+
+#[test]
 fn shipped_scenes_render() {
     let d = scratch("shipped");
     for name in ["cornell-diffuse", "cornell-caustics"] {

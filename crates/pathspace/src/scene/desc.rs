@@ -317,7 +317,9 @@ impl LightDesc {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(rename = "Render", deny_unknown_fields, default)]
 pub struct RenderDesc {
-    /// Longest path in bounces, >= 1. Default 16.
+    /// Longest path in bounces, >= 1. Default 16. A path of depth D scatters D times and has D + 1
+    /// segments: 1 is direct light only (light seen directly, depth 0, is always counted). Mitsuba's
+    /// `max_depth` and Tungsten's `max_bounces` count segments: their N is `max_depth` N - 1 here.
     pub max_depth: u32,
     /// Samples per pixel, >= 1. Default 64.
     pub spp: u32,

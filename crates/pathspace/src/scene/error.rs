@@ -112,20 +112,50 @@ pub enum SceneError {
 }
 
 impl SceneError {
-    /// A RON error, with its position.
-    pub fn syntax(file: &str, e: &ron::error::SpannedError) -> Self {
-        SceneError::Syntax {
-            file: file.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        }
+    /// A RON error in `text`, with its position. ron places some errors where the previous token
+    /// ended (the end of the line before the offending one); such a position is moved past the
+    /// whitespace and comments that follow it, to the token the error is about.
+    pub fn syntax(file: &str, text: &str, e: &ron::error::SpannedError) -> Self {
+        let (line, column) = next_token(text, e.span.start.line, e.span.start.col);
+        SceneError::Syntax { file: file.to_owned(), line, column, message: e.code.to_string() }
     }
 
     /// A range or consistency error.
     pub fn invalid(file: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
         SceneError::Invalid { file: file.to_owned(), field: field.into(), message: message.into() }
     }
+}
+
+/// The 1-based (line, column) of the first token at or after (line, column) in `text`, skipping
+/// whitespace, `//` and `/* */` comments; the position itself when it is on a token already or when
+/// nothing follows.
+fn next_token(text: &str, line: usize, column: usize) -> (usize, usize) {
+    let chars: Vec<char> = text.chars().collect();
+    let (mut l, mut c, mut i) = (1, 1, 0);
+    while i < chars.len() && (l, c) < (line, column) {
+        (l, c) = if chars[i] == '\n' { (l + 1, 1) } else { (l, c + 1) };
+        i += 1;
+    }
+    if (l, c) != (line, column) || chars.get(i).is_some_and(|ch| !ch.is_whitespace()) {
+        return (line, column);
+    }
+    while i < chars.len() {
+        let rest = &chars[i..];
+        let skip = if rest[0].is_whitespace() {
+            1
+        } else if rest.starts_with(&['/', '/']) {
+            rest.iter().position(|&ch| ch == '\n').unwrap_or(rest.len())
+        } else if rest.starts_with(&['/', '*']) {
+            rest.windows(2).position(|w| w == ['*', '/']).map_or(rest.len(), |p| p + 2)
+        } else {
+            return (l, c);
+        };
+        for &ch in &rest[..skip] {
+            (l, c) = if ch == '\n' { (l + 1, 1) } else { (l, c + 1) };
+        }
+        i += skip;
+    }
+    (line, column)
 }
 
 /// tobj's failure in words, with a hint at the usual cause.

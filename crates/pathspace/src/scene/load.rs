@@ -80,7 +80,7 @@ pub fn load_scene_str_with(
 
 /// Parses and validates RON text without building anything (no files are read).
 pub fn parse_scene_str(text: &str, name_for_errors: &str) -> Result<SceneDesc, SceneError> {
-    let d = desc::parse(text).map_err(|e| SceneError::syntax(name_for_errors, &e))?;
+    let d = desc::parse(text).map_err(|e| SceneError::syntax(name_for_errors, text, &e))?;
     validate(&d, name_for_errors)?;
     Ok(d)
 }

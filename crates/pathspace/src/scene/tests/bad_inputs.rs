@@ -50,6 +50,12 @@ fn scene_bad_inputs_table() {
             "albdeo",
         ),
         ("unknown top-level field", minimal("shape: []"), Want::Syntax(1), "shape"),
+        (
+            "bad token at the start of line 5 (ron places it at the end of line 4)",
+            "Scene(\n  camera: (position: (0, 1, 3), look_at: (0, 1, 0)),\n  materials: {\n    \"m\": Mirror(  // a comment\n      4),\n  },\n)".into(),
+            Want::Syntax(5),
+            "5:7: ",
+        ),
         ("unknown material kind", with_material("Velvet(albedo: (1, 1, 1))", ""), Want::Syntax(1), "Velvet"),
         ("wrong type", minimal("render: (spp: \"many\")"), Want::Syntax(1), ""),
         ("negative resolution", "Scene(camera: (position: (0, 1, 3), look_at: (0, 1, 0), resolution: (-1, 2)))".into(), Want::Syntax(1), ""),

@@ -92,7 +92,7 @@ fn scene_around() -> SceneDesc {
 
 /// Parses and checks one example; returns the kinds of material and light it shows.
 fn check(e: &Example) -> Result<Vec<String>, String> {
-    let syntax = |err: ron::error::SpannedError| SceneError::syntax(&e.at, &err).to_string();
+    let syntax = |err: ron::error::SpannedError| SceneError::syntax(&e.at, &e.text, &err).to_string();
     let invalid = |err: SceneError| err.to_string();
     let c = Check::new(&e.at);
     let mut d = scene_around();

@@ -19,6 +19,7 @@ mod furnace;
 mod glass_invisible;
 mod hostile_mesh;
 mod manifold;
+mod materials;
 mod mis;
 mod mlt;
 mod planted_nan;

@@ -131,40 +131,44 @@ for integrator in ${SMOKE_INTEGRATORS:-pt bdpt mlt}; do
 done
 
 # A failed task, continued as the README says: task 2 of the pt render is lost, resubmitted alone.
-cd "$tmp/work/pt"
-rm -f parts/part-2.exr parts/part-2.passes.ron parts/part-2.sums image.exr
-if caustic merge parts/ -o image.exr > refused.log 2>&1; then
-    echo "slurm-smoke: a set without shard 2 was merged"
-    status=1
+if [[ " ${SMOKE_INTEGRATORS:-pt bdpt mlt} " == *" pt "* ]] && [ -f "$tmp/work/pt/single.exr" ]; then
+    cd "$tmp/work/pt"
+    rm -f parts/part-2.exr parts/part-2.passes.ron parts/part-2.sums image.exr
+    if caustic merge parts/ -o image.exr > refused.log 2>&1; then
+        echo "slurm-smoke: a set without shard 2 was merged"
+        status=1
+    else
+        echo "slurm-smoke: without shard 2: $(grep -o 'error: .*' refused.log)"
+    fi
+    # Resubmitted, and stopped part-way by SIGTERM (what Slurm's time limit sends) when it can be
+    # caught running: the task then leaves its checkpoint, and submitting it again resumes it.
+    job=$(sbatch --parsable --array=2 examples/cluster/slurm-array.sh)
+    for _ in $(seq 200); do
+        [ -n "$(squeue -h -j "$job" -t R -o %i 2> /dev/null)" ] && break
+        [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break
+        sleep 0.05
+    done
+    sleep 1.5
+    scancel --batch --signal=TERM "$job" 2> /dev/null || true
+    for _ in $(seq 600); do [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break; sleep 0.1; done
+    if [ -f parts/part-2.ckpt ]; then
+        echo "slurm-smoke: pt: task 2 stopped by SIGTERM: $(grep -ho 'interrupted: completed [0-9]* spp' caustic-"${job}"_2.out || echo 'checkpoint written')"
+        sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+        how="stopped by SIGTERM and resubmitted with 'sbatch --array=2' (resumed from its checkpoint)"
+    else
+        echo "slurm-smoke: pt: task 2 finished before SIGTERM reached it ($(tail -n 3 caustic-"${job}"_2.out | tr '\n' ' ')); resubmitting it from scratch"
+        sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+        how="resubmitted with 'sbatch --array=2'"
+    fi
+    caustic merge parts/ -o image.exr > merge2.log 2>&1
+    if cmp image.exr single.exr; then
+        echo "slurm-smoke: pt: task 2 $how, merged again: identical to the single run"
+    else
+        echo "slurm-smoke: pt: after resubmitting task 2 the merge differs"
+        status=1
+    fi
 else
-    echo "slurm-smoke: without shard 2: $(grep -o 'error: .*' refused.log)"
-fi
-# Resubmitted, and stopped part-way by SIGTERM (what Slurm's time limit sends) when it can be
-# caught running: the task then leaves its checkpoint, and submitting it again resumes it.
-job=$(sbatch --parsable --array=2 examples/cluster/slurm-array.sh)
-for _ in $(seq 200); do
-    [ -n "$(squeue -h -j "$job" -t R -o %i 2> /dev/null)" ] && break
-    [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break
-    sleep 0.05
-done
-sleep 1.5
-scancel --batch --signal=TERM "$job" 2> /dev/null || true
-for _ in $(seq 600); do [ -z "$(squeue -h -j "$job" -o %i 2> /dev/null)" ] && break; sleep 0.1; done
-if [ -f parts/part-2.ckpt ]; then
-    echo "slurm-smoke: pt: task 2 stopped by SIGTERM: $(grep -ho 'interrupted: completed [0-9]* spp' caustic-"${job}"_2.out || echo 'checkpoint written')"
-    sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
-    how="stopped by SIGTERM and resubmitted with 'sbatch --array=2' (resumed from its checkpoint)"
-else
-    echo "slurm-smoke: pt: task 2 finished before SIGTERM reached it ($(tail -n 3 caustic-"${job}"_2.out | tr '\n' ' ')); resubmitting it from scratch"
-    sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
-    how="resubmitted with 'sbatch --array=2'"
-fi
-caustic merge parts/ -o image.exr > merge2.log 2>&1
-if cmp image.exr single.exr; then
-    echo "slurm-smoke: pt: task 2 $how, merged again: identical to the single run"
-else
-    echo "slurm-smoke: pt: after resubmitting task 2 the merge differs"
-    status=1
+    echo "slurm-smoke: the lost-task check needs the pt render, which did not run or did not finish"
 fi
 cd /
 [ $status = 0 ] && echo "slurm-smoke: passed" || echo "slurm-smoke: FAILED"

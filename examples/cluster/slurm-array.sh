@@ -36,4 +36,4 @@ if [ -f "parts/part-$i.ckpt" ]; then resume=(--resume); fi
 # outright (a failed node) loses at most that much.
 exec "$CAUSTIC" render "$SCENE" --integrator "$INTEGRATOR" "${budget[@]}" --seed "$SEED" \
     --shard "$i/$SHARDS" --threads "${SLURM_CPUS_PER_TASK:-1}" --snapshot-every 300 --quiet \
-    "${resume[@]}" -o "$part"
+    ${resume[@]+"${resume[@]}"} -o "$part"

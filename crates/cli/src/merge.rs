@@ -64,6 +64,18 @@ pub fn run(a: &MergeArgs) -> Result<()> {
 /// Fails unless the parts' shard indices are 0..count, each once.
 fn check_indices(parts: &[(&Path, (usize, usize))]) -> Result<()> {
     let count = parts[0].1 .1;
+    if count > parts.len() {
+        // Some shard is missing; find the first without allocating by a count read from a file.
+        let mut present: Vec<usize> = parts.iter().map(|(_, (i, _))| *i).collect();
+        present.sort_unstable();
+        present.dedup();
+        let first_missing = present.iter().enumerate().find(|(k, i)| *k != **i).map_or(present.len(), |(k, _)| k);
+        bail!(
+            "shard {first_missing} of {count} is missing (found {} of {count} parts, such as {}); render it, or complete it with --resume if its task failed",
+            parts.len(),
+            parts[0].0.display()
+        );
+    }
     let mut seen: Vec<Option<&Path>> = vec![None; count];
     for (p, (i, n)) in parts {
         if i >= n {
@@ -140,7 +152,10 @@ fn merge_mlt(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
     } else {
         calibrate(&total.sums, shard::prior(first)?, Some(&direct))
     };
-    let what = format!("mlt, {} mutations, b = {:.6e}", total.mutations, first.b);
+    let what = format!(
+        "mlt, {} mutations, bootstrap b = {:.6e}, refined per depth by the shards' large steps",
+        total.mutations, first.b
+    );
     Ok((first.width, first.height, image, what))
 }
 

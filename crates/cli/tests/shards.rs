@@ -155,3 +155,33 @@ fn shards_that_cannot_split_the_passes_are_refused() {
     let e = refused(&[&base[..], &["--spp", SPP, "--shard", "3/3"]].concat());
     assert!(e.contains("need 0 <= I < N"), "{e}");
 }
+
+/// A Metropolis part whose sums carry bytes past their end, or whose record claims a huge shard
+/// count, is refused with the file named (neither may reach an assertion or a huge allocation).
+#[test]
+fn corrupt_metropolis_parts_are_refused() {
+    let d = scratch("shards-mlt-corrupt");
+    let scene = d.join("box.ron");
+    let parts = d.join("parts");
+    let p = shards(&scene, "mlt", &parts);
+    let out = d.join("image.exr");
+    let o = s(&out);
+    let sums = p[1].with_extension("sums");
+    let full = bytes(&sums);
+    std::fs::write(&sums, [&full[..], &[0u8; 5]].concat()).unwrap();
+    let e = refused(&["merge", s(&parts), "-o", o]);
+    assert!(e.contains("part-1.sums") && e.contains("bytes after the shard sums"), "{e}");
+    std::fs::write(&sums, &full).unwrap();
+    for part in &p {
+        let rec = part.with_extension("mlt.ron");
+        let text = std::fs::read_to_string(&rec).unwrap();
+        let i = text.find("shard: (").expect("the record names its shard");
+        let (head, tail) = text.split_at(i);
+        let close = tail.find(')').unwrap();
+        let index = tail["shard: (".len()..close].split(',').next().unwrap().trim();
+        let edited = format!("{head}shard: ({index}, 1000000000000){}", &tail[close + 1..]);
+        std::fs::write(&rec, edited).unwrap();
+    }
+    let e = refused(&["merge", s(&parts), "-o", o]);
+    assert!(e.contains("shard 3 of 1000000000000 is missing"), "{e}");
+}

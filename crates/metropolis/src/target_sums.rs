@@ -44,9 +44,9 @@ pub struct LargeSteps {
 }
 
 impl LargeSteps {
-    /// Adds one sample (NaN, infinite or negative f counts as 0).
+    /// Adds one sample (NaN, infinite, negative or negative-zero f counts as +0).
     pub fn push(&mut self, f: f32) {
-        let f = if f.is_finite() && f >= 0.0 { f } else { 0.0 };
+        let f = if f.is_finite() && f > 0.0 { f } else { 0.0 }; // -0.0 too: its bits would top the maximum
         self.count += 1;
         let v = f as f64;
         if v >= 2f64.powi(MAX_F_BITS) {
@@ -129,6 +129,26 @@ impl TargetSums {
             }
         }
         s
+    }
+
+    /// Fails unless every layer's sums cover this image (a file read from outside holds what it
+    /// holds: [`TargetSums::merge`] and [`TargetSums::image`] need layers of one size).
+    pub fn check(&self) -> Result<(), String> {
+        for (t, l) in &self.layers {
+            let sizes = std::iter::once(&l.sums).chain(l.large_sums.as_ref());
+            for s in sizes {
+                if (s.width(), s.height()) != (self.width, self.height) {
+                    return Err(format!(
+                        "target {t} holds sums of a {}x{} image in sums of a {}x{} image",
+                        s.width(),
+                        s.height(),
+                        self.width,
+                        self.height
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// One layer holding `sums` as target 0 (an estimator without targets, e.g. energy

@@ -219,6 +219,10 @@ fn config(job: &Job, a: &MltArgs) -> Result<SessionConfig> {
 pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let config = config(job, a)?;
     crate::limits::check_mlt(job.scene, &config, job.memory_budget)?;
+    if config.shard.is_some() {
+        // A record and sums an earlier render of this output left must not outlive this run.
+        shard::remove_stale(job.output);
+    }
     // Until the first round of chains has run there is nothing to save: a signal during the bootstrap
     // or the chains' start (neither of which can stop part-way) ends the process.
     job.interrupt.set_nothing_to_save(true);
@@ -357,14 +361,17 @@ fn finish(job: &Job, session: &Session) -> Result<Outcome> {
         );
     }
     job.write_image(job.output, &session.image())?;
-    // A render short of its total leaves a checkpoint for --resume; a complete one removes any stale one.
-    if interrupted || job.time.is_some() {
+    // A render short of its total leaves a checkpoint for --resume; a complete one removes any stale
+    // one, but only once a shard's sums and record are written.
+    let short = interrupted || job.time.is_some();
+    if short {
         job.save(session)?;
         eprintln!("wrote checkpoint {} after {r} rounds (continue with --resume)", job.checkpoint.path.display());
-    } else {
-        let _ = std::fs::remove_file(job.checkpoint.path);
     }
     shard::finish(job, session)?;
+    if !short {
+        let _ = std::fs::remove_file(job.checkpoint.path);
+    }
     report::write(job, session)?;
     Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })
 }

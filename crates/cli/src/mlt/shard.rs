@@ -99,6 +99,12 @@ pub fn direct_path(image: &Path) -> PathBuf {
     aux_dir(image).join("direct.exr")
 }
 
+/// Removes the record and sums an earlier render of `image` left.
+pub fn remove_stale(image: &Path) {
+    let (rec, sums) = paths(image);
+    let _ = (std::fs::remove_file(rec), std::fs::remove_file(sums));
+}
+
 /// Writes the record and sums beside `image`.
 pub fn write(image: &Path, record: &ShardRecord, sums: &TargetSums) -> Result<()> {
     let (rec, bin) = paths(image);
@@ -116,8 +122,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
     let Some(s) = session.config().shard else { return Ok(()) };
     if session.interrupted() {
         // A record and sums left by an earlier render of this output do not describe this image.
-        let (rec, sums) = paths(job.output);
-        let _ = (std::fs::remove_file(rec), std::fs::remove_file(sums));
+        remove_stale(job.output);
         eprintln!("an interrupted shard writes its own preview and a checkpoint but not its record and sums: merged with complete shards it would be weighted wrongly; complete it with --resume");
         return Ok(());
     }
@@ -169,8 +174,12 @@ pub fn read_record(image: &Path) -> Result<ShardRecord> {
 pub fn read_sums(image: &Path, record: &ShardRecord) -> Result<TargetSums> {
     let bin = paths(image).1;
     let bytes = std::fs::read(&bin).with_context(|| format!("cannot read shard sums {}", bin.display()))?;
-    let sums: TargetSums = postcard::from_bytes(&bytes)
+    let (sums, rest): (TargetSums, _) = postcard::take_from_bytes(&bytes)
         .with_context(|| format!("{} does not hold shard sums (truncated or not this shard's)", bin.display()))?;
+    if !rest.is_empty() {
+        bail!("{} holds {} bytes after the shard sums (not this shard's file)", bin.display(), rest.len());
+    }
+    sums.check().map_err(|e| anyhow::anyhow!("{}: {e}", bin.display()))?;
     if (sums.width(), sums.height()) != (record.width, record.height) {
         bail!(
             "{} holds sums of a {}x{} image, its record says {}x{}",

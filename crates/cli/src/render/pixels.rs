@@ -21,13 +21,27 @@ use std::time::{Duration, Instant};
 /// checkpoint.
 pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Result<Outcome> {
     let shard = a.mlt.shard.as_deref().map(crate::mlt::parse_shard).transpose()?;
-    let shard = shard.map(|sh| (sh.index as u32, sh.count as u32));
+    let shard = shard
+        .map(|sh| match (u32::try_from(sh.index), u32::try_from(sh.count)) {
+            (Ok(i), Ok(n)) => Ok((i, n)),
+            _ => Err(anyhow::anyhow!(
+                "--shard {}/{}: a pt or bdpt render has at most 2^32 - 1 shards",
+                sh.index,
+                sh.count
+            )),
+        })
+        .transpose()?;
     let checkpoint_every = match a.mlt.snapshot_every {
         Some(s) if !(s.is_finite() && s > 0.0) => {
             bail!("--snapshot-every must be a positive number of seconds, got {s}")
         }
         s => s.map(Duration::from_secs_f64),
     };
+    if shard.is_some() {
+        // A record and sums an earlier render of this output left must not outlive this run: a
+        // task killed before it finishes would leave them beside its new checkpoint.
+        super::shard::remove_stale(&a.output);
+    }
     let plan = plan(&mut s, shard)?;
     let (first, end) = (plan.first, s.spp.map(|_| plan_end(&plan)));
     let estimator = a
@@ -76,6 +90,10 @@ pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Res
             super::shard::remove_stale(&a.output);
             eprintln!("an unfinished shard writes its preview and checkpoint but not its record and sums; complete it with --resume");
         }
+    }
+    if end.is_some_and(|n| out.state.done >= n) {
+        // Only now that the shard's sums and record are written may its checkpoint go.
+        let _ = std::fs::remove_file(saver.path);
     }
     let threads = pool.current_num_threads();
     report(&out, pixels, elapsed, threads, interrupted);
@@ -218,16 +236,14 @@ impl Saver<'_> {
 }
 
 /// Writes the EXR and the PNG (returned), and the checkpoint of a render short of its last sample
-/// `end`; a complete one removes any stale checkpoint of this output.
+/// `end` (a complete one's stale checkpoint is removed by the caller, after a shard's record).
 fn write_outputs(a: &RenderArgs, end: Option<u32>, saver: &Saver, state: &PassState) -> Result<PathBuf> {
     let (w, h, done) = (state.sums.width, state.sums.height, state.done);
     let image = state.image();
     write_exr(&a.output, w, h, &image)?;
     let png = png_path(&a.output);
     write_png(&png, w, h, &image, a.exposure)?;
-    if end.is_some_and(|n| done >= n) {
-        let _ = std::fs::remove_file(saver.path);
-    } else {
+    if end.is_none_or(|n| done < n) {
         saver.save(state)?;
         eprintln!("wrote checkpoint {} at {done} spp (continue with --resume)", saver.path.display());
     }

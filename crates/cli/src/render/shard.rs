@@ -122,7 +122,11 @@ pub fn remove_stale(image: &Path) {
 /// Reads the record beside `image` (None when there is none).
 pub fn read_record(image: &Path) -> Option<Result<PassShardRecord>> {
     let path = record_path(image);
-    let text = std::fs::read_to_string(&path).ok()?;
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
+        Err(e) => return Some(Err(anyhow::anyhow!("cannot read shard record {}: {e}", path.display()))),
+    };
     Some(ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{e}", path.display())))
 }
 

@@ -65,6 +65,13 @@ impl Film {
         Self { width, height, samples: vec![DVec3::ZERO; n], splats: vec![DVec3::ZERO; n], dropped: 0 }
     }
 
+    /// Back to black, keeping the allocation (a film reused pass after pass).
+    pub fn clear(&mut self) {
+        self.samples.fill(DVec3::ZERO);
+        self.splats.fill(DVec3::ZERO);
+        self.dropped = 0;
+    }
+
     /// Adds a sample value to pixel (x, y); non-finite values are dropped and counted.
     #[inline]
     pub fn add_sample(&mut self, x: u32, y: u32, value: Rgb) {

@@ -1,7 +1,7 @@
 //! Exact sums of pixel passes: what a run of passes keeps between passes, so that passes rendered in
 //! any grouping (one run, a resumed run, shards on different machines) add to the same bits.
 //!
-//! Each pass is rendered into a fresh [`Film`] (f64, samples summed in a fixed order), and its
+//! Each pass is rendered into a black [`Film`] (f64, samples summed in a fixed order), and its
 //! per-pixel sums are then converted to 192-bit two's-complement fixed point with [`FRAC_BITS`]
 //! fractional bits and added as integers. Integer addition is associative, so the sums of passes
 //! 0..8 equal the sums of 0..3 plus those of 3..8 bit for bit, which is what `caustic merge` of `pt`
@@ -135,9 +135,9 @@ fn to_f64(x: &[u64]) -> f64 {
         // The 64 bits below the top one included, and a sticky bit for everything under them, so
         // the u64 to f64 conversion rounds as the exact value would.
         let s = p - 63;
-        let bit = |i: i32| (mag[(i / 64) as usize] >> (i % 64)) & 1;
-        let t = (0..64).fold(0u64, |t, k| t | bit(s + k) << k);
-        let sticky = (0..s).any(|i| bit(i) == 1);
+        let (word, bit) = ((s / 64) as usize, s % 64);
+        let t = if bit == 0 { mag[word] } else { mag[word] >> bit | mag[word + 1] << (64 - bit) };
+        let sticky = mag[..word].iter().any(|w| *w != 0) || (bit > 0 && mag[word] << (64 - bit) != 0);
         (t | sticky as u64) as f64 * 2f64.powi(s - FRAC_BITS)
     };
     if neg {
@@ -152,14 +152,18 @@ fn to_f64(x: &[u64]) -> f64 {
 fn add_channels(into: &mut [u64], from: &[DVec3]) -> u64 {
     let mut dropped = 0;
     for (sum, v) in into.chunks_exact_mut(3 * WORDS).zip(from) {
-        let added: Option<Vec<Fixed>> = [v.x, v.y, v.z]
-            .iter()
-            .zip(sum.chunks_exact(WORDS))
-            .map(|(c, s)| to_fixed(*c).and_then(|f| checked_add(s, &f)))
-            .collect();
-        match added {
-            Some(a) => sum.copy_from_slice(a.as_flattened()),
-            None => dropped += 1,
+        // A black pixel adds zero to every channel: nothing to do.
+        if *v == DVec3::ZERO {
+            continue;
+        }
+        let channel = |c: usize, x: f64| to_fixed(x).and_then(|f| checked_add(&sum[c * WORDS..(c + 1) * WORDS], &f));
+        match (channel(0, v.x), channel(1, v.y), channel(2, v.z)) {
+            (Some(r), Some(g), Some(b)) => {
+                sum[..WORDS].copy_from_slice(&r);
+                sum[WORDS..2 * WORDS].copy_from_slice(&g);
+                sum[2 * WORDS..].copy_from_slice(&b);
+            }
+            _ => dropped += 1,
         }
     }
     dropped
@@ -305,6 +309,46 @@ mod tests {
         let (two, minus_two) = (checked_add(&big, &big).unwrap(), checked_add(&negate(big), &negate(big)).unwrap());
         assert!(checked_add(&two, &big).is_none() && checked_add(&minus_two, &negate(big)).is_none());
         assert_eq!(to_f64(&checked_add(&two, &minus_two).unwrap()), 0.0);
+    }
+
+    /// [`to_f64`] read bit by bit: the 64 bits below the top one and a sticky bit for the rest.
+    fn to_f64_bitwise(x: &[u64]) -> f64 {
+        let neg = is_negative(x);
+        let mag = if neg { negate(x.try_into().unwrap()) } else { x.try_into().unwrap() };
+        let bit = |i: i32| (mag[(i / 64) as usize] >> (i % 64)) & 1;
+        let Some(p) = (0..64 * WORDS as i32).rev().find(|&i| bit(i) == 1) else { return 0.0 };
+        let s = (p - 63).max(0);
+        let t = (0..64.min(p + 1)).fold(0u64, |t, k| t | bit(s + k) << k);
+        let sticky = (0..s).any(|i| bit(i) == 1);
+        let v = (t | sticky as u64) as f64 * 2f64.powi(s - FRAC_BITS);
+        if neg {
+            -v
+        } else {
+            v
+        }
+    }
+
+    #[test]
+    fn reading_sums_back_matches_reading_them_bit_by_bit() {
+        // Sums of values of many magnitudes and both signs, so the top bit and the sticky bits fall in
+        // every word and at every offset within one.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..20_000 {
+            let mut sum = [0u64; WORDS];
+            for _ in 0..1 + next() % 4 {
+                let m = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                let e = (next() % 180) as i32 - 118;
+                let v = if next() & 1 == 1 { -m } else { m } * 2f64.powi(e);
+                sum = checked_add(&sum, &to_fixed(v).unwrap()).unwrap_or(sum);
+            }
+            assert_eq!(to_f64(&sum).to_bits(), to_f64_bitwise(&sum).to_bits(), "{sum:x?}");
+        }
     }
 
     #[test]

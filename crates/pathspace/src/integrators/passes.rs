@@ -5,7 +5,7 @@
 //!
 //! Passes start at multiples of a pass size (by default [`pass_size`], a function of the image size
 //! alone), the last one cut short at the total. So the passes a render stopped early completed are
-//! exactly those of a render to that count. Each pass is rendered into a fresh film and added to the
+//! exactly those of a render to that count. Each pass is rendered into a black film and added to the
 //! state's exact sums ([`PassSums`]), so passes add to the same bits in any grouping: a render resumed
 //! from its [`PassState`] equals one uninterrupted render, and the passes of a render split into
 //! shards ([`shard_range`]: contiguous runs of whole passes, each shard a plan starting at its first
@@ -219,6 +219,8 @@ pub fn render_passes(
     let start = Instant::now();
     let first = state.done;
     let mut rays = RayStats::default();
+    // One film for every pass, cleared before each: a fresh one per pass would cost its pages again.
+    let mut film = Film::new(w, h);
     loop {
         let count = match plan.budget {
             PassBudget::Samples(t) if state.done >= t => break,
@@ -226,7 +228,7 @@ pub fn render_passes(
             PassBudget::Time(limit) if start.elapsed() >= limit && state.done > first => break,
             PassBudget::Time(_) => pass,
         };
-        let mut film = Film::new(w, h);
+        film.clear();
         match render_pass(scene, estimator, plan.seed, state.done, count, &mut film, progress) {
             Some(r) => rays += r,
             None => break,

@@ -48,18 +48,19 @@ pub fn mis_weight(
     if s + t == 2 {
         return 1.0;
     }
-    let vertex_light = |i: usize| -> Vertex {
+    // The vertices are read in place (a vertex holds a whole surface record: copying it costs).
+    let vertex_light = |i: usize| -> &Vertex {
         if s == 1 && i == 0 {
-            *sampled.expect("s = 1 samples its light vertex")
+            sampled.expect("s = 1 samples its light vertex")
         } else {
-            light[i]
+            &light[i]
         }
     };
-    let vertex_camera = |i: usize| -> Vertex {
+    let vertex_camera = |i: usize| -> &Vertex {
         if t == 1 && i == 0 {
-            *sampled.expect("t = 1 samples its camera vertex")
+            sampled.expect("t = 1 samples its camera vertex")
         } else {
-            camera[i]
+            &camera[i]
         }
     };
     let qs = (s > 0).then(|| vertex_light(s - 1));
@@ -69,27 +70,27 @@ pub fn mis_weight(
 
     // Reverse densities of the connection's endpoints and their neighbours, as the other side would
     // generate them. Everything else is read from the subpaths as stored (no allocation).
-    let pt_rev = pt.as_ref().map(|pt| match &qs {
-        Some(qs) => qs.pdf(scene, qs_minus.as_ref(), pt).0,
+    let pt_rev = pt.map(|pt| match qs {
+        Some(qs) => qs.pdf(scene, qs_minus, pt).0,
         None => pt.pdf_light_origin(scene).0,
     });
-    let pt_minus_rev = match (&pt, &pt_minus) {
-        (Some(pt), Some(pm)) => Some(match &qs {
+    let pt_minus_rev = match (pt, pt_minus) {
+        (Some(pt), Some(pm)) => Some(match qs {
             Some(qs) => pt.pdf(scene, Some(qs), pm).0,
             None => pt.pdf_light(scene, pm).0,
         }),
         _ => None,
     };
-    let qs_rev = match (&qs, &pt) {
-        (Some(qs), Some(pt)) => Some(pt.pdf(scene, pt_minus.as_ref(), qs).0),
+    let qs_rev = match (qs, pt) {
+        (Some(qs), Some(pt)) => Some(pt.pdf(scene, pt_minus, qs).0),
         _ => None,
     };
-    let qs_minus_rev = match (&qs, &qs_minus, &pt) {
+    let qs_minus_rev = match (qs, qs_minus, pt) {
         (Some(qs), Some(qm), Some(pt)) => Some(qs.pdf(scene, Some(pt), qm).0),
         _ => None,
     };
     let cam = |i: usize| -> Densities {
-        let mut d = Densities::of(&vertex_camera(i));
+        let mut d = Densities::of(vertex_camera(i));
         if i + 1 == t {
             d.delta = false;
             d.rev = pt_rev.unwrap_or(d.rev);
@@ -99,7 +100,7 @@ pub fn mis_weight(
         d
     };
     let lig = |i: usize| -> Densities {
-        let mut d = Densities::of(&vertex_light(i));
+        let mut d = Densities::of(vertex_light(i));
         if i + 1 == s {
             d.delta = false;
             d.rev = qs_rev.unwrap_or(d.rev);

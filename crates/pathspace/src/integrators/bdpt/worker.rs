@@ -66,6 +66,12 @@ struct Paths {
     light: Vec<Vertex>,
 }
 
+thread_local! {
+    /// The subpaths' storage, kept between the samples a thread renders so that a sample allocates
+    /// nothing (a sample takes it and puts it back; a nested one would start from empty storage).
+    static SCRATCH: std::cell::Cell<Paths> = std::cell::Cell::new(Paths::default());
+}
+
 /// Where one sample's camera subpath starts and which of its paths it counts: those of at least
 /// `min_depth` scattering events and of class `paths`.
 #[derive(Clone, Copy, Debug)]
@@ -90,12 +96,13 @@ impl Bdpt {
     ) {
         let SampleAt { raster, min_depth, paths } = at;
         let max_depth = self.settings.max_depth as usize;
-        let mut p = Paths::default();
+        let mut p = SCRATCH.take();
         let camera_ok = camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
         let light_ok = light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
         if !(camera_ok && light_ok) {
             // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
             emit(None, Rgb::splat(f32::NAN));
+            SCRATCH.set(p);
             return;
         }
         sampler.start_stream(Stream::Connection);
@@ -117,6 +124,7 @@ impl Bdpt {
                 emit(c.raster, c.l * c.weight);
             }
         }
+        SCRATCH.set(p);
     }
 
     /// One sample of pixel (x, y), also reporting every strategy to `record`.

@@ -228,6 +228,21 @@ pub fn evaluate_strategy(
     paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
+    let mut p = SCRATCH.take();
+    let out = evaluate_strategy_in(scene, depth, strategy, paths, sampler, &mut p);
+    SCRATCH.set(p);
+    out
+}
+
+/// [`evaluate_strategy`] with the subpaths stored in `p`.
+fn evaluate_strategy_in(
+    scene: &Scene,
+    depth: u32,
+    strategy: Option<(usize, usize)>,
+    paths: PathClass,
+    sampler: &mut dyn Sampler,
+    p: &mut Paths,
+) -> PathContribution {
     let mut out = PathContribution::default();
     let n = strategy_count(depth);
     let (s, t) = match strategy {
@@ -247,28 +262,27 @@ pub fn evaluate_strategy(
         return out;
     }
     let raster = sample_raster(scene, sampler);
-    let mut camera = Vec::new();
-    let mut light = Vec::new();
+    let Paths { camera, light } = p;
     // A non-finite throughput makes the state's contribution NaN: invalid, counted, never splatted.
-    if !camera_subpath(scene, raster, sampler, t, &mut camera, &mut out.rays) {
+    if !camera_subpath(scene, raster, sampler, t, camera, &mut out.rays) {
         out.splats.push((raster, Rgb::splat(f32::NAN)));
         return out.finish();
     }
     if camera.len() != t {
         return out;
     }
-    if !light_subpath(scene, sampler, s, &mut light, &mut out.rays) {
+    if !light_subpath(scene, sampler, s, light, &mut out.rays) {
         out.splats.push((raster, Rgb::splat(f32::NAN)));
         return out.finish();
     }
     if light.len() != s {
         return out;
     }
-    if paths != PathClass::All && !paths.counts(specular_prefix(scene, &light, &camera, s, t)) {
+    if paths != PathClass::All && !paths.counts(specular_prefix(scene, light, camera, s, t)) {
         return out;
     }
     sampler.start_stream(Stream::Connection);
-    if let Some(c) = connect(scene, &light, &camera, s, t, sampler, &mut out.rays) {
+    if let Some(c) = connect(scene, light, camera, s, t, sampler, &mut out.rays) {
         let scale = if strategy.is_some() { 1.0 } else { n as f32 };
         out.splats.push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
     }

@@ -66,6 +66,12 @@ struct Paths {
     light: Vec<Vertex>,
 }
 
+thread_local! {
+    /// The subpaths' storage, kept between the samples a thread renders so that a sample allocates
+    /// nothing (a sample takes it and puts it back; a nested one would start from empty storage).
+    static SCRATCH: std::cell::Cell<Paths> = std::cell::Cell::new(Paths::default());
+}
+
 /// Where one sample's camera subpath starts and which of its paths it counts: those of at least
 /// `min_depth` scattering events and of class `paths`.
 #[derive(Clone, Copy, Debug)]
@@ -90,12 +96,13 @@ impl Bdpt {
     ) {
         let SampleAt { raster, min_depth, paths } = at;
         let max_depth = self.settings.max_depth as usize;
-        let mut p = Paths::default();
+        let mut p = SCRATCH.take();
         let camera_ok = camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
         let light_ok = light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
         if !(camera_ok && light_ok) {
             // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
             emit(None, Rgb::splat(f32::NAN));
+            SCRATCH.set(p);
             return;
         }
         sampler.start_stream(Stream::Connection);
@@ -117,6 +124,7 @@ impl Bdpt {
                 emit(c.raster, c.l * c.weight);
             }
         }
+        SCRATCH.set(p);
     }
 
     /// One sample of pixel (x, y), also reporting every strategy to `record`.
@@ -220,6 +228,21 @@ pub fn evaluate_strategy(
     paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
+    let mut p = SCRATCH.take();
+    let out = evaluate_strategy_in(scene, depth, strategy, paths, sampler, &mut p);
+    SCRATCH.set(p);
+    out
+}
+
+/// [`evaluate_strategy`] with the subpaths stored in `p`.
+fn evaluate_strategy_in(
+    scene: &Scene,
+    depth: u32,
+    strategy: Option<(usize, usize)>,
+    paths: PathClass,
+    sampler: &mut dyn Sampler,
+    p: &mut Paths,
+) -> PathContribution {
     let mut out = PathContribution::default();
     let n = strategy_count(depth);
     let (s, t) = match strategy {
@@ -239,28 +262,27 @@ pub fn evaluate_strategy(
         return out;
     }
     let raster = sample_raster(scene, sampler);
-    let mut camera = Vec::new();
-    let mut light = Vec::new();
+    let Paths { camera, light } = p;
     // A non-finite throughput makes the state's contribution NaN: invalid, counted, never splatted.
-    if !camera_subpath(scene, raster, sampler, t, &mut camera, &mut out.rays) {
+    if !camera_subpath(scene, raster, sampler, t, camera, &mut out.rays) {
         out.splats.push((raster, Rgb::splat(f32::NAN)));
         return out.finish();
     }
     if camera.len() != t {
         return out;
     }
-    if !light_subpath(scene, sampler, s, &mut light, &mut out.rays) {
+    if !light_subpath(scene, sampler, s, light, &mut out.rays) {
         out.splats.push((raster, Rgb::splat(f32::NAN)));
         return out.finish();
     }
     if light.len() != s {
         return out;
     }
-    if paths != PathClass::All && !paths.counts(specular_prefix(scene, &light, &camera, s, t)) {
+    if paths != PathClass::All && !paths.counts(specular_prefix(scene, light, camera, s, t)) {
         return out;
     }
     sampler.start_stream(Stream::Connection);
-    if let Some(c) = connect(scene, &light, &camera, s, t, sampler, &mut out.rays) {
+    if let Some(c) = connect(scene, light, camera, s, t, sampler, &mut out.rays) {
         let scale = if strategy.is_some() { 1.0 } else { n as f32 };
         out.splats.push((c.raster.unwrap_or(raster), c.l * (c.weight * scale)));
     }

@@ -3,7 +3,7 @@
 //! manifold chains and the path tracer's own light hits counts every path once; and on
 //! `point-caustic` the caustic the plain path tracer cannot render.
 
-use crate::common::{assert_agree, batch_stats, cornell, pixel_stats, CornellExtras, PixelStats};
+use crate::common::{assert_agree, batch_stats, cornell, mean_luminance, pixel_stats, CornellExtras, PixelStats};
 use crate::point_caustic::{masked, scene as point_caustic, shadow_mask};
 use crate::ALPHA;
 use glam::Mat4;
@@ -106,16 +106,17 @@ fn manifold_sampling_renders_the_point_light_caustic() {
     assert!(sms.0 > 5.0 * (plain.0 + 3.0 * plain.1), "manifold sampling must render the caustic");
 }
 
-/// Known failure: near the fold of the sphere's caustic (where its marginal rays cross) the chains'
-/// basins shrink while their geometry terms diverge, so the estimate is so heavy-tailed that its
-/// mean creeps up with the sample count: the shadow region measured 0.26 at 64 and 0.32 at 512
-/// samples per pixel against BDPT's 0.497 (se 0.009), z = -9.5 and -9.1.
+/// The caustic is smaller than a pixel and diverges at its fold and on its axis, so the estimate is
+/// heavy-tailed per pixel (its power over a disc holding fold and axis equals light tracing's: see
+/// the manifold module's documentation): the shadow region's mean is usually low at few samples and
+/// creeps up with their count. Measured: 0.355 (se 0.051, z = -2.74) at 512 samples per pixel,
+/// 0.505 (se 0.090) and 0.476 (se 0.099) at 4096 (seeds 52, 152), 0.472 (se 0.041) at 16384,
+/// against BDPT's 0.497 (se 0.009); hence 4096 here.
 #[test]
-#[ignore]
 fn manifold_sampling_agrees_with_bdpt_on_the_point_light_caustic() {
     let scene = point_caustic(32);
     let mask = shadow_mask(&scene);
-    let sms_stats: PixelStats = pixel_stats(&scene, &pt(8, ManifoldSettings::on()), 512, 52);
+    let sms_stats: PixelStats = pixel_stats(&scene, &pt(8, ManifoldSettings::on()), 4096, 52);
     let sms = masked(&sms_stats, &mask);
     let bd_stats = batch_stats(&scene, &bdpt(8), 8, 40, 53);
     let bd = masked(&bd_stats, &mask);
@@ -126,4 +127,45 @@ fn manifold_sampling_agrees_with_bdpt_on_the_point_light_caustic() {
     );
     assert!(z.abs() < crate::common::normal_quantile_upper(ALPHA / 2.0), "caustic brightness differs: z = {z}");
     assert_agree("pt + manifold vs bdpt, point-caustic", &bd_stats.blocks(4), &sms_stats.blocks(4), ALPHA);
+}
+
+/// A floor (y = 0) under a specular plane at y = 1 (`spec`, facing `facing`, a RotateX angle) and a
+/// square light of half size 0.3 centred at `light` facing `light_facing`, seen from between them.
+fn floor_under_plane(spec: &str, facing: i32, light: (f32, f32, f32), light_facing: i32, res: u32) -> Scene {
+    let (lx, ly, lz) = light;
+    let text = format!(
+        "Scene(camera: (position: (0, 0.7, 2.5), look_at: (0.4, 0, 0), fov: 45, resolution: ({res}, {res})),
+         materials: {{ \"floor\": Diffuse(albedo: (0.8, 0.8, 0.8)), \"spec\": {spec} }},
+         shapes: [
+             Rect(transform: [Scale(4), RotateX(-90)], material: \"floor\"),
+             Rect(transform: [Scale(4), RotateX({facing}), Translate((0, 1, 0))], material: \"spec\"),
+             Rect(transform: [Scale((0.3, 0.3, 1)), RotateX({light_facing}), Translate(({lx}, {ly}, {lz}))],
+                  material: \"floor\", emission: (4, 4, 4)),
+         ],
+         render: (max_depth: 3))"
+    );
+    pathspace::scene::load_scene_str(&text, Path::new("."), "floor under a plane").expect("the scene loads")
+}
+
+/// The floor lit only through one specular vertex (a mirror ceiling over a light facing it; a glass
+/// plane under a light above it): every light path the plain path tracer finds there ends with the
+/// chain manifold sampling renders, so dropping those hits from it must leave its image unchanged,
+/// and counting them twice (or not at all) doubles (or removes) the light. Also checks the path
+/// tracer's reflect-or-refract choice at glass against the manifold estimate's Fresnel weights.
+#[test]
+fn manifold_sampling_counts_the_mirrored_and_refracted_light_once() {
+    let cases = [
+        ("flat mirror", floor_under_plane("Mirror(reflectance: (0.9, 0.9, 0.9))", 90, (0.8, 0.5, 0.0), -90, 16)),
+        ("flat glass", floor_under_plane("Glass(ior: 1.5)", -90, (0.8, 2.0, 0.0), 90, 16)),
+    ];
+    for (i, (name, scene)) in cases.iter().enumerate() {
+        let plain = pixel_stats(scene, &pt(3, ManifoldSettings::default()), 400, 70 + i as u64);
+        let sms = pixel_stats(scene, &pt(3, ManifoldSettings::on()), 100, 80 + i as u64);
+        let (a, b) = (mean_luminance(&plain), mean_luminance(&sms));
+        let z = mean_z(b, a);
+        println!("{name}: pt {:.4} (se {:.1e}), pt + manifold {:.4} (se {:.1e}), z = {z:.2}", a.0, a.1, b.0, b.1);
+        assert!(a.0 > 20.0 * a.1, "{name}: the path tracer must resolve the light here");
+        assert!(z.abs() < crate::common::normal_quantile_upper(ALPHA / 2.0), "{name}: z = {z}");
+        assert_agree(&format!("pt + manifold vs pt, {name}"), &plain.blocks(2), &sms.blocks(2), ALPHA);
+    }
 }

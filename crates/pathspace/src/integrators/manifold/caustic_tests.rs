@@ -39,6 +39,61 @@ fn probe(x: Vec3) {
     // Radiance = albedo / pi * E.
     let e_sms = m * std::f64::consts::PI / 0.8;
     println!("{:?}", rays.manifold);
+    let (rho, photons) = (0.005f64, 4_000_000u64);
+    let area = std::f64::consts::PI * rho * rho;
+    let (p_lt, se_p) = photons_in_disc(x.as_dvec3(), rho, photons, &mut s);
+    let (e_lt, se_lt) = (p_lt / area, se_p / area);
+    let se_sms = se * std::f64::consts::PI / 0.8;
+    let z = (e_sms - e_lt) / (se_sms * se_sms + se_lt * se_lt).sqrt();
+    println!(
+        "{x}: irradiance: manifold {e_sms:.4} (se {se_sms:.4}), light tracing {e_lt:.4} (se {se_lt:.4}), z = {z:.2}"
+    );
+    // Two-sided at 1e-4; the disc's blur (radius 5 mm, quadratic in it) is below the noise here.
+    assert!(z.abs() < 3.89, "z = {z}");
+}
+
+/// The power landing in a disc of radius 3 cm around the axis through the light and the sphere's
+/// centre, which holds the whole focused part of the caustic (its axial peak and the fold ring,
+/// about 1.6 cm out): manifold sampling at uniform points of the disc against photons counted in
+/// it. No blur enters either side; both estimate the same integral.
+#[test]
+fn caustic_power_in_a_disc_over_the_fold_matches_light_tracing() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/point-caustic.ron");
+    let scene = load_scene(&path).unwrap();
+    let foot = DVec3::new(-0.125, 0.0, 0.1);
+    let rho = 0.03f64;
+    let settings = ManifoldSettings::on();
+    let mut rays = RayStats::default();
+    let mut s = IndependentSampler::new(21);
+    let n = 400_000;
+    let (mut s1, mut s2) = (0.0f64, 0.0f64);
+    for _ in 0..n {
+        let u = s.next_2d().as_dvec2();
+        let (r, phi) = (rho * u.x.sqrt(), 2.0 * std::f64::consts::PI * u.y);
+        let x = (foot + DVec3::new(r * phi.cos(), 0.0, r * phi.sin())).as_vec3();
+        let hit = scene.intersect(&Ray::new(x + Vec3::Y * 0.4, -Vec3::Y)).unwrap();
+        let sp = ShadingPoint::new(hit, Vec3::Y, scene.material(&hit), TransportMode::Radiance);
+        // Irradiance = radiance * pi / albedo.
+        let e = next_event(&scene, &settings, &sp, 2, &mut s, &mut rays).x as f64 * std::f64::consts::PI / 0.8;
+        s1 += e;
+        s2 += e * e;
+    }
+    let area = std::f64::consts::PI * rho * rho;
+    let m = s1 / n as f64;
+    let (p_sms, se_sms) = (m * area, ((s2 / n as f64 - m * m) / n as f64).sqrt() * area);
+    let (p_lt, se_lt) = photons_in_disc(foot, rho, 4_000_000, &mut s);
+    let z = (p_sms - p_lt) / (se_sms * se_sms + se_lt * se_lt).sqrt();
+    println!("{:?}", rays.manifold);
+    println!(
+        "power in the disc: manifold {p_sms:.5} (se {se_sms:.5}), light tracing {p_lt:.5} (se {se_lt:.5}), z = {z:.2}"
+    );
+    assert_eq!(rays.manifold.capped, 0);
+    assert!(z.abs() < 3.89, "z = {z}");
+}
+
+/// Power through both refractions of the sphere landing on the floor within `rho` of `centre`, by
+/// light tracing, with its standard error.
+fn photons_in_disc(centre: DVec3, rho: f64, photons: u64, s: &mut IndependentSampler) -> (f64, f64) {
     // Photons: uniform directions in the cone around the sphere, power 4 pi I over the sphere of
     // directions, through (1 - F) at both interfaces.
     let light = Vec3::new(0.25, 3.0, -0.2).as_dvec3();
@@ -47,7 +102,6 @@ fn probe(x: Vec3) {
     let axis = (c - light).normalize();
     let cos_max = (1.0 - r * r / (c - light).length_squared()).sqrt();
     let cone = 2.0 * std::f64::consts::PI * (1.0 - cos_max);
-    let (rho, photons) = (0.005f64, 4_000_000u64);
     let (fs, ft) = crate::geometry::tangent_frame(axis);
     let (mut total, mut total2) = (0.0, 0.0);
     let sphere_hit = |o: DVec3, d: DVec3, far: bool| -> Option<DVec3> {
@@ -79,19 +133,11 @@ fn probe(x: Vec3) {
             continue;
         }
         let f = b + d2 * (-b.y / d2.y);
-        if (f - x.as_dvec3()).length() < rho {
+        if (f - centre).length() < rho {
             total += t1 * t2;
             total2 += (t1 * t2) * (t1 * t2);
         }
     }
-    let scale = intensity * cone / photons as f64 / (std::f64::consts::PI * rho * rho);
-    let e_lt = total * scale;
-    let se_lt = (total2 - total * total / photons as f64).max(0.0).sqrt() * scale;
-    let se_sms = se * std::f64::consts::PI / 0.8;
-    let z = (e_sms - e_lt) / (se_sms * se_sms + se_lt * se_lt).sqrt();
-    println!(
-        "{x}: irradiance: manifold {e_sms:.4} (se {se_sms:.4}), light tracing {e_lt:.4} (se {se_lt:.4}), z = {z:.2}"
-    );
-    // Two-sided at 1e-4; the disc's blur (radius 5 mm, quadratic in it) is below the noise here.
-    assert!(z.abs() < 3.89, "z = {z}");
+    let scale = intensity * cone / photons as f64;
+    (total * scale, (total2 - total * total / photons as f64).max(0.0).sqrt() * scale)
 }

@@ -24,14 +24,25 @@
 //! (max_depth: 8, manifold: true)
 //! ```
 //!
-//! Known limit (why it is off by default): near the fold of a caustic (on `point-caustic`, the ring
-//! where the glass sphere's marginal rays cross) the solutions' Newton basins shrink while their
-//! geometry terms diverge, so the estimate is extremely heavy-tailed: with `point-caustic`'s light
-//! made a 0.8 x 0.8 square of the same power, the sphere's shadow measured 0.350 (se 0.055) at 100
-//! samples per pixel and 0.549 (se 0.18) at 800 against the plain path tracer's 0.519 (se 0.020).
-//! Away from the fold it agrees with light tracing (`caustic_tests.rs`) and, on the test scenes of
-//! `tests/suite/manifold.rs`, with BDPT per block.
+//! Known limit (why it is off by default): the estimate is exact but, on a point light's caustic
+//! through a glass sphere, extremely heavy-tailed per pixel. The estimator itself has no measured
+//! bias: against closed-form integrals on a flat glass interface (Fresnel, the radiance scale of
+//! refraction, the area density of the light) and a flat mirror (`analytic_tests.rs`), and against
+//! light tracing on `point-caustic`, both at points off the fold and for the power landing in a
+//! 3 cm disc holding the whole focused caustic, axial peak and fold ring included (1.479, se 0.054,
+//! against 1.476, se 0.001: `caustic_tests.rs`). No Bernoulli estimate reached its cap in those
+//! tests. But that caustic is smaller than a pixel and diverges at its fold (irradiance like
+//! d^(-1/2)) and on its axis while the merging solutions' Newton basins shrink (so the Bernoulli
+//! count, of mean 1/p, grows): over that disc one estimate's standard deviation is 23 times its mean,
+//! more over a pixel, and the pixel mean is usually low and creeps up with the sample count: `point-caustic`'s shadow region measured
+//! 0.26 at 64 and 0.32 at 512 samples per pixel (0.355, se 0.051, at another seed) against BDPT's
+//! 0.497. With the light made a 0.8 x 0.8 square of the same power, the shadow measured 0.350 (se
+//! 0.055) at 100 samples per pixel and 0.549 (se 0.18) at 800 against the plain path tracer's 0.519
+//! (se 0.020). Away from folds it agrees with the plain path tracer and with BDPT per block
+//! (`tests/suite/manifold.rs`).
 //!
+#[cfg(test)]
+mod analytic_tests;
 mod bernoulli;
 pub mod casters;
 #[cfg(test)]

@@ -94,8 +94,27 @@ impl Microfacet {
         dispatch!(self, d => d.sample_wm(wo, u))
     }
 
+    /// A direction reflected about a normal sampled for `wo` on either side of the surface (the
+    /// lower side as the mirror image of the upper), or None when it falls through the surface.
+    pub fn sample_reflection(&self, wo: Vec3, u: Vec2) -> Option<Vec3> {
+        let below = wo.z < 0.0;
+        let wo_up = if below { flip(wo) } else { wo };
+        let wm = self.sample_wm(wo_up, u);
+        let wi_up = 2.0 * wo_up.dot(wm) * wm - wo_up;
+        if wi_up.z <= 0.0 {
+            return None;
+        }
+        Some(if below { flip(wi_up) } else { wi_up })
+    }
+
     /// Inverse of [`Microfacet::sample_wm`].
     pub fn invert_wm(&self, wo: Vec3, wm: Vec3) -> Vec2 {
         dispatch!(self, d => d.invert_wm(wo, wm))
     }
+}
+
+/// Mirrors a direction through the surface plane.
+#[inline]
+pub(super) fn flip(w: Vec3) -> Vec3 {
+    Vec3::new(w.x, w.y, -w.z)
 }

@@ -24,6 +24,7 @@
 //! "beckmann_steel": RoughConductor(roughness: 0.15, reflectance: (0.56, 0.57, 0.58), distribution: Beckmann),
 //! ```
 
+use super::distribution::flip;
 use super::{fresnel::fresnel_schlick, BsdfSample, Ggx, Microfacet, MicrofacetKind};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
@@ -39,12 +40,6 @@ pub struct RoughConductor {
     pub distribution: Microfacet,
     /// Reflectance at normal incidence per channel (Schlick's F0).
     pub reflectance: Rgb,
-}
-
-/// Mirrors a direction through the surface plane, so the configuration below looks like one above.
-#[inline]
-fn flip(w: Vec3) -> Vec3 {
-    Vec3::new(w.x, w.y, -w.z)
 }
 
 impl RoughConductor {
@@ -98,14 +93,7 @@ impl RoughConductor {
             let f = fresnel_schlick(wo.z, self.reflectance) / wi.z.abs();
             return Some(BsdfSample { wi, f, pdf: PdfSolidAngle(1.0), delta: true, eta: 1.0 });
         }
-        let below = wo.z < 0.0;
-        let wo_up = if below { flip(wo) } else { wo };
-        let wm = self.distribution.sample_wm(wo_up, u);
-        let wi_up = 2.0 * wo_up.dot(wm) * wm - wo_up;
-        if wi_up.z <= 0.0 {
-            return None;
-        }
-        let wi = if below { flip(wi_up) } else { wi_up };
+        let wi = self.distribution.sample_reflection(wo, u)?;
         let pdf = self.pdf(wo, wi);
         if !(pdf.0 > 0.0 && pdf.0.is_finite()) {
             return None;

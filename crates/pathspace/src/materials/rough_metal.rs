@@ -20,6 +20,7 @@
 
 use super::metal::default_two_sided;
 use super::metals::{resolve_ior, validate_ior, MetalName};
+use super::distribution::flip;
 use super::{fresnel::fresnel_conductor, BsdfSample, Metal, Microfacet, MicrofacetKind};
 use crate::color::Rgb;
 use crate::measure::PdfSolidAngle;
@@ -39,12 +40,6 @@ pub struct RoughMetal {
     pub k: Rgb,
     /// Whether the back side reflects too.
     pub two_sided: bool,
-}
-
-/// Mirrors a direction through the surface plane.
-#[inline]
-fn flip(w: Vec3) -> Vec3 {
-    Vec3::new(w.x, w.y, -w.z)
 }
 
 impl RoughMetal {
@@ -92,14 +87,7 @@ impl RoughMetal {
         if wo.z == 0.0 || (wo.z < 0.0 && !self.two_sided) {
             return None;
         }
-        let below = wo.z < 0.0;
-        let wo_up = if below { flip(wo) } else { wo };
-        let wm = self.distribution.sample_wm(wo_up, u);
-        let wi_up = 2.0 * wo_up.dot(wm) * wm - wo_up;
-        if wi_up.z <= 0.0 {
-            return None;
-        }
-        let wi = if below { flip(wi_up) } else { wi_up };
+        let wi = self.distribution.sample_reflection(wo, u)?;
         let pdf = self.pdf(wo, wi);
         if !(pdf.0 > 0.0 && pdf.0.is_finite()) {
             return None;

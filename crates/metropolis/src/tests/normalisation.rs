@@ -72,33 +72,5 @@ fn b_refined_by_large_steps_converges_with_less_variance_and_the_image_stays_unb
 /// steps' part (by the bootstrap's b_d they were weighted with) add up to the targets.
 #[test]
 fn kelemen_weights_keep_the_multiplexed_histogram_calibrated() {
-    let (peaks, half) = (Analytic::peaks_1d(10), Analytic::half_zero_1d(10));
-    let targets: [&dyn Target; 2] = [&peaks, &half];
-    let expected: Vec<f64> = peaks.bin_integrals().iter().zip(half.bin_integrals()).map(|(a, b)| a + b).collect();
-    let (w, h) = peaks.film_size();
-    let pixels = (w * h) as u64;
-    let hist: Vec<Vec<f64>> = (0..60u64)
-        .map(|g| {
-            let settings = MltSettings {
-                chains: 24,
-                bootstrap: 2000,
-                mutations_per_pixel: 24_000 / pixels,
-                seed: 4700 + g,
-                kelemen_weights: true,
-                ..Default::default()
-            };
-            let total = settings.total_mutations(pixels);
-            let boot = Bootstrap::new(&targets, &settings).unwrap();
-            let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
-            assert!(result.sums.layers().values().all(|l| l.large_sums.is_some()));
-            let prior = Prior::of(&boot, &settings);
-            result.image(&prior).iter().map(|c| c.y as f64 / pixels as f64).collect()
-        })
-        .collect();
-    let (t2, p) = super::stats::hotelling(&hist, &expected);
-    eprintln!("kelemen: {} bins, 60 renders, T² = {t2:.2}, p = {p:.4}", expected.len());
-    assert!(
-        p >= SIGNIFICANCE,
-        "calibrated histogram with Kelemen's weights differs from the targets: T² = {t2}, p = {p}"
-    );
+    super::starts::multiplexed_histogram_is_calibrated(4700, true);
 }

@@ -67,6 +67,12 @@ fn each_target_gets_floor_or_ceil_of_its_share_of_the_chains() {
 /// test's).
 #[test]
 fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
+    multiplexed_histogram_is_calibrated(700, false);
+}
+
+/// Hotelling's T² of 60 multiplexed renders (seeds from `seed0`, with Kelemen's weights when
+/// `kelemen`) of the peaks and half-zero targets against the sum of their bin integrals.
+pub(super) fn multiplexed_histogram_is_calibrated(seed0: u64, kelemen: bool) {
     let (peaks, half) = (Analytic::peaks_1d(10), Analytic::half_zero_1d(10));
     let targets = [&peaks, &half];
     let expected: Vec<f64> = peaks.bin_integrals().iter().zip(half.bin_integrals()).map(|(a, b)| a + b).collect();
@@ -78,17 +84,22 @@ fn a_multiplexed_render_with_systematic_starts_is_calibrated() {
                 chains: 24,
                 bootstrap: 2000,
                 mutations_per_pixel: 24_000 / pixels,
-                seed: 700 + g,
+                seed: seed0 + g,
+                kelemen_weights: kelemen,
                 ..Default::default()
             };
             let total = settings.total_mutations(pixels);
             let boot = Bootstrap::new(&targets, &settings).unwrap();
             let result = run_chains(&targets, &boot, &settings, 0..settings.chains, total, (w, h)).unwrap();
+            assert!(result.sums.layers().values().all(|l| l.large_sums.is_some() == kelemen));
             result.image(&crate::Prior::of(&boot, &settings)).iter().map(|c| c.y as f64 / pixels as f64).collect()
         })
         .collect();
     let (t2, p) = hotelling(&hist, &expected);
-    eprintln!("multiplexed: {} bins, 60 renders, T² = {t2:.2}, p = {p:.4}", expected.len());
+    eprintln!(
+        "multiplexed (Kelemen's weights {kelemen}): {} bins, 60 renders, T² = {t2:.2}, p = {p:.4}",
+        expected.len()
+    );
     assert!(p >= SIGNIFICANCE, "calibrated histogram differs from the targets: T² = {t2}, p = {p}");
 }
 

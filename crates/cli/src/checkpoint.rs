@@ -9,15 +9,23 @@
 //! Format (version [`VERSION`]): magic `CAUSTCK\n`, the version (u32, little-endian), the body, then
 //! FNV-1a 64 of everything before it (u64, little-endian), so a truncated or corrupt file is refused.
 //! The body is postcard of [`Checkpoint`]: the scene path as given, the fingerprint ((name, value)
-//! pairs: scene file hash, integrator, seed, max depth, resolution, and for Metropolis its target,
-//! chains, bootstrap size, large-step probability, sigma, direct ratio and shard; resuming with any of them
-//! different is refused, naming each difference) and the payload, the library's own resumable state:
+//! pairs: scene file hash, the hash of every other file the scene's load read (meshes, MTL files,
+//! textures, environment maps: [`crate::inputs`], one entry per file, named relative to the scene's
+//! folder), integrator, seed, max depth, resolution, and for Metropolis its target, chains, bootstrap
+//! size, large-step probability, sigma, direct ratio and shard; resuming with any of them different
+//! is refused, naming each difference, so a regenerated texture is named) and the payload, the
+//! library's own resumable state:
 //! [`pathspace::integrators::PassState`] for path tracing and BDPT (the sample range done, its exact
 //! fixed-point sums) or [`metropolis::render::SessionState`] for Metropolis (chain groups with their
 //! exact per-depth splat sums and large-step tallies, statistics and convergence series, every chain's full state, the direct pass's
 //! sample count and exact sums). This file frames them and knows nothing of their layout. The
 //! Metropolis bootstrap is recomputed on resume rather than stored, and the recomputed b is checked
 //! against the stored one.
+//!
+//! The fingerprint is a list of named entries, so adding entries leaves the format (and
+//! [`VERSION`]) as it was: a checkpoint written before the files a scene reads were fingerprinted
+//! resumes a scene that reads none, and for one that does is refused by name (`contents of
+//! sky.exr (FNV-1a) (... here) is not in the checkpoint`), never read as if it covered them.
 
 use crate::mlt::shard::fnv1a;
 use anyhow::{bail, Context, Result};
@@ -179,6 +187,10 @@ mod tests {
         let other = Fingerprint::default().with("seed", 4);
         let e = format!("{:#}", other.check(&back.fingerprint, &p).unwrap_err());
         assert!(e.contains("seed is 4 here but 3 in the checkpoint"), "{e}");
+        // A checkpoint written before the files a scene reads were fingerprinted.
+        let now = back.fingerprint.clone().with(&crate::inputs::entry_name("sky.exr"), "00ff");
+        let e = format!("{:#}", now.check(&back.fingerprint, &p).unwrap_err());
+        assert!(e.contains("contents of sky.exr (FNV-1a) (00ff here) is not in the checkpoint"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod compare;
 pub mod import;
+pub mod inputs;
 pub mod integrator;
 pub mod interrupt;
 pub mod limits;

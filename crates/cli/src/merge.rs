@@ -4,8 +4,8 @@
 //!
 //! The inputs are files and folders ([`inputs`]); a part is recognised by the record beside its
 //! image, and every other file is skipped with the reason printed. A set with a shard missing or
-//! given twice, a shard of another render (scene, size, seed, settings, shard count), sums of the
-//! wrong length, or no part at all is refused, naming the file. Metropolis shards are calibrated by
+//! given twice, a shard of another render (scene, a file the scene reads, size, seed, settings,
+//! shard count), sums of the wrong length, or no part at all is refused, naming the file. Metropolis shards are calibrated by
 //! metropolis's [`metropolis::render::calibrate()`], the function `caustic render` uses; `pt` and
 //! `bdpt` shards add their exact pass sums into the single render's sums
 //! ([`pathspace::integrators::PassSums`]), whose image is the single render's.
@@ -115,7 +115,7 @@ fn mlt_records(parts: &[Part]) -> Result<Vec<(&Path, &ShardRecord)>> {
         match part {
             Part::Mlt(p, rec) => {
                 if let Some(what) = first.difference(rec) {
-                    return Err(foreign(first_path, p, what));
+                    return Err(foreign(first_path, p, &what));
                 }
                 out.push((p.as_path(), rec));
             }
@@ -166,7 +166,7 @@ fn merge_passes(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
     for part in parts {
         match part {
             Part::Passes(p, rec) => match first.difference(rec) {
-                Some(what) => return Err(foreign(first_path, p, what)),
+                Some(what) => return Err(foreign(first_path, p, &what)),
                 None => records.push((p, rec)),
             },
             Part::Mlt(p, _) => {

@@ -249,6 +249,9 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
     if a.integrator != Integrator::Mlt && settings.manifold {
         print = print.with("manifold sampling", true);
     }
+    for (name, hash) in crate::inputs::hashes(&scene)? {
+        print = print.with(&crate::inputs::entry_name(&name), format!("{hash:016x}"));
+    }
     let ckpt_path = checkpoint::path(&a.output);
     if a.resume && a.strategies.is_some() {
         bail!("--strategies cannot be resumed");

@@ -7,7 +7,10 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
+#[path = "common/textured.rs"]
+mod textured;
 use common::{bytes, ok, refused, s, scratch, SCENE};
+use textured::{textured_scratch, write_image};
 
 fn join<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
     [a, b].concat()
@@ -280,5 +283,27 @@ fn checkpoints_of_other_renders_and_damaged_ones_are_refused() {
     // The intact checkpoint still resumes.
     std::fs::write(&ckpt, &good).unwrap();
     ok(&["render", s(&scene), "--time", "0.05", "--resume", "--quiet", "-o", s(&out)]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_checkpoint_is_refused_once_a_file_the_scene_reads_has_changed() {
+    let d = textured_scratch("inputs", 0.5);
+    let scene = d.join("box.ron");
+    let out = d.join("out.exr");
+    ok(&["render", s(&scene), "--time", "0.05", "--quiet", "-o", s(&out)]);
+    let resume = || refused(&["render", s(&scene), "--spp", "100000", "--resume", "-o", s(&out)]);
+    // The texture regenerated with other texels; then the environment map.
+    write_image(&d.join("textures/wood.exr"), 0.25);
+    let e = resume();
+    assert!(e.contains("contents of textures/wood.exr (FNV-1a) is") && e.contains("in the checkpoint"), "{e}");
+    assert!(!e.contains("sky.exr"), "{e}");
+    write_image(&d.join("textures/wood.exr"), 0.5);
+    write_image(&d.join("sky.exr"), 0.25);
+    let e = resume();
+    assert!(e.contains("contents of sky.exr (FNV-1a) is") && !e.contains("wood.exr"), "{e}");
+    // Restored, the checkpoint resumes.
+    write_image(&d.join("sky.exr"), 0.5);
+    ok(&["render", s(&scene), "--spp", "128", "--resume", "--quiet", "-o", s(&out)]);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -5,8 +5,11 @@
 //! shards that cannot split the passes are refused, naming the file.
 
 mod common;
+#[path = "common/textured.rs"]
+mod textured;
 use common::{bytes, ok, refused, s, scratch};
 use std::path::{Path, PathBuf};
+use textured::{textured_scratch, write_image};
 
 /// Three passes of 64 samples per pixel on the 32x24 box.
 const SPP: &str = "192";
@@ -184,4 +187,20 @@ fn corrupt_metropolis_parts_are_refused() {
     }
     let e = refused(&["merge", s(&parts), "-o", o]);
     assert!(e.contains("shard 3 of 1000000000000 is missing"), "{e}");
+}
+
+#[test]
+fn shards_rendered_with_another_texture_are_refused_naming_it() {
+    for integrator in ["pt", "mlt"] {
+        let d = textured_scratch(&format!("shards-inputs-{integrator}"), 0.5);
+        let scene = d.join("box.ron");
+        let p: Vec<PathBuf> = (0..2).map(|i| d.join(format!("part-{i}.exr"))).collect();
+        let spp: &[&str] = if integrator == "pt" { &["--spp", "128"] } else { &[] };
+        render(&scene, integrator, &p[0], &[&["--shard", "0/2"], spp].concat());
+        write_image(&d.join("textures/wood.exr"), 0.25);
+        render(&scene, integrator, &p[1], &[&["--shard", "1/2"], spp].concat());
+        let e = refused(&["merge", s(&p[0]), s(&p[1]), "-o", s(&d.join("m.exr"))]);
+        assert!(e.contains("different renders (contents of textures/wood.exr differs)"), "{integrator}: {e}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

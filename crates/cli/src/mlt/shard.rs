@@ -24,6 +24,10 @@ pub struct ShardRecord {
     pub scene: String,
     /// FNV-1a hash of the scene file's bytes.
     pub scene_hash: u64,
+    /// (name, FNV-1a hash) of every other file the scene's load read ([`crate::inputs`]); empty in
+    /// records written before they were recorded.
+    #[serde(default)]
+    pub inputs: Vec<(String, u64)>,
     /// Image size.
     pub width: u32,
     /// Image size.
@@ -61,10 +65,16 @@ pub struct ShardRecord {
 }
 
 impl ShardRecord {
-    /// The first field in which `o` belongs to another render than this, if any.
-    pub fn difference(&self, o: &ShardRecord) -> Option<&'static str> {
+    /// The first field in which `o` belongs to another render than this, if any (a file the scene
+    /// reads is named).
+    pub fn difference(&self, o: &ShardRecord) -> Option<String> {
+        if self.scene_hash != o.scene_hash {
+            return Some("scene file contents".into());
+        }
+        if let Some(what) = crate::inputs::difference(&self.inputs, &o.inputs) {
+            return Some(what);
+        }
         let checks = [
-            (self.scene_hash == o.scene_hash, "scene file contents"),
             ((self.width, self.height) == (o.width, o.height), "resolution"),
             (self.settings.seed == o.settings.seed, "seed"),
             (self.settings == o.settings, "Metropolis settings"),
@@ -75,7 +85,7 @@ impl ShardRecord {
             (self.direct_spp == o.direct_spp, "direct pass samples"),
             (self.prior == o.prior, "bootstrap normalisation"),
         ];
-        checks.iter().find(|(same, _)| !same).map(|(_, what)| *what)
+        checks.iter().find(|(same, _)| !same).map(|(_, what)| what.to_string())
     }
 }
 
@@ -153,6 +163,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
         prior: session.prior().cloned(),
+        inputs: crate::inputs::hashes(job.scene)?,
     };
     // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
     // record is only ever beside the files it describes.

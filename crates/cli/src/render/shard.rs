@@ -20,6 +20,10 @@ pub struct PassShardRecord {
     pub scene: String,
     /// FNV-1a hash of the scene file's bytes.
     pub scene_hash: u64,
+    /// (name, FNV-1a hash) of every other file the scene's load read ([`crate::inputs`]); empty in
+    /// records written before they were recorded.
+    #[serde(default)]
+    pub inputs: Vec<(String, u64)>,
     /// Image size.
     pub width: u32,
     /// Image size.
@@ -43,10 +47,16 @@ pub struct PassShardRecord {
 }
 
 impl PassShardRecord {
-    /// The first field in which `o` belongs to another render than this, if any.
-    pub fn difference(&self, o: &PassShardRecord) -> Option<&'static str> {
+    /// The first field in which `o` belongs to another render than this, if any (a file the scene
+    /// reads is named).
+    pub fn difference(&self, o: &PassShardRecord) -> Option<String> {
+        if self.scene_hash != o.scene_hash {
+            return Some("scene file contents".into());
+        }
+        if let Some(what) = crate::inputs::difference(&self.inputs, &o.inputs) {
+            return Some(what);
+        }
         let checks = [
-            (self.scene_hash == o.scene_hash, "scene file contents"),
             ((self.width, self.height) == (o.width, o.height), "resolution"),
             (self.integrator == o.integrator, "integrator"),
             (self.seed == o.seed, "seed"),
@@ -55,7 +65,7 @@ impl PassShardRecord {
             (self.pass == o.pass, "pass size"),
             (self.shard.1 == o.shard.1, "shard count"),
         ];
-        checks.iter().find(|(same, _)| !same).map(|(_, what)| *what)
+        checks.iter().find(|(same, _)| !same).map(|(_, what)| what.to_string())
     }
 }
 
@@ -97,6 +107,7 @@ pub(super) fn write(f: &Finished) -> Result<()> {
         shard: f.shard,
         samples: (st.first, st.done),
         dropped: st.sums.dropped(),
+        inputs: crate::inputs::hashes(&s.scene)?,
     };
     let text =
         ron::ser::to_string_pretty(&record, ron::ser::PrettyConfig::default()).context("encoding the shard record")?;

@@ -21,11 +21,14 @@ pub struct LightBuild<'a> {
     pub field: &'a str,
     /// Whether files may lie outside the scene's folder.
     pub allow_outside_paths: bool,
+    /// The files lights have read, for [`crate::scene::Scene::inputs`]: [`LightBuild::file_path`]
+    /// adds each path it gives.
+    pub reads: &'a std::cell::RefCell<Vec<PathBuf>>,
 }
 
 impl LightBuild<'_> {
     /// The path of a file the light's `sub` field names, refused when it leaves the scene's folder
-    /// (unless allowed).
+    /// (unless allowed); the path is recorded as read.
     pub fn file_path(&self, name: &str, sub: &str) -> Result<PathBuf, SceneError> {
         if !self.allow_outside_paths {
             if let Some(reason) = crate::scene::paths::escapes(self.base_dir, Path::new(name)) {
@@ -36,6 +39,8 @@ impl LightBuild<'_> {
                 return Err(SceneError::invalid(self.file, format!("{}.{sub}", self.field), m));
             }
         }
-        Ok(self.base_dir.join(name))
+        let path = self.base_dir.join(name);
+        self.reads.borrow_mut().push(path.clone());
+        Ok(path)
     }
 }

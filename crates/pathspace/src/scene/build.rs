@@ -1,6 +1,6 @@
 //! Assembles a [`Scene`] from shapes, materials and lights.
 
-use super::{RenderSettings, Scene, ShapeInfo};
+use super::{RenderSettings, Scene, SceneInput, ShapeInfo};
 use crate::camera::Camera;
 use crate::color::{is_black, Rgb};
 use crate::geometry::{Geometry, Primitive, Sphere, Triangle};
@@ -28,6 +28,7 @@ pub struct SceneBuilder {
     areas: Vec<PendingArea>,
     other_lights: Vec<Light>,
     dropped_triangles: usize,
+    inputs: Vec<SceneInput>,
 }
 
 impl std::fmt::Debug for SceneBuilder {
@@ -57,6 +58,12 @@ impl SceneBuilder {
     /// Records a warning for [`Scene::warnings`].
     pub fn warn(&mut self, message: String) {
         self.warnings.push(message);
+    }
+
+    /// Records a file the load read, for [`Scene::inputs`] (named relative to `base_dir`, the scene
+    /// file's folder).
+    pub fn record_input(&mut self, base_dir: &std::path::Path, path: &std::path::Path) {
+        self.inputs.push(SceneInput::new(base_dir, path));
     }
 
     fn new_shape(&mut self, material: u32, emission: Rgb, two_sided: bool) -> u32 {
@@ -136,6 +143,8 @@ impl SceneBuilder {
 
     /// Builds the BVH and lights.
     pub fn build(mut self, camera: Camera, settings: RenderSettings) -> Scene {
+        self.inputs.sort();
+        self.inputs.dedup();
         let geometry = Geometry::new(std::mem::take(&mut self.prims));
         let mut lights = Vec::new();
         for a in &self.areas {
@@ -168,6 +177,7 @@ impl SceneBuilder {
             dropped_triangles: self.dropped_triangles,
             sphere,
             environment,
+            inputs: self.inputs,
         }
     }
 }

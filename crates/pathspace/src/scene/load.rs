@@ -118,6 +118,9 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
         let textures = material_textures(m, name, tex_at, &mut cache)?;
         ids.insert(name.as_str(), b.add_textured_material(m.build(), textures));
     }
+    for (path, _) in cache.keys() {
+        b.record_input(base_dir, path);
+    }
     let id = |name: &str| ids.get(name).copied().unwrap_or(0); // names were validated
 
     for (i, s) in d.shapes.iter().enumerate() {
@@ -142,6 +145,7 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
     }
 
     let s2 = (scale * scale) as f32;
+    let light_files = std::cell::RefCell::new(Vec::new());
     for (i, l) in d.lights.iter().enumerate() {
         let field = format!("lights[{i}]");
         let at = crate::lights::LightBuild {
@@ -151,8 +155,12 @@ pub fn build_scene(d: &SceneDesc, base_dir: &Path, file: &str, options: &LoadOpt
             file,
             field: &field,
             allow_outside_paths: options.allow_outside_paths,
+            reads: &light_files,
         };
         b.add_light(l.build(&at)?);
+    }
+    for path in light_files.into_inner() {
+        b.record_input(base_dir, &path);
     }
     let camera = camera(&d.camera, &world).map_err(|m| SceneError::invalid(file, "camera", m))?;
     Ok(b.build(camera, d.render.into()))
@@ -192,6 +200,7 @@ fn add_mesh(
     let at = Origin { file, field };
     let is_ply = Path::new(path).extension().is_some_and(|e| e.eq_ignore_ascii_case("ply"));
     let mode = normals.unwrap_or_default();
+    b.record_input(cx.base_dir, &obj);
     let mut parts: Vec<(Vec<mesh::Tri>, u32, Rgb)> = Vec::new();
     let em = emission.map(rgb);
     let id = |name: &str| cx.ids.get(name).copied().unwrap_or(0); // names were validated
@@ -203,6 +212,9 @@ fn add_mesh(
         parts.push((tris, id(m), em.unwrap_or(Rgb::ZERO)));
     } else {
         let loaded = mesh::load_obj_within(&obj, &xf, material.is_none(), at, budget)?;
+        for mtl in &loaded.mtl_files {
+            b.record_input(cx.base_dir, mtl);
+        }
         match material {
             Some(m) => {
                 // One shape, each model's normals smoothed on its own.

@@ -59,6 +59,8 @@ pub struct Obj {
     pub parts: Vec<Part>,
     /// Its MTL materials (empty when not asked for).
     pub materials: Vec<MtlMaterial>,
+    /// The MTL files read (none when the materials were not asked for).
+    pub mtl_files: Vec<PathBuf>,
 }
 
 /// Where a mesh comes from, for error messages.
@@ -224,7 +226,7 @@ pub fn load_obj_within(
             indexed_triangles(ix, xf).map_err(|r| at.parse(obj, format!("model \"{}\": {r}", model.name)))?;
         parts.push(Part { name: model.name.clone(), triangles, material });
     }
-    Ok(Obj { parts, materials })
+    Ok(Obj { parts, materials, mtl_files })
 }
 
 /// The triangles of an indexed mesh under `xf`, with its normals and texture coordinates when it

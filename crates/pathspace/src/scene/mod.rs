@@ -92,6 +92,29 @@ pub struct Scene {
     pub sphere: crate::lights::SceneSphere,
     /// Indices of the environment lights (environment map, constant), which escaped rays see.
     pub environment: Vec<u32>,
+    /// Every file the load read besides the scene file (meshes, their MTL files, image textures,
+    /// environment maps), each once, sorted by name: what a render's checkpoint and shard records
+    /// must find unchanged.
+    pub inputs: Vec<SceneInput>,
+}
+
+/// A file a scene's load read besides the scene file itself.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct SceneInput {
+    /// Its path relative to the scene file's folder (the same on every machine that holds the
+    /// scene's folder), or the path read when the file lies outside that folder.
+    pub name: String,
+    /// The path it was read from.
+    pub path: std::path::PathBuf,
+}
+
+impl SceneInput {
+    /// The input read from `path`, named relative to the scene's folder `base_dir`.
+    pub fn new(base_dir: &std::path::Path, path: &std::path::Path) -> Self {
+        let rel = path.strip_prefix(base_dir).unwrap_or(path);
+        let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>();
+        Self { name: name.join("/"), path: path.to_path_buf() }
+    }
 }
 
 impl Scene {

@@ -114,3 +114,12 @@ fn the_water_tank_is_closed_and_faces_out() {
         }
     }
 }
+
+#[test]
+fn the_files_each_scene_reads_are_its_inputs() {
+    let names = |s: &Scene| s.inputs.iter().map(|i| i.name.as_str()).collect::<Vec<_>>().join(" ");
+    assert_eq!(names(&load("cornell-diffuse.ron")), "meshes/CornellBox-Original.mtl meshes/CornellBox-Original.obj");
+    assert_eq!(names(&load("textured.ron")), "meshes/wall_quad.ply textures/tiles.png");
+    assert_eq!(names(&load("env-glass.ron")), "sky.exr");
+    assert_eq!(names(&load("cornell-caustics.ron")), "");
+}

@@ -4,7 +4,8 @@
 //! and kept inside it like meshes), `scale` (multiplies every texel, >= 0, default 1), and either
 //! `rotation` (transform steps that must compose to a pure rotation, default none) or `to_world` (a
 //! row-major 4x4 whose upper 3x3 is a rotation; its translation is ignored, the map being at
-//! infinity). The scene's world transform rotates the map with the scene.
+//! infinity). The scene's world transform rotates the map with the scene. The map must fit the
+//! image budget ([`crate::textures::MAX_TEXELS`], checked from its header before it is decoded).
 //!
 //! Mapping: in the map's own frame, texel column x covers phi = atan2(z, x) in [2 pi x / W, 2 pi
 //! (x + 1) / W) and row y covers theta (the angle from +y) in [pi y / H, pi (y + 1) / H): the top row
@@ -200,20 +201,17 @@ impl EnvironmentDesc {
     pub fn build(&self, at: &LightBuild) -> Result<EnvironmentLight, crate::scene::SceneError> {
         let path = at.file_path(&self.file, "file")?;
         let invalid = |m: String| crate::scene::SceneError::invalid(at.file, format!("{}.file", at.field), m);
-        let (w, h, px) =
-            crate::film::read_exr(&path).map_err(|e| invalid(format!("cannot read environment map: {e}")))?;
-        if w == 0 || h == 0 {
-            return Err(invalid(format!("environment map {} has no pixels", path.display())));
-        }
+        let (w, h, px) = crate::textures::read_exr_image(&path)
+            .map_err(|e| invalid(format!("cannot read environment map {}: {e}", path.display())))?;
         if let Some(i) = px.iter().position(|p| !(p.is_finite() && p.min_element() >= 0.0)) {
-            let (x, y) = (i % w as usize, i / w as usize);
+            let (x, y) = (i % w, i / w);
             let m = format!("environment map {} has a negative or non-finite texel at ({x}, {y})", path.display());
             return Err(invalid(m));
         }
         let s = self.scale as f32;
         let texels = px.into_iter().map(|p| p * s).collect();
         let world = orthonormal(transform::linear(&at.world.m) * self.rotation_matrix());
-        Ok(EnvironmentLight::new(texels, w as usize, h as usize, world.as_mat3()))
+        Ok(EnvironmentLight::new(texels, w, h, world.as_mat3()))
     }
 }
 

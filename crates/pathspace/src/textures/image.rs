@@ -11,6 +11,11 @@
 //! roughness reads the stored values linearly ([`TexelEncoding::Linear`]). Palette, grey and
 //! low-bit-depth PNGs are expanded; alpha is ignored. EXR texels are linear as stored.
 //!
+//! Size budget: an image (texture or environment map) may hold at most [`MAX_TEXELS`] = 2^28
+//! texels (16384 x 16384; some 3 GiB as linear RGB, twice that with an environment map's sampling
+//! tables). Its dimensions are read from the PNG or EXR header first, and an image over the budget
+//! is refused, naming the file, before any texel is decoded; a malformed header is an error too.
+//!
 //! ```ron materials
 //! "wood": Diffuse(albedo: Texture((file: "textures/wood.png", wrap: Mirror, uv_scale: (2, 2)))),
 //! "hdr_floor": Diffuse(albedo: Texture((file: "textures/floor.exr", wrap: Clamp))),
@@ -78,11 +83,32 @@ pub fn srgb_decode(c: f32) -> f32 {
     }
 }
 
-/// Decodes a PNG held in `bytes`: (width, height, texels from the top row).
+/// Largest number of texels an image a scene reads may hold: 2^28.
+pub const MAX_TEXELS: u64 = 1 << 28;
+
+/// Refuses dimensions over [`MAX_TEXELS`] or empty ones.
+fn check_size(width: u64, height: u64) -> Result<(), String> {
+    if width == 0 || height == 0 {
+        return Err(format!("the image is empty ({width} x {height} texels)"));
+    }
+    let texels = width.saturating_mul(height);
+    if texels > MAX_TEXELS {
+        return Err(format!(
+            "its header gives {width} x {height} = {texels} texels, over the limit of {MAX_TEXELS} (2^28) texels an image may hold"
+        ));
+    }
+    Ok(())
+}
+
+/// Decodes a PNG held in `bytes`: (width, height, texels from the top row). Its size is checked
+/// against [`MAX_TEXELS`] from the header, before decoding.
 pub fn decode_png(bytes: &[u8], encoding: TexelEncoding) -> Result<(usize, usize, Vec<Rgb>), String> {
-    let mut decoder = png::Decoder::new(bytes);
+    // The decoder's own allocation limit: at most 8 bytes (RGBA, 16 bits) per texel of the budget.
+    let limits = png::Limits { bytes: (MAX_TEXELS * 8) as usize };
+    let mut decoder = png::Decoder::new_with_limits(bytes, limits);
     decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(|e| format!("not a readable PNG: {e}"))?;
+    check_size(reader.info().width as u64, reader.info().height as u64)?;
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).map_err(|e| format!("not a readable PNG: {e}"))?;
     let (w, h) = (info.width as usize, info.height as usize);
@@ -127,16 +153,26 @@ pub fn read_image(path: &Path, encoding: TexelEncoding) -> Result<(usize, usize,
             let bytes = std::fs::read(path).map_err(|e| format!("cannot read: {e}"))?;
             decode_png(&bytes, encoding)
         }
-        Some("exr") => {
-            if !path.is_file() {
-                return Err("cannot read: no such file".into());
-            }
-            let (w, h, px) = crate::film::read_exr(path).map_err(|e| format!("not a readable EXR: {e}"))?;
-            if w == 0 || h == 0 {
-                return Err("the EXR image is empty".into());
-            }
-            Ok((w as usize, h as usize, px))
-        }
+        Some("exr") => read_exr_image(path),
         _ => Err("must end in .png or .exr".into()),
     }
+}
+
+/// Reads the EXR at `path` into (width, height, texels), after checking every layer's size in its
+/// header against [`MAX_TEXELS`].
+pub fn read_exr_image(path: &Path) -> Result<(usize, usize, Vec<Rgb>), String> {
+    if !path.is_file() {
+        return Err("cannot read: no such file".into());
+    }
+    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| format!("not a readable EXR: {e}"))?;
+    for h in &meta.headers {
+        check_size(h.layer_size.width() as u64, h.layer_size.height() as u64)?;
+    }
+    let (w, h, px) = crate::film::read_exr(path).map_err(|e| {
+        // The file is named by the caller.
+        let prefix = format!("{}: ", path.display());
+        format!("not a readable EXR: {}", e.strip_prefix(&prefix).unwrap_or(&e))
+    })?;
+    check_size(w as u64, h as u64)?;
+    Ok((w as usize, h as usize, px))
 }

@@ -32,6 +32,8 @@
 //! "brushed": RoughConductor(roughness: Checker((even: 0.05, odd: 0.4)), reflectance: (0.9, 0.9, 0.9)),
 //! ```
 
+#[cfg(test)]
+mod budget_tests;
 mod bind;
 mod checker;
 mod image;
@@ -40,7 +42,7 @@ mod tests;
 
 pub use bind::{build_texture, ImageCache, MaterialTextures, TextureOrigin, TextureSlot};
 pub use checker::{Checker, CheckerDesc};
-pub use image::{decode_png, srgb_decode, ImageTexture, TexelEncoding};
+pub use image::{decode_png, read_exr_image, srgb_decode, ImageTexture, TexelEncoding, MAX_TEXELS};
 
 use crate::color::Rgb;
 use crate::scene::check::{Check, Checked};

@@ -37,6 +37,7 @@ mod budget_tests;
 mod bind;
 mod checker;
 mod image;
+pub mod parse;
 #[cfg(test)]
 mod tests;
 
@@ -184,9 +185,8 @@ impl TextureDesc {
     }
 }
 
-/// A colour parameter: an RGB triple `(r, g, b)` or a [`TextureDesc`].
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged, expecting = "an RGB triple (r, g, b), Texture((file: \"...\", ...)) or Checker((...))")]
+/// A colour parameter: an RGB triple `(r, g, b)` or a [`TextureDesc`] (read as [`parse`] says).
+#[derive(Clone, Debug)]
 pub enum ColorParam {
     /// A constant.
     Rgb(V3),
@@ -201,8 +201,7 @@ impl From<V3> for ColorParam {
 }
 
 /// A scalar parameter (a roughness): a number or a [`TextureDesc`] (its first channel).
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged, expecting = "a number, Texture((file: \"...\", ...)) or Checker((...))")]
+#[derive(Clone, Debug)]
 pub enum ScalarParam {
     /// A constant.
     Value(f64),

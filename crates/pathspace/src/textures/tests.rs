@@ -206,3 +206,36 @@ fn textured_albedo_keeps_energy() {
         assert!(mean <= 1.0 + 3.72 * se, "directional albedo {mean} +- {se} at uv {uv}, cos {cos}");
     }
 }
+
+#[test]
+fn a_typo_inside_a_texture_is_named_at_its_line_and_column() {
+    let scene = |albedo: &str| {
+        format!(
+            "Scene(\n    camera: (position: (0, 1, 3), look_at: (0, 1, 0)),\n    materials: {{\n        \"m\": Diffuse(albedo: {albedo}),\n    }},\n)"
+        )
+    };
+    let err = |albedo: &str| match crate::scene::load_scene_str(&scene(albedo), std::path::Path::new("."), "t.ron") {
+        Ok(_) => panic!("accepted {albedo}"),
+        Err(e) => e.to_string(),
+    };
+    let e = err("Texture((fiel: \"x.png\"))");
+    assert!(e.starts_with("t.ron:4:"), "{e}");
+    assert!(e.contains("field named `fiel`, expected one of `file`, `wrap`, `uv_scale`, or `uv_offset`"), "{e}");
+    assert!(!e.contains("did not match"), "{e}");
+    let e = err("Checker((even: 0.1, od: 0.9))");
+    assert!(e.starts_with("t.ron:4:") && e.contains("field named `od`") && e.contains("`odd`"), "{e}");
+    let e = err("Textur((file: \"x.png\"))");
+    assert!(e.contains("variant named `Textur`, expected either `Texture` or `Checker`"), "{e}");
+    let e = err("Texture((wrap: Clamp))");
+    assert!(e.contains("`file`") && !e.contains("did not match"), "{e}");
+    // A constant of the wrong shape still gets the general message.
+    let e = err("\"red\"");
+    assert!(e.starts_with("t.ron:4:") && e.contains("expected an RGB triple (r, g, b), Texture("), "{e}");
+    let rough = |r: &str| {
+        let text = scene("(0.5, 0.5, 0.5)")
+            .replace("Diffuse(albedo: (0.5, 0.5, 0.5))", &format!("RoughConductor(roughness: {r})"));
+        crate::scene::load_scene_str(&text, std::path::Path::new("."), "t.ron").unwrap_err().to_string()
+    };
+    let e = rough("Checker((even: 0.1, odd: 0.2, squres: 3))");
+    assert!(e.starts_with("t.ron:4:") && e.contains("field named `squres`"), "{e}");
+}

@@ -32,15 +32,18 @@
 //! "brushed": RoughConductor(roughness: Checker((even: 0.05, odd: 0.4)), reflectance: (0.9, 0.9, 0.9)),
 //! ```
 
+#[cfg(test)]
+mod budget_tests;
 mod bind;
 mod checker;
 mod image;
+pub mod parse;
 #[cfg(test)]
 mod tests;
 
 pub use bind::{build_texture, ImageCache, MaterialTextures, TextureOrigin, TextureSlot};
 pub use checker::{Checker, CheckerDesc};
-pub use image::{decode_png, srgb_decode, ImageTexture, TexelEncoding};
+pub use image::{decode_png, read_exr_image, srgb_decode, ImageTexture, TexelEncoding, MAX_TEXELS};
 
 use crate::color::Rgb;
 use crate::scene::check::{Check, Checked};
@@ -182,9 +185,8 @@ impl TextureDesc {
     }
 }
 
-/// A colour parameter: an RGB triple `(r, g, b)` or a [`TextureDesc`].
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged, expecting = "an RGB triple (r, g, b), Texture((file: \"...\", ...)) or Checker((...))")]
+/// A colour parameter: an RGB triple `(r, g, b)` or a [`TextureDesc`] (read as [`parse`] says).
+#[derive(Clone, Debug)]
 pub enum ColorParam {
     /// A constant.
     Rgb(V3),
@@ -199,8 +201,7 @@ impl From<V3> for ColorParam {
 }
 
 /// A scalar parameter (a roughness): a number or a [`TextureDesc`] (its first channel).
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged, expecting = "a number, Texture((file: \"...\", ...)) or Checker((...))")]
+#[derive(Clone, Debug)]
 pub enum ScalarParam {
     /// A constant.
     Value(f64),

@@ -2,7 +2,7 @@
 //! resumes to the straight render's EXR byte for byte, shards merge into it, the same image comes at
 //! 1 and 2 threads, and a checkpoint of the other estimator is refused.
 
-mod common;
+use crate::common;
 use common::{bytes, ok, refused, s, scratch};
 
 #[test]

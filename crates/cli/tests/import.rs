@@ -3,10 +3,10 @@
 //! real scenes (their documented warnings; pt, bdpt and mlt at tiny counts), and the imported Bitterli
 //! Cornell box against the same box written by hand, within noise.
 //!
-//! `CAUSTIC_BLESS=1 cargo test --release -p caustic --test import` rewrites the expected RON files
-//! (then read the diff: it is the review).
+//! `CAUSTIC_BLESS=1 cargo test --release -p caustic --test cli-tests import::` rewrites the expected
+//! RON files (then read the diff: it is the review).
 
-mod common;
+use crate::common;
 
 use caustic::import::import;
 use common::{bytes, ok, refused, s};

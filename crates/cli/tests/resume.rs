@@ -6,7 +6,7 @@ use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod common;
+use crate::common;
 use common::{bytes, ok, refused, s, scratch, SCENE};
 
 fn join<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {

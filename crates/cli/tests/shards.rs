@@ -4,7 +4,7 @@
 //! parts' names; a missing, duplicated, foreign or truncated part, a folder without parts and
 //! shards that cannot split the passes are refused, naming the file.
 
-mod common;
+use crate::common;
 use common::{bytes, ok, refused, s, scratch};
 use std::path::{Path, PathBuf};
 

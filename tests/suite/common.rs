@@ -12,7 +12,9 @@ use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use rayon::prelude::*;
 
 mod mlt;
+mod shared;
 pub use mlt::{mlt_chains_image, mlt_run_stats, mlt_session};
+pub use shared::{shared_batch_stats, shared_pixel_stats};
 
 /// Two triangles of the unit square [-1, 1]² in z = 0 (facing +z) under `m`.
 pub fn rect(m: Mat4) -> Vec<([Vec3; 3], Option<[Vec3; 3]>)> {

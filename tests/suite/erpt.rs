@@ -2,7 +2,7 @@
 //! pixel, on the diffuse box and the caustic box (tolerance from independent renders and the
 //! reference's own variance); and the same image at any thread count and through a checkpoint.
 
-use crate::common::{assert_blocks_agree, batch_stats, cornell, mlt_session, CornellExtras};
+use crate::common::{assert_blocks_agree, cornell, mlt_session, shared_batch_stats, CornellExtras};
 use crate::ALPHA;
 use glam::Mat4;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState};
@@ -29,7 +29,7 @@ fn settings(mpp: u64, seed: u64) -> MltSettings {
 /// path-traced reference in 2x2 blocks.
 fn check_against_the_path_tracer(what: &str, scene: &Scene) {
     let pt = PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } };
-    let reference = batch_stats(scene, &pt, 256, 40, 9);
+    let reference = shared_batch_stats(scene, &pt, 256, 40, 9);
     let images: Vec<Vec<Rgb>> = (0..16u64)
         .map(|k| {
             let session = mlt_session(scene, MltTarget::Multiplexed, DEPTH, &settings(1024, 300 + k), true);

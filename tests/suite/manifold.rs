@@ -3,7 +3,9 @@
 //! manifold chains and the path tracer's own light hits counts every path once; and on
 //! `point-caustic` the caustic the plain path tracer cannot render.
 
-use crate::common::{assert_agree, batch_stats, cornell, mean_luminance, pixel_stats, CornellExtras, PixelStats};
+use crate::common::{
+    assert_agree, batch_stats, cornell, mean_luminance, pixel_stats, shared_batch_stats, CornellExtras, PixelStats,
+};
 use crate::point_caustic::{masked, scene as point_caustic, shadow_mask};
 use crate::ALPHA;
 use glam::Mat4;
@@ -98,7 +100,7 @@ fn manifold_sampling_renders_the_point_light_caustic() {
     let mask = shadow_mask(&scene);
     let plain = masked(&pixel_stats(&scene, &pt(8, ManifoldSettings::default()), 64, 51), &mask);
     let sms = masked(&pixel_stats(&scene, &pt(8, ManifoldSettings::on()), 64, 52), &mask);
-    let bd = masked(&batch_stats(&scene, &bdpt(8), 8, 40, 53), &mask);
+    let bd = masked(&shared_batch_stats(&scene, &bdpt(8), 8, 40, 53), &mask);
     println!(
         "caustic region: pt {:.4}, pt + manifold {:.4} (se {:.1e}), bdpt {:.4} (se {:.1e})",
         plain.0, sms.0, sms.1, bd.0, bd.1
@@ -118,7 +120,7 @@ fn manifold_sampling_agrees_with_bdpt_on_the_point_light_caustic() {
     let mask = shadow_mask(&scene);
     let sms_stats: PixelStats = pixel_stats(&scene, &pt(8, ManifoldSettings::on()), 4096, 52);
     let sms = masked(&sms_stats, &mask);
-    let bd_stats = batch_stats(&scene, &bdpt(8), 8, 40, 53);
+    let bd_stats = shared_batch_stats(&scene, &bdpt(8), 8, 40, 53);
     let bd = masked(&bd_stats, &mask);
     let z = mean_z(sms, bd);
     println!(

@@ -3,7 +3,7 @@
 //! tracing, the one strategy that can sample it.
 
 use crate::bdpt::Strategies;
-use crate::common::{assert_agree, batch_stats, pixel_stats, PixelStats};
+use crate::common::{assert_agree, batch_stats, pixel_stats, shared_batch_stats, PixelStats};
 use crate::ALPHA;
 use glam::{DVec3, Vec2};
 use pathspace::geometry::spawn_ray_between;
@@ -68,7 +68,7 @@ fn the_path_tracer_misses_the_caustic_and_bdpt_finds_it() {
     let pt = PathTracer { settings: PtSettings { max_depth: 8, ..PtSettings::default() } };
     let (pt_mean, pt_se) = masked(&pixel_stats(&scene, &pt, 512, 2), &mask);
     let bd = Bdpt { settings: BdptSettings { max_depth: 8 } };
-    let (bd_mean, bd_se) = masked(&batch_stats(&scene, &bd, 8, 40, 3), &mask);
+    let (bd_mean, bd_se) = masked(&shared_batch_stats(&scene, &bd, 8, 40, 3), &mask);
     println!(
         "caustic region: pt {pt_mean:.4} (se {pt_se:.1e}), bdpt {bd_mean:.4} (se {bd_se:.1e}) over {count} pixels"
     );
@@ -85,7 +85,7 @@ fn bdpt_caustic_matches_light_tracing() {
     let mask = shadow_mask(&scene);
     let bdpt = Bdpt { settings: BdptSettings { max_depth: 8 } };
     let light_tracing = Strategies { bdpt, keep: |_, t| t == 1, weighted: false };
-    let a = batch_stats(&scene, &bdpt, 8, 40, 3);
+    let a = shared_batch_stats(&scene, &bdpt, 8, 40, 3);
     let b = batch_stats(&scene, &light_tracing, 8, 40, 4);
     // Compare inside the shadow only: elsewhere the camera sees the floor through the sphere, which
     // light tracing cannot connect to.

@@ -2,7 +2,9 @@
 //! numbers (full bidirectional, one multiplexed strategy per depth, or unidirectional) gives an
 //! unbiased image when its splats are averaged and scaled by the pixel count.
 
-use crate::common::{assert_agree, cornell, mean_luminance, pixel_stats, CornellExtras, PixelStats};
+use crate::common::{
+    assert_agree, cornell, mean_luminance, pixel_stats, shared_pixel_stats, CornellExtras, PixelStats,
+};
 use crate::ALPHA;
 use glam::{DVec3, Mat4};
 use metropolis::{CHAIN_PATHS, DIRECT_PATHS};
@@ -64,7 +66,7 @@ fn scene() -> Scene {
 
 fn reference(scene: &Scene) -> PixelStats {
     let pt = PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } };
-    pixel_stats(scene, &pt, 20_000, 5).blocks(2)
+    shared_pixel_stats(scene, &pt, 20_000, 5).blocks(2)
 }
 
 #[test]

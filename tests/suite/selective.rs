@@ -3,7 +3,7 @@
 //! the reference's own variance); the same image at any thread count; and resume, time budgets and
 //! shards refused before anything renders.
 
-use crate::common::{assert_blocks_agree, batch_stats, cornell, mlt_session, CornellExtras};
+use crate::common::{assert_blocks_agree, cornell, mlt_session, shared_batch_stats, CornellExtras};
 use crate::ALPHA;
 use glam::Mat4;
 use metropolis::render::{Budget, Session, SessionConfig, Shard};
@@ -35,7 +35,7 @@ fn settings(mpp: u64, seed: u64) -> MltSettings {
 /// against a long path-traced reference in 2x2 blocks.
 fn check_against_the_path_tracer(what: &str, scene: &Scene) {
     let pt = PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } };
-    let reference = batch_stats(scene, &pt, 256, 40, 9);
+    let reference = shared_batch_stats(scene, &pt, 256, 40, 9);
     let mut shares = Running::default();
     let images: Vec<Vec<Rgb>> = (0..16u64)
         .map(|k| {

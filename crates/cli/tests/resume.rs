@@ -6,11 +6,9 @@ use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod common;
-#[path = "common/textured.rs"]
-mod textured;
+use crate::common;
 use common::{bytes, ok, refused, s, scratch, SCENE};
-use textured::{textured_scratch, write_image};
+use common::textured::{textured_scratch, write_image};
 
 fn join<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
     [a, b].concat()

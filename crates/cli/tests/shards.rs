@@ -4,12 +4,10 @@
 //! parts' names; a missing, duplicated, foreign or truncated part, a folder without parts and
 //! shards that cannot split the passes are refused, naming the file.
 
-mod common;
-#[path = "common/textured.rs"]
-mod textured;
+use crate::common;
 use common::{bytes, ok, refused, s, scratch};
 use std::path::{Path, PathBuf};
-use textured::{textured_scratch, write_image};
+use common::textured::{textured_scratch, write_image};
 
 /// Three passes of 64 samples per pixel on the 32x24 box.
 const SPP: &str = "192";

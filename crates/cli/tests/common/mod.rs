@@ -1,6 +1,8 @@
 //! What several command-line tests share: a small scene, a scratch folder holding it, and running
 //! the binary.
 
+pub mod textured;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -1,6 +1,6 @@
 //! A scene that reads files besides its RON (a texture and an environment map), for the tests of
 //! what a render's checkpoint and shard records fingerprint. Included by the tests that use it
-//! (`#[path]`), beside `common`.
+//! (a module of `common`).
 
 use crate::common::{scratch, SCENE};
 use std::path::{Path, PathBuf};

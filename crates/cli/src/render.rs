@@ -70,11 +70,12 @@ pub struct RenderArgs {
     /// `--time` more seconds. Every setting that shapes the image must be the checkpoint's.
     #[arg(long)]
     pub resume: bool,
-    /// Path tracer and BDPT: sample caustics through mirrors and glass by specular manifold sampling
-    /// (overrides the scene's `render.manifold`).
+    /// Sample caustics through mirrors and glass by specular manifold sampling (overrides the
+    /// scene's `render.manifold`); with `--integrator mlt` its paths leave the chains for the
+    /// per-pixel direct pass.
     #[arg(long, conflicts_with = "no_manifold")]
     pub manifold: bool,
-    /// Path tracer and BDPT: no specular manifold sampling (overrides the scene's `render.manifold`).
+    /// No specular manifold sampling (overrides the scene's `render.manifold`).
     #[arg(long)]
     pub no_manifold: bool,
     /// Metropolis settings.
@@ -246,7 +247,7 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     let scene_bytes = std::fs::read(&a.scene).with_context(|| format!("cannot read {}", a.scene.display()))?;
     let mut print = fingerprint(a, &scene_bytes, settings.seed, settings.max_depth, w, h);
-    if a.integrator != Integrator::Mlt && settings.manifold {
+    if settings.manifold {
         print = print.with("manifold sampling", true);
     }
     let ckpt_path = checkpoint::path(&a.output);
@@ -338,6 +339,7 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
         scene_path: &a.scene,
         max_depth: settings.max_depth,
         seed: settings.seed,
+        manifold: settings.manifold,
         time,
         output: &a.output,
         shard: a.mlt.shard.is_some(),

@@ -27,15 +27,22 @@
 //! fixed point ([`SplatSums`]), so the image depends on the final sample count alone: not on the
 //! thread count, nor on how the samples were grouped into steps (rounds of a `--time` render, of a
 //! mutation count, or of a resumed render).
+//!
+//! With manifold sampling on ([`DirectPass::with_manifold`]), each sample also renders the paths
+//! specular manifold sampling covers, which the chains then leave out
+//! ([`render::manifold`](crate::render::manifold)): after the path tracer's numbers, the same sample
+//! stream drives a camera subpath with the manifold estimate at its non-specular vertices, and the
+//! sample is the sum of both.
 
 use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
 use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
-use serde::{Deserialize, Serialize};
 use pathspace::scene::Scene;
+use serde::{Deserialize, Serialize};
 
 /// Shortest path, in scattering events, that the chains carry: every shorter path has a specular
 /// prefix and is the direct pass's.
@@ -80,19 +87,28 @@ pub struct DirectPass {
     spp: u32,
     seed: u64,
     max_depth: u32,
+    /// Manifold sampling: its class is rendered here too when on.
+    manifold: ManifoldSettings,
 }
 
 impl DirectPass {
     /// An empty pass over `scene`'s image for a render with `seed` and `max_depth`.
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
         let (w, h) = (scene.camera.width, scene.camera.height);
-        Self { sums: SplatSums::new(w, h), squares: SplatSums::new(w, h), spp: 0, seed, max_depth }
+        let (sums, squares, manifold) = (SplatSums::new(w, h), SplatSums::new(w, h), ManifoldSettings::off());
+        Self { sums, squares, spp: 0, seed, max_depth, manifold }
+    }
+
+    /// This pass also rendering the class of paths manifold sampling covers under `manifold` (when
+    /// on), which the chains' targets then leave out.
+    pub fn with_manifold(self, manifold: ManifoldSettings) -> Self {
+        Self { manifold, ..self }
     }
 
     /// A pass restored from its state (a checkpoint).
     pub fn from_state(state: DirectState, seed: u64, max_depth: u32) -> Self {
         let DirectState { spp, sums, squares } = state;
-        Self { sums, squares, spp, seed, max_depth }
+        Self { sums, squares, spp, seed, max_depth, manifold: ManifoldSettings::off() }
     }
 
     /// The pass's resumable state.
@@ -118,6 +134,7 @@ impl DirectPass {
             return Some(RayStats::default());
         }
         let est = direct_estimator(self.max_depth);
+        let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
         let (first, count) = (self.spp, target - self.spp);
         let (w, h, seed) = (self.sums.width(), self.sums.height(), self.seed);
         let (step, step_squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
@@ -134,6 +151,11 @@ impl DirectPass {
                         out.rays = RayStats::default();
                         out.splats.clear();
                         est.estimate(scene, x, y, &mut sampler, &mut out);
+                        if let Some(class) = &class {
+                            let direct = out.value;
+                            class.estimate(scene, x, y, &mut sampler, &mut out);
+                            out.value += direct;
+                        }
                         rays += out.rays;
                         step.add(centre, out.value);
                         step_squares.add(centre, out.value * out.value * SQUARE_SCALE);

@@ -16,7 +16,7 @@ pub fn mlt_session<'a>(
     direct_pass: bool,
 ) -> metropolis::render::Session<'a> {
     use metropolis::render::{Budget, Session, SessionConfig};
-    let config = SessionConfig { settings: *settings, target: kind, max_depth, shard: None, direct_pass };
+    let config = SessionConfig { target: kind, shard: None, direct_pass, ..SessionConfig::new(*settings, max_depth) };
     let total = settings.total_mutations(scene.camera.width as u64 * scene.camera.height as u64);
     Session::render(scene, config, Budget::Mutations(total)).expect("a valid render")
 }

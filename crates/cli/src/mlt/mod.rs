@@ -150,6 +150,9 @@ pub struct Job<'a> {
     pub max_depth: u32,
     /// Seed.
     pub seed: u64,
+    /// Specular manifold sampling (the scene's `render.manifold` with the command line's override):
+    /// its class leaves the chains for the direct pass.
+    pub manifold: bool,
     /// Time budget instead of a mutation count.
     pub time: Option<Duration>,
     /// Output EXR.
@@ -241,7 +244,8 @@ fn config(job: &Job, a: &MltArgs) -> Result<SessionConfig> {
     if job.time.is_none() && a.mutations_per_pixel == 0 {
         bail!("--mutations-per-pixel must be at least 1");
     }
-    Ok(SessionConfig { settings, target: a.mlt_target, max_depth: job.max_depth, shard, direct_pass: true })
+    let manifold = metropolis::render::manifold::settings(job.manifold);
+    Ok(SessionConfig { settings, target: a.mlt_target, max_depth: job.max_depth, shard, direct_pass: true, manifold })
 }
 
 /// Runs the Metropolis render.

@@ -58,6 +58,9 @@ pub struct ShardRecord {
     /// redistribution).
     #[serde(default)]
     pub prior: Option<Prior>,
+    /// Specular manifold sampling on: its class is in shard 0's direct pass, not in the chains.
+    #[serde(default)]
+    pub manifold: bool,
 }
 
 impl ShardRecord {
@@ -74,6 +77,7 @@ impl ShardRecord {
             (self.shard.1 == o.shard.1, "shard count"),
             (self.direct_spp == o.direct_spp, "direct pass samples"),
             (self.prior == o.prior, "bootstrap normalisation"),
+            (self.manifold == o.manifold, "manifold sampling"),
         ];
         checks.iter().find(|(same, _)| !same).map(|(_, what)| *what)
     }
@@ -153,6 +157,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         direct_spp: metropolis::direct_spp_for(config.settings.direct_ratio, session.all_mutations(), job.pixels()),
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
         prior: session.prior().cloned(),
+        manifold: config.manifold.enabled,
     };
     // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
     // record is only ever beside the files it describes.

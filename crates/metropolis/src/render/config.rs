@@ -4,6 +4,7 @@
 
 use super::targets::MltTarget;
 use crate::settings::MltSettings;
+use pathspace::integrators::manifold::ManifoldSettings;
 use std::ops::Range;
 
 /// Independent groups of chains of a render (or of a shard), for R-hat and the error image.
@@ -58,6 +59,9 @@ pub struct SessionConfig {
     /// Whether the render has a direct pass (true for every image; false renders the chains'
     /// paths alone, e.g. to test them).
     pub direct_pass: bool,
+    /// Specular manifold sampling (default off): when on, its class of paths leaves the chains and
+    /// the direct pass renders it ([`super::manifold`]).
+    pub manifold: ManifoldSettings,
 }
 
 /// The bytes a render needs, by buffer (upper bounds).
@@ -91,7 +95,14 @@ pub fn chain_bytes(max_depth: u32) -> u64 {
 impl SessionConfig {
     /// A render of `settings` on the default target, to depth `max_depth`, unsharded.
     pub fn new(settings: MltSettings, max_depth: u32) -> Self {
-        Self { settings, target: MltTarget::default(), max_depth, shard: None, direct_pass: true }
+        Self {
+            settings,
+            target: MltTarget::default(),
+            max_depth,
+            shard: None,
+            direct_pass: true,
+            manifold: ManifoldSettings::off(),
+        }
     }
 
     /// The chains this process runs.

@@ -2,6 +2,8 @@
 //! runs one render (or one shard of it) from the bootstrap to the calibrated image.
 //!
 //! - [`targets`]: the evaluators the chains explore ([`MltTarget`], [`render_targets`]);
+//! - [`manifold`]: the paths specular manifold sampling renders, left out of the chains and
+//!   rendered per pixel by the direct pass;
 //! - [`config`]: what a session is built from ([`SessionConfig`], [`Shard`]), its chain groups and
 //!   its memory estimate;
 //! - [`schedule`]: the rounds ([`Budget`], [`Plan`], [`rounds_for`]), a function of the total alone;
@@ -44,6 +46,7 @@ pub mod calibrate;
 pub mod config;
 pub mod diagnostics;
 mod erpt_run;
+pub mod manifold;
 mod outputs;
 pub mod schedule;
 pub mod selective;
@@ -61,4 +64,4 @@ pub use diagnostics::Diagnostics;
 pub use schedule::{rounds_for, Budget, Plan, Schedule};
 pub use session::{Observer, Session, Unobserved};
 pub use state::{GroupState, SessionState};
-pub use targets::{render_targets, MltTarget, RenderTarget};
+pub use targets::{render_targets, render_targets_outside, MltTarget, RenderTarget};

@@ -14,6 +14,8 @@
 //! estimator with next-event estimation renders them with far less noise per unit of time than
 //! chains would, and keeps them out of the bootstrap's b.
 //!
+//! With manifold sampling on, the targets leave out the paths it renders ([`super::manifold`]).
+//!
 //! Settings come from the command line (`--mlt-target multiplexed|bdpt|pt`, `--max-depth`); a scene
 //! needs nothing extra.
 
@@ -22,7 +24,8 @@ use crate::direct::{CHAIN_MIN_DEPTH, CHAIN_PATHS};
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
-use pathspace::integrators::bdpt::{evaluate_full_from, evaluate_strategy, BdptSettings, PathContribution};
+use pathspace::integrators::bdpt::{BdptSettings, PathContribution};
+use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::pt::{self, PtSettings};
 use pathspace::sampling::Sampler;
 use pathspace::scene::Scene;
@@ -95,6 +98,8 @@ pub struct RenderTarget<'a> {
     /// Selective Metropolisation's thresholds: when set, the target is the excess of every splat over
     /// its pixel's threshold ([`super::selective`]).
     threshold: Option<Arc<Thresholds>>,
+    /// Manifold sampling: its class is left out when on ([`super::manifold`]).
+    manifold: ManifoldSettings,
 }
 
 impl RenderTarget<'_> {
@@ -119,8 +124,8 @@ impl RenderTarget<'_> {
     /// The whole evaluation, ignoring any threshold (what the selective pilot and base pass see).
     pub fn evaluate_whole(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let c: PathContribution = match self.kind {
-            Kind::Strategy(depth) => evaluate_strategy(self.scene, depth, None, CHAIN_PATHS, sampler),
-            Kind::Full(settings) => evaluate_full_from(self.scene, &settings, CHAIN_MIN_DEPTH, CHAIN_PATHS, sampler),
+            Kind::Strategy(depth) => super::manifold::strategy(self.scene, depth, &self.manifold, sampler),
+            Kind::Full(settings) => super::manifold::full(self.scene, &settings, &self.manifold, sampler),
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
         };
         Evaluation { f: c.contribution, splats: c.splats }
@@ -131,7 +136,19 @@ impl RenderTarget<'_> {
 /// events: one per depth for the multiplexed target, else one. Empty when `max_depth` is below
 /// [`CHAIN_MIN_DEPTH`].
 pub fn render_targets(scene: &Scene, kind: MltTarget, max_depth: u32) -> Vec<RenderTarget<'_>> {
-    let make = |kind| RenderTarget { scene, kind, threshold: None };
+    render_targets_outside(scene, kind, max_depth, &ManifoldSettings::off())
+}
+
+/// [`render_targets`] without the paths manifold sampling renders under `manifold`
+/// ([`super::manifold`]; the `pt` target keeps them and is refused by the session when it is on).
+pub fn render_targets_outside<'a>(
+    scene: &'a Scene,
+    kind: MltTarget,
+    max_depth: u32,
+    manifold: &ManifoldSettings,
+) -> Vec<RenderTarget<'a>> {
+    let manifold = *manifold;
+    let make = |kind| RenderTarget { scene, kind, threshold: None, manifold };
     if max_depth < CHAIN_MIN_DEPTH {
         return Vec::new();
     }

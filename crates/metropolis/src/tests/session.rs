@@ -1,6 +1,7 @@
 //! The render session on a tiny scene: a render stopped between rounds and resumed from its
 //! (serialised) state, and a render split into shards and merged, give the image of one straight
-//! render bit for bit.
+//! render bit for bit; with manifold sampling on too (its class in the direct pass), where the image
+//! is also the same at one and two threads.
 
 use crate::render::{calibrate, Budget, Observer, Session, SessionConfig, SessionState, Shard, Unobserved};
 use crate::{MltSettings, TargetSums};
@@ -18,6 +19,26 @@ fn scene() -> Scene {
         ],
     )"#;
     pathspace::scene::load_scene_str(text, std::path::Path::new("."), "test").unwrap()
+}
+
+/// The box with a glass sphere casting a caustic on the floor: the manifold class is not empty.
+fn caster_scene() -> Scene {
+    let text = r#"Scene(
+        camera: (position: (0, 1, 3.6), look_at: (0, 1, 0), resolution: (8, 6)),
+        materials: { "white": Diffuse(albedo: (0.7, 0.7, 0.7)), "glass": Glass(ior: 1.5) },
+        shapes: [
+            Rect(transform: [RotateX(-90)], material: "white"),
+            Rect(transform: [Translate((0, 1, -1))], material: "white"),
+            Sphere(center: (0, 0.5, 0), radius: 0.4, material: "glass"),
+            Rect(transform: [Scale(0.2), RotateX(90), Translate((0, 1.9, 0))], material: "white",
+                 emission: (10, 10, 10)),
+        ],
+    )"#;
+    pathspace::scene::load_scene_str(text, std::path::Path::new("."), "test").unwrap()
+}
+
+fn manifold_config() -> SessionConfig {
+    SessionConfig { manifold: crate::render::manifold::settings(true), ..config() }
 }
 
 fn config() -> SessionConfig {
@@ -42,17 +63,40 @@ impl Observer for StopAfter {
 
 #[test]
 fn a_stopped_and_resumed_session_gives_the_straight_image() {
-    let scene = scene();
-    let straight = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    resumed_of(&scene(), config());
+}
+
+#[test]
+fn with_manifold_sampling_the_session_resumes_merges_and_ignores_the_thread_count() {
+    let scene = caster_scene();
+    let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let image = |n: usize| {
+        pool(n).install(|| Session::render(&scene, manifold_config(), Budget::Mutations(TOTAL)).unwrap().image())
+    };
+    let one = image(1);
+    assert!(one == image(2), "1 and 2 threads differ");
+    // The class is in the direct pass and out of the chains: switching it on changes both.
+    let plain = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    let with = Session::render(&scene, manifold_config(), Budget::Mutations(TOTAL)).unwrap();
+    let b = |s: &Session| s.bootstrap().unwrap().b.mean;
+    assert!(plain.direct().sums() != with.direct().sums(), "the direct pass renders the class");
+    assert!(b(&with) < b(&plain), "the chains leave the class out: {} vs {}", b(&with), b(&plain));
+    resumed_of(&scene, manifold_config());
+    merged_shards_on(&scene, manifold_config());
+}
+
+fn resumed_of(scene: &Scene, config: SessionConfig) {
+    let config = || config;
+    let straight = Session::render(scene, config(), Budget::Mutations(TOTAL)).unwrap();
     assert!(straight.is_complete() && !straight.interrupted());
-    let mut first = Session::new(&scene, config()).unwrap();
+    let mut first = Session::new(scene, config()).unwrap();
     first.start(Budget::Mutations(TOTAL), None).unwrap();
     let Ok(()) = first.run(&mut StopAfter(3));
     assert!(first.interrupted() && first.rounds_done() == 3);
     let bytes = postcard::to_stdvec(&first.state().unwrap()).unwrap();
     let state: SessionState = postcard::from_bytes(&bytes).unwrap();
     assert_eq!(state, first.state().unwrap());
-    let mut resumed = Session::new(&scene, config()).unwrap();
+    let mut resumed = Session::new(scene, config()).unwrap();
     resumed.start(Budget::Mutations(TOTAL), Some(&state)).unwrap();
     let Ok(()) = resumed.run(&mut Unobserved);
     assert_eq!(resumed.rounds_done(), straight.rounds_done());
@@ -76,15 +120,18 @@ fn merged_shards_with_kelemen_weights_give_the_unsharded_image() {
 }
 
 fn merged_shards_of(config: SessionConfig) {
+    merged_shards_on(&scene(), config);
+}
+
+fn merged_shards_on(scene: &Scene, config: SessionConfig) {
     let config = || config;
-    let scene = scene();
-    let whole = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    let whole = Session::render(scene, config(), Budget::Mutations(TOTAL)).unwrap();
     let mut sums = TargetSums::new(8, 6);
     let mut mutations = 0;
     let mut direct = None;
     for index in 0..3 {
         let c = SessionConfig { shard: Some(Shard { index, count: 3 }), ..config() };
-        let s = Session::render(&scene, c, Budget::Mutations(TOTAL)).unwrap();
+        let s = Session::render(scene, c, Budget::Mutations(TOTAL)).unwrap();
         let r = s.chains_result();
         sums.merge(&r.sums);
         mutations += r.mutations;

@@ -12,19 +12,22 @@
 //! their strategies, so their MIS weights still sum to one, and each class path is counted once.
 //!
 //! The pixel estimator is [`ManifoldBdpt`]; with manifold sampling off, or in a scene without
-//! casters, it is [`Bdpt`] itself (the same numbers, the same image). The scene switch is the
+//! casters, it is [`Bdpt`] itself (the same numbers, the same image). [`ManifoldClass`] renders the
+//! class alone (a camera subpath and the manifold estimate at its non-delta vertices), for a render
+//! whose other estimators leave the class out with [`evaluate_strategy_outside`](super::evaluate_strategy_outside)
+//! or [`evaluate_full_outside`](super::evaluate_full_outside), as the Metropolis chains do. The scene switch is the
 //! `render:` block's `manifold` (the command line's `--manifold` and `--no-manifold` override it):
 //!
 //! ```ron render
 //! (max_depth: 8, manifold: true)
 //! ```
 
-use super::{Bdpt, Vertex};
+use super::{camera_subpath, Bdpt, Vertex};
 use crate::color::Rgb;
 use crate::integrators::manifold::{self, ManifoldSettings};
 use crate::integrators::{PixelEstimator, RayStats, SampleOutput, ShadingPoint};
 use crate::materials::{Material, TransportMode};
-use crate::sampling::Sampler;
+use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
 
 /// BDPT with the manifold class rendered by specular manifold sampling.
@@ -39,6 +42,39 @@ pub struct ManifoldBdpt {
 impl PixelEstimator for ManifoldBdpt {
     fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
         self.bdpt.estimate_partitioned(scene, (x, y), sampler, out, self.manifold);
+    }
+}
+
+/// The manifold class alone, per pixel: a camera subpath of up to `max_depth` vertices (the same
+/// walk as BDPT's, without Russian roulette) and the manifold estimate at each of its non-delta
+/// surface vertices, for every chain length that keeps the path within `max_depth` scattering
+/// events. Its mean is the light of exactly the paths [`in_class`] assigns to manifold sampling, so
+/// added to an estimator that leaves them out it gives the whole image. Zero when manifold sampling
+/// is off or the scene has no casters (it then draws no numbers).
+#[derive(Clone, Copy, Debug)]
+pub struct ManifoldClass {
+    /// Longest path, in scattering events.
+    pub max_depth: u32,
+    /// Manifold sampling settings.
+    pub manifold: ManifoldSettings,
+}
+
+impl PixelEstimator for ManifoldClass {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
+        out.value = Rgb::ZERO;
+        if longest_chain(scene, &self.manifold) == 0 {
+            return;
+        }
+        sampler.start_stream(Stream::Camera);
+        let (raster, weight) = scene.camera.filter.sample_raster(x, y, sampler.next_2d());
+        let mut camera = Vec::with_capacity(self.max_depth as usize);
+        let max_depth = self.max_depth as usize;
+        out.value = if camera_subpath(scene, raster, sampler, max_depth, &mut camera, &mut out.rays) {
+            camera_estimates(scene, &self.manifold, &camera, max_depth, sampler, &mut out.rays) * weight
+        } else {
+            // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
+            Rgb::splat(f32::NAN)
+        };
     }
 }
 

@@ -27,12 +27,13 @@ mod walk;
 mod worker;
 
 pub use connect::{connect, Connection};
-pub use manifold::ManifoldBdpt;
+pub use manifold::{ManifoldBdpt, ManifoldClass};
 pub use mis::mis_weight;
 pub use settings::BdptSettings;
 pub use strategies::{render_strategy_images, strategy_list, StrategyImages};
 pub use vertex::{Vertex, VertexKind};
 pub use walk::{camera_subpath, light_subpath, random_walk};
 pub use worker::{
-    evaluate_full, evaluate_full_from, evaluate_strategy, strategy_count, Bdpt, PathContribution, StrategyRecord,
+    evaluate_full, evaluate_full_from, evaluate_full_outside, evaluate_strategy, evaluate_strategy_outside,
+    strategy_count, Bdpt, PathContribution, StrategyRecord,
 };

@@ -94,6 +94,9 @@ struct SampleAt {
     paths: PathClass,
     /// Manifold sampling (off: every strategy counts every path).
     manifold: ManifoldSettings,
+    /// Whether the manifold estimate renders the manifold class here (true for the pixel estimator);
+    /// false leaves the class out altogether (the chains' targets, whose class another pass renders).
+    estimates: bool,
 }
 
 impl Bdpt {
@@ -109,7 +112,7 @@ impl Bdpt {
         mut emit: impl FnMut(Option<Vec2>, Rgb),
         mut record: Option<&mut dyn FnMut(StrategyRecord)>,
     ) {
-        let SampleAt { raster, min_depth, paths, manifold } = at;
+        let SampleAt { raster, min_depth, paths, manifold, estimates } = at;
         let chain = longest_chain(scene, &manifold);
         let max_depth = self.settings.max_depth as usize;
         let mut p = SCRATCH.take();
@@ -143,7 +146,7 @@ impl Bdpt {
                 emit(c.raster, c.l * c.weight);
             }
         }
-        if chain > 0 {
+        if chain > 0 && estimates {
             emit(None, camera_estimates(scene, &manifold, &p.camera, max_depth, sampler, rays));
         }
         SCRATCH.set(p);
@@ -200,7 +203,7 @@ impl Bdpt {
         let record: Option<&mut dyn FnMut(StrategyRecord)> = if recording { Some(&mut weighted) } else { None };
         self.sample(
             scene,
-            SampleAt { raster, min_depth: 0, paths: PathClass::All, manifold },
+            SampleAt { raster, min_depth: 0, paths: PathClass::All, manifold, estimates: true },
             sampler,
             &mut rays,
             |at, v| match at {
@@ -244,13 +247,28 @@ pub fn evaluate_full_from(
     paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
+    evaluate_full_outside(scene, settings, (min_depth, paths), &OFF, sampler)
+}
+
+/// [`evaluate_full_from`] (paths of at least `min_depth` scattering events and of class `paths`)
+/// without the manifold class of `manifold` ([`ManifoldBdpt`](super::ManifoldBdpt)): every strategy
+/// forming a class path skips it and nothing renders the class here, so a Metropolis render adds it
+/// by a pass of its own. With manifold sampling off, or without casters, this is
+/// [`evaluate_full_from`].
+pub fn evaluate_full_outside(
+    scene: &Scene,
+    settings: &BdptSettings,
+    (min_depth, paths): (u32, PathClass),
+    manifold: &ManifoldSettings,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
     let (raster, window) = sample_raster(scene, sampler);
     let mut out = PathContribution::default();
     let bdpt = Bdpt { settings: *settings };
     let mut splats = Vec::new();
     bdpt.sample(
         scene,
-        SampleAt { raster, min_depth, paths, manifold: OFF },
+        SampleAt { raster, min_depth, paths, manifold: *manifold, estimates: false },
         sampler,
         &mut out.rays,
         |at, v| splats.push(at.map_or((raster, v * window), |p| (p, v))),
@@ -272,21 +290,40 @@ pub fn evaluate_strategy(
     paths: PathClass,
     sampler: &mut dyn Sampler,
 ) -> PathContribution {
+    evaluate_strategy_outside(scene, (depth, strategy), paths, &OFF, sampler)
+}
+
+/// [`evaluate_strategy`] without the manifold class of `manifold`
+/// ([`ManifoldBdpt`](super::ManifoldBdpt)): a state whose path is in the class contributes nothing,
+/// and nothing here renders the class (a Metropolis render adds it by a pass of its own). With
+/// manifold sampling off, or without casters, this is [`evaluate_strategy`].
+pub fn evaluate_strategy_outside(
+    scene: &Scene,
+    (depth, strategy): (u32, Option<(usize, usize)>),
+    paths: PathClass,
+    manifold: &ManifoldSettings,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
     let mut p = SCRATCH.take();
-    let out = evaluate_strategy_in(scene, depth, strategy, paths, sampler, &mut p);
+    let chain = longest_chain(scene, manifold);
+    let out = evaluate_strategy_in(scene, StrategyQuery { depth, strategy, paths, chain }, sampler, &mut p);
     SCRATCH.set(p);
     out
 }
 
-/// [`evaluate_strategy`] with the subpaths stored in `p`.
-fn evaluate_strategy_in(
-    scene: &Scene,
+/// What [`evaluate_strategy_in`] evaluates: the depth, the strategy (None: chosen by the state),
+/// the class of paths counted, and the longest manifold chain left out (0: none).
+#[derive(Clone, Copy)]
+struct StrategyQuery {
     depth: u32,
     strategy: Option<(usize, usize)>,
     paths: PathClass,
-    sampler: &mut dyn Sampler,
-    p: &mut Paths,
-) -> PathContribution {
+    chain: usize,
+}
+
+/// [`evaluate_strategy`] with the subpaths stored in `p`.
+fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampler, p: &mut Paths) -> PathContribution {
+    let StrategyQuery { depth, strategy, paths, chain } = q;
     let mut out = PathContribution::default();
     let n = strategy_count(depth);
     let (s, t) = match strategy {
@@ -323,6 +360,9 @@ fn evaluate_strategy_in(
         return out;
     }
     if paths != PathClass::All && !paths.counts(specular_prefix(scene, light, camera, s, t)) {
+        return out;
+    }
+    if chain > 0 && in_class(scene, light, camera, s, t, chain) {
         return out;
     }
     sampler.start_stream(Stream::Connection);

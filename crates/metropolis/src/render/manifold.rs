@@ -1,0 +1,81 @@
+//! The manifold class in a Metropolis render: the paths specular manifold sampling renders (read
+//! from the light: the light, one or two caster vertices on mirrors or smooth glass, then a
+//! non-specular vertex; pathspace's [`ManifoldBdpt`](pathspace::integrators::bdpt::ManifoldBdpt)
+//! defines the class) leave the chains and go to a per-pixel pass.
+//!
+//! With manifold sampling on ([`SessionConfig::manifold`](super::SessionConfig::manifold): the
+//! scene's `render.manifold` or the command line's `--manifold`), every chain target skips the class
+//! with the predicate BDPT's partition uses ([`evaluate_strategy_outside`],
+//! [`evaluate_full_outside`]), and so do the bootstrap, the large steps, energy redistribution and
+//! selective Metropolisation, which evaluate the same targets. The [direct pass](crate::direct)
+//! renders the class beside its specular-prefix paths: each of its samples adds
+//! [`ManifoldClass`], a camera subpath with the manifold estimate at every non-specular vertex,
+//! drawn from the same seeded sample stream after the path tracer's numbers, into the same exact
+//! sums. The class has no specular prefix (its last scattering vertex is a caster after a
+//! non-specular one), so the three parts (direct, manifold, chains) are disjoint and hold every path.
+//!
+//! Why a per-pixel pass: the chains' trapped states on `cornell-caustics` (16,000 to 100,000 times
+//! their depth's mean) are class paths, the floor seen through the glass sphere and lit through it,
+//! which BDPT's strategies find with tiny probability; the manifold estimate finds them at every
+//! sample, so a per-pixel pass renders them with no share of b and no chain correlation.
+//!
+//! This file is the one place the Metropolis render touches pathspace's manifold API. The target
+//! `pt` (`--mlt-target pt`) does not leave the class out and is refused with manifold sampling on.
+
+use super::targets::MltTarget;
+use crate::direct::{CHAIN_MIN_DEPTH, CHAIN_PATHS};
+use crate::error::MltError;
+use pathspace::integrators::bdpt::{
+    evaluate_full_outside, evaluate_strategy_outside, BdptSettings, ManifoldClass, PathContribution,
+};
+use pathspace::integrators::manifold::ManifoldSettings;
+use pathspace::integrators::PixelEstimator;
+use pathspace::sampling::Sampler;
+use pathspace::scene::Scene;
+
+/// The manifold settings of a render whose switch is `enabled` (the scene's `render.manifold` with
+/// the command line's override), the library's defaults otherwise.
+pub fn settings(enabled: bool) -> ManifoldSettings {
+    ManifoldSettings { enabled, ..ManifoldSettings::default() }
+}
+
+/// Refuses a target that cannot leave the class out when manifold sampling is on.
+pub(crate) fn check_target(target: MltTarget, manifold: &ManifoldSettings) -> Result<(), MltError> {
+    if manifold.enabled && target == MltTarget::Pt {
+        return Err(MltError::InvalidSettings(
+            "--mlt-target pt does not leave the manifold class out of its chains: use --mlt-target multiplexed or bdpt with manifold sampling, or turn it off (--no-manifold)".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// One multiplexed state of `depth` without the class: the chains' paths ([`CHAIN_PATHS`]).
+pub(crate) fn strategy(
+    scene: &Scene,
+    depth: u32,
+    manifold: &ManifoldSettings,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
+    evaluate_strategy_outside(scene, (depth, None), CHAIN_PATHS, manifold, sampler)
+}
+
+/// One full bidirectional state without the class: the chains' paths of [`CHAIN_MIN_DEPTH`] and more.
+pub(crate) fn full(
+    scene: &Scene,
+    settings: &BdptSettings,
+    manifold: &ManifoldSettings,
+    sampler: &mut dyn Sampler,
+) -> PathContribution {
+    evaluate_full_outside(scene, settings, (CHAIN_MIN_DEPTH, CHAIN_PATHS), manifold, sampler)
+}
+
+/// The per-pixel estimator of the class at `max_depth`, or None when manifold sampling renders
+/// nothing in `scene` (off, or no caster): the direct pass then draws exactly what it drew without.
+pub(crate) fn class_estimator(
+    scene: &Scene,
+    max_depth: u32,
+    manifold: &ManifoldSettings,
+) -> Option<impl PixelEstimator> {
+    (manifold.longest_chain() > 0 && !scene.casters.is_empty())
+        .then_some(ManifoldClass { max_depth, manifold: *manifold })
+}

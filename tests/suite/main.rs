@@ -23,6 +23,7 @@ mod glass_invisible;
 mod hostile_mesh;
 mod manifold;
 mod manifold_bdpt;
+mod manifold_mlt;
 mod materials;
 mod mis;
 mod mlt;

@@ -70,7 +70,7 @@ fn mlt_with_manifold_equals_pt_with_manifold_on_cornell_caustics() {
     assert_ne!(wide, text, "the light's transform is in the scene");
     let mut scene = load_scene_str(&wide, path.parent().unwrap(), "cornell-caustics").unwrap();
     scene.camera = camera(Vec3::new(0.0, 1.0, 3.6), Vec3::new(0.5, 0.25, 0.35), 20.0, 8, 8);
-    check("mlt + manifold vs pt + manifold, cornell-caustics", &scene, 5, (64, 256, 4), 71);
+    check("mlt + manifold vs pt + manifold, cornell-caustics", &scene, 7, (64, 256, 4), 71);
 }
 
 #[test]

@@ -237,7 +237,8 @@ fn direct(text: &mut String, session: &Session) {
     if config.runs_direct() {
         let _ = writeln!(
             text,
-            "direct pass      specular-prefix paths per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
+            "direct pass      specular-prefix paths{} per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
+            if config.manifold.enabled { " and the manifold class" } else { "" },
             direct.spp(),
             config.settings.direct_ratio,
             session.direct_rays() as f64 / 1e6,

@@ -46,9 +46,11 @@ impl PixelEstimator for ManifoldBdpt {
 }
 
 /// The manifold class alone, per pixel: a camera subpath of up to `max_depth` vertices (the same
-/// walk as BDPT's, without Russian roulette) and the manifold estimate at each of its non-delta
-/// surface vertices, for every chain length that keeps the path within `max_depth` scattering
-/// events. Its mean is the light of exactly the paths [`in_class`] assigns to manifold sampling, so
+/// walk as BDPT's) and the manifold estimate at each of its non-delta surface vertices, for every
+/// chain length that keeps the path within `max_depth` scattering events, with Russian roulette on
+/// the estimates past the [`ROULETTE_AFTER`]-th vertex (they are most of the cost: measured on
+/// `cornell-caustics`, depth 16, the pass without roulette cost more than the whole path tracer
+/// with manifold sampling at the same sample count). Its mean is the light of exactly the paths [`in_class`] assigns to manifold sampling, so
 /// added to an estimator that leaves them out it gives the whole image. Zero when manifold sampling
 /// is off or the scene has no casters (it then draws no numbers).
 #[derive(Clone, Copy, Debug)]
@@ -58,6 +60,10 @@ pub struct ManifoldClass {
     /// Manifold sampling settings.
     pub manifold: ManifoldSettings,
 }
+
+/// Camera vertices whose manifold estimates [`ManifoldClass`] always runs (the path tracer's
+/// roulette depth, 3, plus the lens vertex).
+pub const ROULETTE_AFTER: usize = 4;
 
 impl PixelEstimator for ManifoldClass {
     fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
@@ -70,7 +76,8 @@ impl PixelEstimator for ManifoldClass {
         let mut camera = Vec::with_capacity(self.max_depth as usize);
         let max_depth = self.max_depth as usize;
         out.value = if camera_subpath(scene, raster, sampler, max_depth, &mut camera, &mut out.rays) {
-            camera_estimates(scene, &self.manifold, &camera, max_depth, sampler, &mut out.rays) * weight
+            let at = (camera.as_slice(), max_depth);
+            camera_estimates_rouletted(scene, &self.manifold, at, Some(ROULETTE_AFTER), sampler, &mut out.rays) * weight
         } else {
             // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
             Rgb::splat(f32::NAN)
@@ -126,17 +133,41 @@ pub(super) fn camera_estimates(
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Rgb {
+    camera_estimates_rouletted(scene, settings, (camera, max_depth), None, sampler, rays)
+}
+
+/// [`camera_estimates`], with Russian roulette past vertex `roulette` when given: before the
+/// estimates at a later vertex, the rest of the path's estimates survive with probability
+/// q = min(1, the largest channel of the throughput so far divided by the survival probabilities
+/// so far) and are divided by q when they do (one number from the sampler per decision), so the
+/// sum keeps its mean while the solves at deep, dim vertices are mostly skipped.
+fn camera_estimates_rouletted(
+    scene: &Scene,
+    settings: &ManifoldSettings,
+    (camera, max_depth): (&[Vertex], usize),
+    roulette: Option<usize>,
+    sampler: &mut dyn Sampler,
+    rays: &mut RayStats,
+) -> Rgb {
     let max_chain = longest_chain(scene, settings);
     let mut l = Rgb::ZERO;
+    let mut survival = 1.0f32;
     for (i, v) in camera.iter().enumerate().skip(1) {
         let Some(hit) = v.hit() else { continue };
         let material = scene.material(hit);
-        if material.is_delta() || v.beta == Rgb::ZERO {
+        if material.is_delta() || v.beta == Rgb::ZERO || i >= max_depth {
             continue;
+        }
+        if roulette.is_some_and(|after| i > after) {
+            let q = (v.beta.max_element() / survival).min(1.0);
+            if !(q > 0.0) || sampler.next_1d() >= q {
+                break;
+            }
+            survival *= q;
         }
         let sp = ShadingPoint::new(*hit, v.wo, material, TransportMode::Radiance);
         for k in (1..=max_chain).filter(|k| i + k <= max_depth) {
-            l += v.beta * manifold::next_event(scene, settings, &sp, k, sampler, rays);
+            l += v.beta * manifold::next_event(scene, settings, &sp, k, sampler, rays) / survival;
         }
     }
     l

@@ -62,6 +62,9 @@ pub struct ShardRecord {
     /// redistribution).
     #[serde(default)]
     pub prior: Option<Prior>,
+    /// Specular manifold sampling on: its class is in shard 0's direct pass, not in the chains.
+    #[serde(default)]
+    pub manifold: bool,
 }
 
 impl ShardRecord {
@@ -84,6 +87,7 @@ impl ShardRecord {
             (self.shard.1 == o.shard.1, "shard count"),
             (self.direct_spp == o.direct_spp, "direct pass samples"),
             (self.prior == o.prior, "bootstrap normalisation"),
+            (self.manifold == o.manifold, "manifold sampling"),
         ];
         checks.iter().find(|(same, _)| !same).map(|(_, what)| what.to_string())
     }
@@ -164,6 +168,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         erpt_seeds: erpt.map_or(0, |e| e.seeds),
         prior: session.prior().cloned(),
         inputs: crate::inputs::hashes(job.scene)?,
+        manifold: config.manifold.enabled,
     };
     // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
     // record is only ever beside the files it describes.

@@ -21,7 +21,7 @@ pub use passes::{
     pass_size, render_passes, shard_range, PassBudget, PassOutcome, PassPlan, PassSize, PassState, ResumeError,
 };
 pub use path_class::{has_specular_prefix, is_specular, PathClass};
-pub use shading::ShadingPoint;
+pub use shading::{Scatter, ShadingPoint};
 
 use crate::color::Rgb;
 use crate::sampling::Sampler;

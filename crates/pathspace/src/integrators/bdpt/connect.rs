@@ -53,13 +53,13 @@ pub fn connect(
     } else if t == 1 {
         // Light tracing: connect the light vertex to a point on the lens.
         let qs = &light[s - 1];
-        if !qs.connectible(scene) || qs.hit().is_none() {
+        if !qs.connectible() || qs.hit().is_none() {
             return None;
         }
         let u = sampler.next_2d();
         let cs = scene.camera.sample_wi(qs.p, u)?;
         let lens = Vertex::camera(cs.p_lens, crate::color::Rgb::splat(cs.we / cs.pdf.0));
-        l = qs.beta * qs.f(scene, &lens, TransportMode::Importance) * lens.beta;
+        l = qs.beta * qs.f(&lens, TransportMode::Importance) * lens.beta;
         if l == Rgb::ZERO || !visible(scene, qs, &lens, rays) {
             return None;
         }
@@ -68,7 +68,7 @@ pub fn connect(
     } else if s == 1 {
         // Next-event estimation: a fresh point on a light.
         let pt = &camera[t - 1];
-        if !pt.connectible(scene) {
+        if !pt.connectible() {
             return None;
         }
         let u_light = sampler.next_1d();
@@ -86,22 +86,21 @@ pub fn connect(
             v = v.at_infinity(-ls.wi);
         }
         v.pdf_fwd = v.pdf_light_origin(scene);
-        l = pt.beta * pt.f(scene, &v, TransportMode::Radiance) * v.beta;
+        l = pt.beta * pt.f(&v, TransportMode::Radiance) * v.beta;
         if l == Rgb::ZERO || !visible(scene, pt, &v, rays) {
             return None;
         }
         sampled = Some(v);
     } else {
         let (qs, pt) = (&light[s - 1], &camera[t - 1]);
-        if !qs.connectible(scene) || !pt.connectible(scene) || qs.hit().is_none() || pt.hit().is_none() {
+        if !qs.connectible() || !pt.connectible() || qs.hit().is_none() || pt.hit().is_none() {
             return None;
         }
         let dist2 = (qs.p - pt.p).length_squared();
         if !(dist2 > 0.0) {
             return None;
         }
-        l = qs.beta * qs.f(scene, pt, TransportMode::Importance) * pt.f(scene, qs, TransportMode::Radiance) * pt.beta
-            / dist2;
+        l = qs.beta * qs.f(pt, TransportMode::Importance) * pt.f(qs, TransportMode::Radiance) * pt.beta / dist2;
         if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
             return None;
         }

@@ -8,8 +8,8 @@
 //! direction the light travels into the scene.
 
 use crate::color::Rgb;
-use crate::geometry::SurfaceHit;
-use crate::integrators::ShadingPoint;
+use crate::geometry::{Frame, SurfaceHit};
+use crate::integrators::Scatter;
 use crate::materials::{Material, TransportMode};
 use crate::measure::{PdfArea, PdfSolidAngle};
 use crate::scene::Scene;
@@ -29,6 +29,16 @@ pub enum VertexKind {
     Surface(SurfaceHit),
     /// Where a camera subpath left the scene: a point at infinity on the environment lights.
     Escaped,
+}
+
+/// What scattering at a surface vertex reads, looked up once when the walk reaches the vertex: its
+/// shading frame and its material with textures applied.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceShading {
+    /// Shading frame (z = the hit's shading normal).
+    pub frame: Frame,
+    /// The material at the hit.
+    pub material: Material,
 }
 
 /// One vertex of a subpath.
@@ -54,6 +64,8 @@ pub struct Vertex {
     pub pdf_rev: PdfArea,
     /// True for a vertex at infinity (its densities are per solid angle).
     pub infinite: bool,
+    /// Frame and material of a surface vertex (None for the others).
+    pub shading: Option<SurfaceShading>,
 }
 
 impl Vertex {
@@ -70,6 +82,7 @@ impl Vertex {
             pdf_fwd: PdfArea(0.0),
             pdf_rev: PdfArea(0.0),
             infinite: false,
+            shading: None,
         }
     }
 
@@ -86,6 +99,7 @@ impl Vertex {
             pdf_fwd,
             pdf_rev: PdfArea(0.0),
             infinite: false,
+            shading: None,
         }
     }
 
@@ -111,11 +125,12 @@ impl Vertex {
             pdf_fwd: PdfArea(pdf_dir.0),
             pdf_rev: PdfArea(0.0),
             infinite: true,
+            shading: None,
         }
     }
 
-    /// A surface vertex reached along direction `-wo`.
-    pub fn surface(hit: SurfaceHit, wo: Vec3, beta: Rgb) -> Self {
+    /// A surface vertex reached along direction `-wo`, with `material` the material at the hit.
+    pub fn surface(hit: SurfaceHit, wo: Vec3, beta: Rgb, material: Material) -> Self {
         Self {
             kind: VertexKind::Surface(hit),
             p: hit.p,
@@ -127,6 +142,7 @@ impl Vertex {
             pdf_fwd: PdfArea(0.0),
             pdf_rev: PdfArea(0.0),
             infinite: false,
+            shading: Some(SurfaceShading { frame: Frame::from_normal(hit.ns), material }),
         }
     }
 
@@ -144,12 +160,25 @@ impl Vertex {
         }
     }
 
+    /// The material of a surface vertex.
+    #[inline]
+    pub fn material(&self) -> Option<&Material> {
+        self.shading.as_ref().map(|s| &s.material)
+    }
+
+    /// Scattering at a surface vertex towards `wo` (unit, away from the surface).
+    #[inline]
+    pub fn scatter(&self, wo: Vec3, mode: TransportMode) -> Option<Scatter<'_>> {
+        let s = self.shading.as_ref()?;
+        Some(Scatter::new(self.ng, &s.frame, &s.material, wo, mode))
+    }
+
     /// True when a connection may end here: the camera, a light, or a surface whose material is not
     /// purely specular.
-    pub fn connectible(&self, scene: &Scene) -> bool {
+    pub fn connectible(&self) -> bool {
         match &self.kind {
             VertexKind::Camera | VertexKind::Light { .. } => true,
-            VertexKind::Surface(h) => !scene.with_material(h, Material::is_delta),
+            VertexKind::Surface(_) => !self.material().is_some_and(Material::is_delta),
             VertexKind::Escaped => false,
         }
     }
@@ -187,15 +216,15 @@ impl Vertex {
 
     /// Scattering from `wo` towards `next` at a surface vertex, with |cos| at this vertex (and the
     /// adjoint shading-normal correction when importance is carried). Zero for other vertices.
-    pub fn f(&self, scene: &Scene, next: &Vertex, mode: TransportMode) -> Rgb {
-        let Some(hit) = self.hit() else {
+    pub fn f(&self, next: &Vertex, mode: TransportMode) -> Rgb {
+        let Some(scatter) = self.scatter(self.wo, mode) else {
             return Rgb::ZERO;
         };
         let wi = (next.p - self.p).normalize_or_zero();
         if wi == Vec3::ZERO {
             return Rgb::ZERO;
         }
-        ShadingPoint::new(*hit, self.wo, scene.material(hit), mode).eval(wi).0
+        scatter.eval(wi).0
     }
 
     /// Radiance emitted from this vertex towards `to` (zero unless it lies on an area light or is a
@@ -222,12 +251,15 @@ impl Vertex {
         let pdf_dir = match &self.kind {
             VertexKind::Camera => scene.camera.pdf_we(wn).1,
             VertexKind::Light { .. } | VertexKind::Escaped => return self.pdf_light(scene, next),
-            VertexKind::Surface(hit) => {
+            VertexKind::Surface(_) => {
                 let Some(prev) = prev else {
                     return PdfArea(0.0);
                 };
                 let wo = (prev.p - self.p).normalize_or_zero();
-                ShadingPoint::new(*hit, wo, scene.material(hit), TransportMode::Radiance).eval(wn).1
+                let Some(scatter) = self.scatter(wo, TransportMode::Radiance) else {
+                    return PdfArea(0.0);
+                };
+                scatter.pdf(wn)
             }
         };
         self.convert_density(pdf_dir, next)

@@ -3,7 +3,7 @@
 use super::Vertex;
 use crate::color::{is_finite, Rgb};
 use crate::geometry::Ray;
-use crate::integrators::{RayStats, ShadingPoint};
+use crate::integrators::RayStats;
 use crate::materials::TransportMode;
 use crate::measure::{PdfArea, PdfSolidAngle};
 use crate::sampling::{Sampler, Stream};
@@ -40,7 +40,7 @@ pub fn random_walk(
     let mut pdf_fwd = pdf_dir;
     while path.len() < max_vertices {
         rays.extension += 1;
-        let prev = *path.last().expect("a walk starts from a vertex");
+        let prev = path.last().expect("a walk starts from a vertex");
         let Some(hit) = scene.intersect(&ray) else {
             if mode == TransportMode::Radiance && !scene.environment.is_empty() {
                 path.push(Vertex::escaped(prev.p, ray.dir.normalize(), beta, pdf_fwd));
@@ -48,15 +48,17 @@ pub fn random_walk(
             break;
         };
         let wo = (-ray.dir).normalize();
-        let mut v = Vertex::surface(hit, wo, beta);
+        // The material is looked up here once: every strategy later reads it from the vertex.
+        let mut v = Vertex::surface(hit, wo, beta, scene.material(&hit));
         v.pdf_fwd = prev.convert_density(pdf_fwd, &v);
         path.push(v);
-        if path.len() >= max_vertices {
+        let n = path.len();
+        if n >= max_vertices {
             break;
         }
         let uc = sampler.next_1d();
         let u = sampler.next_2d();
-        let sp = ShadingPoint::new(hit, wo, scene.material(&hit), mode);
+        let sp = path[n - 1].scatter(wo, mode).expect("a surface vertex has a material");
         let Some((wi, bs)) = sp.sample(uc, u) else {
             break;
         };
@@ -67,16 +69,11 @@ pub fn random_walk(
         if beta == Rgb::ZERO {
             break;
         }
-        let n = path.len();
-        let (fwd, rev) = if bs.delta {
-            path[n - 1].delta = true;
-            (PdfSolidAngle(0.0), PdfSolidAngle(0.0))
-        } else {
-            (bs.pdf, sp.pdf_reverse(wi))
-        };
+        let (fwd, rev) = if bs.delta { (PdfSolidAngle(0.0), PdfSolidAngle(0.0)) } else { (bs.pdf, sp.pdf_reverse(wi)) };
+        path[n - 1].delta |= bs.delta;
         pdf_fwd = fwd;
-        let cur = path[n - 1];
-        path[n - 2].pdf_rev = cur.convert_density(rev, &path[n - 2]);
+        let rev_area = path[n - 1].convert_density(rev, &path[n - 2]);
+        path[n - 2].pdf_rev = rev_area;
         ray = hit.spawn_ray(wi);
     }
     true

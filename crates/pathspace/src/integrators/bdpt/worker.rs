@@ -128,7 +128,7 @@ impl Bdpt {
                 if (s == 1 && t == 1) || depth < min_depth as i64 || depth > max_depth as i64 {
                     continue;
                 }
-                if paths != PathClass::All && !paths.counts(specular_prefix(scene, &p.light, &p.camera, s, t)) {
+                if paths != PathClass::All && !paths.counts(specular_prefix(&p.light, &p.camera, s, t)) {
                     continue;
                 }
                 if chain > 0 && in_class(scene, &p.light, &p.camera, s, t, chain) {
@@ -322,7 +322,7 @@ fn evaluate_strategy_in(
     if light.len() != s {
         return out;
     }
-    if paths != PathClass::All && !paths.counts(specular_prefix(scene, light, camera, s, t)) {
+    if paths != PathClass::All && !paths.counts(specular_prefix(light, camera, s, t)) {
         return out;
     }
     sampler.start_stream(Stream::Connection);
@@ -338,11 +338,11 @@ fn evaluate_strategy_in(
 /// vertices, from the camera, are the camera subpath's surface vertices (all t - 1 of them, or t - 2
 /// for s = 0, whose last camera vertex is the emitter) and then the light subpath's vertices after
 /// its first, in reverse.
-fn specular_prefix(scene: &Scene, light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
+fn specular_prefix(light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
     let camera_end = if s == 0 { t.saturating_sub(1) } else { t };
     let camera_side = camera.get(1..camera_end).unwrap_or(&[]);
     let light_side = light.get(1..s).unwrap_or(&[]);
-    let specular = |v: &Vertex| v.hit().is_some_and(|h| scene.with_material(h, is_specular));
+    let specular = |v: &Vertex| v.material().is_some_and(is_specular);
     has_specular_prefix(
         camera_side.len() + light_side.len(),
         camera_side.iter().chain(light_side.iter().rev()).map(specular),

@@ -22,6 +22,7 @@ mod furnace;
 mod glass_invisible;
 mod hostile_mesh;
 mod manifold;
+mod manifold_auto;
 mod manifold_bdpt;
 mod materials;
 mod mis;

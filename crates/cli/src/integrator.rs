@@ -50,22 +50,21 @@ impl Integrator {
         }
     }
 
-    /// The pixel estimator of `pt` or `bdpt` with paths of at most `max_depth` bounces; None for
-    /// `mlt`, which renders through its chains.
+    /// The pixel estimator of `pt` or `bdpt` with paths of at most `max_depth` bounces, without
+    /// manifold sampling; None for `mlt`, which renders through its chains.
     pub fn pixel_estimator(self, max_depth: u32) -> Option<Box<dyn PixelEstimator>> {
-        self.pixel_estimator_with(max_depth, false)
+        self.pixel_estimator_with(max_depth, ManifoldSettings::off())
     }
 
-    /// [`Integrator::pixel_estimator`], the path tracer or BDPT with specular manifold sampling when
-    /// `manifold` is set (the scene's `render.manifold`, or the command line's override).
-    pub fn pixel_estimator_with(self, max_depth: u32, manifold: bool) -> Option<Box<dyn PixelEstimator>> {
+    /// [`Integrator::pixel_estimator`], the path tracer or BDPT with specular manifold sampling as
+    /// `manifold` says (resolved for the scene by [`ManifoldSettings::resolve`] from its
+    /// `render.manifold` and the command line's override).
+    pub fn pixel_estimator_with(self, max_depth: u32, manifold: ManifoldSettings) -> Option<Box<dyn PixelEstimator>> {
         match self {
             Integrator::Pt => {
-                let manifold = ManifoldSettings { enabled: manifold, ..ManifoldSettings::default() };
                 Some(Box::new(PathTracer { settings: PtSettings { max_depth, manifold, ..PtSettings::default() } }))
             }
-            Integrator::Bdpt if manifold => {
-                let manifold = ManifoldSettings { enabled: true, ..ManifoldSettings::default() };
+            Integrator::Bdpt if manifold.enabled => {
                 Some(Box::new(ManifoldBdpt { bdpt: Bdpt { settings: BdptSettings { max_depth } }, manifold }))
             }
             Integrator::Bdpt => Some(Box::new(Bdpt { settings: BdptSettings { max_depth } })),
@@ -74,11 +73,12 @@ impl Integrator {
     }
 
     /// Renders `scene` with the pixel estimator of `pt` or `bdpt` (paths as long as the scene's
-    /// `max_depth`) as `plan` says, on rayon's current pool, with nothing watching: the benchmarks'
-    /// renders. Fails for `mlt`.
+    /// `max_depth`, manifold sampling as its `render.manifold` says) as `plan` says, on rayon's
+    /// current pool, with nothing watching: the benchmarks' renders. Fails for `mlt`.
     pub fn render_pixels(self, scene: &Scene, plan: PassPlan) -> anyhow::Result<PassOutcome> {
+        let manifold = ManifoldSettings::resolve(scene.settings.manifold, scene);
         let estimator = self
-            .pixel_estimator_with(scene.settings.max_depth, scene.settings.manifold)
+            .pixel_estimator_with(scene.settings.max_depth, manifold)
             .ok_or_else(|| anyhow::anyhow!("{self} does not render by pixel passes"))?;
         Ok(render_passes(scene, estimator.as_ref(), plan, &Progress::default(), &mut |_| {})?)
     }

@@ -2,6 +2,7 @@
 //! the EXR and the PNG preview; a render stopped before its total leaves a checkpoint that `--resume`
 //! continues from to the image of one uninterrupted render ([`crate::checkpoint`]).
 
+mod manifold;
 mod pixels;
 pub mod shard;
 
@@ -10,7 +11,8 @@ use crate::integrator::Integrator;
 use crate::interrupt::Interrupt;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings, ManifoldBdpt};
+use pathspace::integrators::manifold::{ManifoldMode, ManifoldSettings};
 use pathspace::integrators::PassBudget;
 use pathspace::scene::{load_scene_with, LoadOptions, RenderSettings, Scene};
 use std::path::{Path, PathBuf};
@@ -70,11 +72,13 @@ pub struct RenderArgs {
     /// `--time` more seconds. Every setting that shapes the image must be the checkpoint's.
     #[arg(long)]
     pub resume: bool,
-    /// Path tracer and BDPT: sample caustics through mirrors and glass by specular manifold sampling
-    /// (overrides the scene's `render.manifold`).
+    /// Path tracer and BDPT: sample the caustics of every light with a position through mirrors and
+    /// glass by specular manifold sampling (`render.manifold: On`; overrides the scene's setting,
+    /// whose default Auto takes point and spot lights and small area lights).
     #[arg(long, conflicts_with = "no_manifold")]
     pub manifold: bool,
-    /// Path tracer and BDPT: no specular manifold sampling (overrides the scene's `render.manifold`).
+    /// Path tracer and BDPT: no specular manifold sampling (`render.manifold: Off`; overrides the
+    /// scene's setting).
     #[arg(long)]
     pub no_manifold: bool,
     /// Metropolis settings.
@@ -180,6 +184,8 @@ struct Setup {
     scene: Scene,
     /// The scene's settings with the command line's overrides.
     settings: RenderSettings,
+    /// Manifold sampling as `settings.manifold` resolves in the scene (pt and BDPT).
+    manifold: ManifoldSettings,
     /// Samples per pixel in all; None with `--time`.
     spp: Option<u32>,
     /// `--time`.
@@ -211,6 +217,11 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         return Ok(Outcome::Complete);
     }
     describe(a, &s.scene);
+    if a.integrator != Integrator::Mlt {
+        if let Some(line) = manifold::coverage(&s.scene, s.settings.manifold, &s.manifold) {
+            eprintln!("{line}");
+        }
+    }
     if a.integrator == Integrator::Mlt {
         return run_mlt(a, s, budget, &pool);
     }
@@ -240,14 +251,17 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
     if let Some(s) = a.seed {
         settings.seed = s;
     }
-    settings.manifold = (settings.manifold || a.manifold) && !a.no_manifold;
+    settings.manifold = manifold_mode(a, settings.manifold);
+    let manifold = ManifoldSettings::resolve(settings.manifold, &scene);
     let spp = if a.time.is_some() { None } else { Some(a.spp.unwrap_or(settings.spp)) };
     let time = a.time.map(Duration::from_secs_f64);
     let (w, h) = (scene.camera.width, scene.camera.height);
     let scene_bytes = std::fs::read(&a.scene).with_context(|| format!("cannot read {}", a.scene.display()))?;
     let mut print = fingerprint(a, &scene_bytes, settings.seed, settings.max_depth, w, h);
-    if a.integrator != Integrator::Mlt && settings.manifold {
-        print = print.with("manifold sampling", true);
+    if a.integrator != Integrator::Mlt && manifold.enabled {
+        // On keeps the entry it always had; Auto's choice of lights follows from the scene file.
+        print =
+            if manifold.auto { print.with("manifold sampling", "auto") } else { print.with("manifold sampling", true) };
     }
     let ckpt_path = checkpoint::path(&a.output);
     if a.resume && a.strategies.is_some() {
@@ -260,7 +274,17 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
     } else {
         None
     };
-    Ok(Setup { scene, settings, spp, time, print, ckpt_path, resumed })
+    Ok(Setup { scene, settings, manifold, spp, time, print, ckpt_path, resumed })
+}
+
+/// The scene's `render.manifold` with the command line's override: `--manifold` On, `--no-manifold`
+/// Off.
+fn manifold_mode(a: &RenderArgs, scene: ManifoldMode) -> ManifoldMode {
+    match (a.manifold, a.no_manifold) {
+        (true, _) => ManifoldMode::On,
+        (_, true) => ManifoldMode::Off,
+        _ => scene,
+    }
 }
 
 /// The worker threads: `--threads`, or one per core.
@@ -285,7 +309,10 @@ fn run_strategies(a: &RenderArgs, s: &Setup, dir: &Path, pool: &rayon::ThreadPoo
     }
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     check_writable(&dir.join("s0_t2_weighted.exr"))?;
-    let bdpt = Bdpt { settings: BdptSettings { max_depth: s.settings.max_depth } };
+    let bdpt = ManifoldBdpt {
+        bdpt: Bdpt { settings: BdptSettings { max_depth: s.settings.max_depth } },
+        manifold: s.manifold,
+    };
     let out = crate::strategies::Outputs {
         spp: s.spp.unwrap_or(s.settings.spp),
         seed: s.settings.seed,

@@ -1,9 +1,12 @@
-//! `caustic render --integrator bdpt --strategies DIR`: one image per bidirectional strategy.
+//! `caustic render --integrator bdpt --strategies DIR`: one image per bidirectional strategy, and
+//! with manifold sampling on (the scene's `render.manifold` or `--manifold`) one more,
+//! `manifold_weighted.exr` (and `manifold_unweighted.exr`, the same), of the manifold estimate that
+//! renders the paths the strategies then leave out.
 
 use anyhow::{Context, Result};
 use pathspace::color::Rgb;
 use pathspace::film::{write_exr, write_png};
-use pathspace::integrators::bdpt::{render_strategy_images, Bdpt};
+use pathspace::integrators::bdpt::{render_strategy_images, ManifoldBdpt};
 use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
 use std::path::Path;
@@ -28,7 +31,7 @@ pub struct Outputs<'a> {
 }
 
 /// Renders the strategy images and writes them into `out.dir`, with their sum to `out.output`.
-pub fn run(scene: &Scene, bdpt: &Bdpt, out: &Outputs, pool: &rayon::ThreadPool) -> Result<()> {
+pub fn run(scene: &Scene, bdpt: &ManifoldBdpt, out: &Outputs, pool: &rayon::ThreadPool) -> Result<()> {
     let Outputs { spp, seed, dir, output, exposure } = *out;
     let (w, h) = (scene.camera.width, scene.camera.height);
     let start = Instant::now();
@@ -42,7 +45,8 @@ pub fn run(scene: &Scene, bdpt: &Bdpt, out: &Outputs, pool: &rayon::ThreadPool) 
     for im in &images {
         for (kind, film) in [("weighted", &im.weighted), ("unweighted", &im.unweighted)] {
             let px = film.image(scale, scale);
-            let path = dir.join(format!("s{}_t{}_{kind}.exr", im.s, im.t));
+            let name = if (im.s, im.t) == (0, 0) { "manifold".to_string() } else { format!("s{}_t{}", im.s, im.t) };
+            let path = dir.join(format!("{name}_{kind}.exr"));
             write_exr(&path, w, h, &px)?;
             write_png(&path.with_extension("png"), w, h, &px, exposure)?;
             if kind == "weighted" {
@@ -58,7 +62,7 @@ pub fn run(scene: &Scene, bdpt: &Bdpt, out: &Outputs, pool: &rayon::ThreadPool) 
     eprintln!(
         "wrote {} strategy images (depth <= {}, weighted and unweighted) to {} in {:.2} s; their sum to {}",
         images.len() * 2,
-        bdpt.settings.max_depth.min(MAX_DEBUG_DEPTH),
+        bdpt.bdpt.settings.max_depth.min(MAX_DEBUG_DEPTH),
         dir.display(),
         start.elapsed().as_secs_f64(),
         output.display()

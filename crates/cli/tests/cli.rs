@@ -163,13 +163,34 @@ fn strategies_mode_writes_every_strategy() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    // Depth 0: (0, 2); depth d >= 1: d + 2 strategies; up to depth 5: 1 + 3 + 4 + 5 + 6 + 7 = 26.
-    let exrs = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "exr"))
-        .count();
-    assert_eq!(exrs, 26 * 2);
+    // Depth 0: (0, 2); depth d >= 1: d + 2 strategies; up to depth 5: 1 + 3 + 4 + 5 + 6 + 7 = 26,
+    // and the manifold estimate's image (the point light's caustic: Auto turns it on).
+    let exrs = |dir: &std::path::Path| {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "exr"))
+            .count()
+    };
+    assert_eq!(exrs(&dir), 27 * 2);
     assert!(dir.join("s4_t1_weighted.exr").exists() && dir.join("s0_t2_unweighted.png").exists());
+    assert!(dir.join("manifold_weighted.exr").exists());
+    let plain = d.join("plain");
+    let o = caustic(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--integrator",
+        "bdpt",
+        "--no-manifold",
+        "--strategies",
+        plain.to_str().unwrap(),
+        "--spp",
+        "1",
+        "-o",
+        d.join("sum-plain.exr").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(exrs(&plain), 26 * 2);
     let o = caustic(&[
         "render",
         scene.to_str().unwrap(),

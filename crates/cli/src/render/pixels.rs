@@ -46,7 +46,7 @@ pub(super) fn run(a: &RenderArgs, mut s: Setup, pool: &rayon::ThreadPool) -> Res
     let (first, end) = (plan.first, s.spp.map(|_| plan_end(&plan)));
     let estimator = a
         .integrator
-        .pixel_estimator_with(s.settings.max_depth, s.settings.manifold)
+        .pixel_estimator_with(s.settings.max_depth, s.manifold)
         .expect("pt and bdpt render by pixel passes");
     let progress = Progress::default();
     let interrupt = Interrupt::install();
@@ -275,20 +275,7 @@ fn report(out: &PassOutcome, pixels: u64, elapsed: f64, threads: usize, interrup
         rays.shadow
     );
     eprintln!("  dropped non-finite samples: {}", out.state.sums.dropped());
-    let m = rays.manifold;
-    if m.estimates > 0 {
-        eprintln!(
-            "  manifold sampling: {} estimates, {} solves ({:.2} Newton steps each), {} solutions ({} carried no light), {} failed, {} rejected, {:.2} trials per solution, {} capped, {} non-finite dropped",
-            m.estimates,
-            m.solves,
-            m.iterations_per_solve(),
-            m.solutions,
-            m.blocked,
-            m.failed,
-            m.rejected,
-            m.trials_per_solution(),
-            m.capped,
-            m.nonfinite
-        );
+    for line in super::manifold::summary(&rays.manifold) {
+        eprintln!("{line}");
     }
 }

@@ -153,7 +153,8 @@ impl SceneBuilder {
         }
         let environment = (0..lights.len() as u32).filter(|&i| is_environment(&lights[i as usize])).collect();
         let powers: Vec<f32> = lights.iter().map(|l| l.power(&geometry)).collect();
-        let casters = crate::integrators::manifold::Casters::new(&geometry, &self.materials, &self.shapes);
+        let mut casters = crate::integrators::manifold::Casters::new(&geometry, &self.materials, &self.shapes);
+        casters.pick_lights(&lights, &geometry);
         Scene {
             camera,
             casters,

@@ -369,7 +369,7 @@ impl LightDesc {
 /// Render settings; the command line overrides them.
 ///
 /// ```ron render
-/// (max_depth: 8, spp: 256, seed: 3, manifold: true)
+/// (max_depth: 8, spp: 256, seed: 3, manifold: On)
 /// ```
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(rename = "Render", deny_unknown_fields, default)]
@@ -382,9 +382,12 @@ pub struct RenderDesc {
     pub spp: u32,
     /// Random seed. Default 0.
     pub seed: u64,
-    /// Whether the path tracer samples caustics through mirrors and glass by specular manifold
-    /// sampling (the command line's `--manifold` and `--no-manifold` override it). Default false.
-    pub manifold: bool,
+    /// Where the path tracer and BDPT sample caustics through mirrors and glass by specular manifold
+    /// sampling: `Auto` (the default: every point and spot light, and each area light that is small
+    /// seen from the casters; see `integrators::manifold::auto`), `On` (every light with a position)
+    /// or `Off`; `true` and `false` are read as On and Off. The command line's `--manifold` (On) and
+    /// `--no-manifold` (Off) override it.
+    pub manifold: crate::integrators::manifold::ManifoldMode,
 }
 
 impl Default for RenderDesc {

@@ -50,14 +50,15 @@ pub struct RenderSettings {
     pub spp: u32,
     /// Seed of every random number. Default 0.
     pub seed: u64,
-    /// Whether the path tracer uses specular manifold sampling. Default false (not yet exact on every
-    /// caustic: see `integrators::manifold`).
-    pub manifold: bool,
+    /// Where the path tracer and BDPT use specular manifold sampling: Auto (the default: point and
+    /// spot lights, and area lights small seen from the casters), On or Off. Resolved for a scene by
+    /// [`ManifoldSettings::resolve`](crate::integrators::manifold::ManifoldSettings::resolve).
+    pub manifold: crate::integrators::manifold::ManifoldMode,
 }
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        Self { max_depth: 16, spp: 64, seed: 0, manifold: false }
+        Self { max_depth: 16, spp: 64, seed: 0, manifold: crate::integrators::manifold::ManifoldMode::Auto }
     }
 }
 

@@ -12,14 +12,16 @@
 //! their strategies, so their MIS weights still sum to one, and each class path is counted once.
 //!
 //! The pixel estimator is [`ManifoldBdpt`]; with manifold sampling off, or in a scene without
-//! casters, it is [`Bdpt`] itself (the same numbers, the same image). The scene switch is the
-//! `render:` block's `manifold` (the command line's `--manifold` and `--no-manifold` override it):
+//! casters, it is [`Bdpt`] itself (the same numbers, the same image). Which lights' paths form the
+//! class is [`ManifoldSettings::covers`] (under the default Auto: point and spot lights and small
+//! area lights). The scene switch is the `render:` block's `manifold` (the command line's
+//! `--manifold` and `--no-manifold` override it):
 //!
 //! ```ron render
-//! (max_depth: 8, manifold: true)
+//! (max_depth: 8, manifold: Auto)
 //! ```
 
-use super::{Bdpt, Vertex};
+use super::{Bdpt, Vertex, VertexKind};
 use crate::color::Rgb;
 use crate::integrators::manifold::{self, ManifoldSettings};
 use crate::integrators::{PixelEstimator, RayStats, SampleOutput, ShadingPoint};
@@ -42,6 +44,19 @@ impl PixelEstimator for ManifoldBdpt {
     }
 }
 
+impl From<&Bdpt> for ManifoldBdpt {
+    /// Plain BDPT (manifold sampling off).
+    fn from(bdpt: &Bdpt) -> Self {
+        ManifoldBdpt { bdpt: *bdpt, manifold: ManifoldSettings::off() }
+    }
+}
+
+impl From<&ManifoldBdpt> for ManifoldBdpt {
+    fn from(m: &ManifoldBdpt) -> Self {
+        *m
+    }
+}
+
 /// Longest chain the manifold estimate renders in `scene` (0 when off or without casters).
 pub(super) fn longest_chain(scene: &Scene, settings: &ManifoldSettings) -> usize {
     if scene.casters.is_empty() {
@@ -51,22 +66,39 @@ pub(super) fn longest_chain(scene: &Scene, settings: &ManifoldSettings) -> usize
     }
 }
 
-/// True when the path of strategy (s, t) is in the manifold class of chains up to `max_chain`.
-/// Its vertices from the light end are the light subpath's s vertices, then the camera subpath's t
-/// in reverse (for s = 0 the camera subpath's last vertex is the emitter).
+/// The partition BDPT's strategies keep with the manifold estimate: its settings and the longest
+/// chain it solves in the scene.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Class<'a> {
+    pub settings: &'a ManifoldSettings,
+    pub max_chain: usize,
+}
+
+/// True when the path of strategy (s, t) is in the manifold class: chains of up to
+/// `class.max_chain` casters to a light the settings cover ([`ManifoldSettings::covers`]). Its
+/// vertices from the light end are the light subpath's s vertices, then the camera subpath's t in
+/// reverse (for s = 0 the camera subpath's last vertex is the emitter). For s = 1 the connection
+/// samples a light point of its own, but the vertex joined to it is not a delta, so such a path is
+/// never in the class whichever light it ends on.
 pub(super) fn in_class(
     scene: &Scene,
     light: &[Vertex],
     camera: &[Vertex],
-    s: usize,
-    t: usize,
-    max_chain: usize,
+    (s, t): (usize, usize),
+    class: Class,
 ) -> bool {
+    let max_chain = class.max_chain;
     let mut from_light = light[..s].iter().chain(camera[..t].iter().rev());
-    // Manifold sampling solves chains to lights with a position (`partition::solves`): paths from a
-    // light at infinity (an escaped camera vertex, or a light subpath started at infinity) stay with
-    // the strategies that sample them.
-    if from_light.next().is_none_or(|end| end.infinite) {
+    // Only paths ending on a light the settings cover: paths from a light at infinity (an escaped
+    // camera vertex, or a light subpath started at infinity) or from a light Auto leaves out stay
+    // with the strategies that sample them.
+    let Some(end) = from_light.next() else { return false };
+    let li = match end.kind {
+        VertexKind::Light { light } => Some(light as usize),
+        VertexKind::Surface(h) => scene.area_light(&h).map(|(i, _)| i as usize),
+        VertexKind::Camera | VertexKind::Escaped => None,
+    };
+    if end.infinite || !li.is_some_and(|i| class.settings.covers(scene, i)) {
         return false;
     }
     let mut k = 0;

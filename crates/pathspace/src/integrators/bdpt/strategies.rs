@@ -1,8 +1,11 @@
 //! Debug images: the light each strategy (s, t) carries, MIS-weighted and unweighted, so anyone can
 //! see which strategy renders which effect. The weighted images of all strategies sum to the
-//! bidirectional image of the same depths, sample for sample (the same seeds are used).
+//! bidirectional image of the same depths, sample for sample (the same seeds are used). With
+//! manifold sampling on ([`ManifoldBdpt`]), BDPT's strategies leave out the manifold class and one
+//! more image, s = t = 0, holds the manifold estimate; the sum is then the image of `bdpt` with
+//! manifold sampling.
 
-use super::{Bdpt, StrategyRecord};
+use super::{Bdpt, ManifoldBdpt, StrategyRecord};
 use crate::color::{is_finite, Rgb};
 use crate::film::Film;
 use crate::integrators::{run_bands, Progress, SampleOutput};
@@ -44,19 +47,24 @@ struct BandOut {
     dropped: Vec<u64>,
 }
 
-/// Renders `spp` samples per pixel of `bdpt` (with depth limited to `max_depth`) into one weighted and
-/// one unweighted film per strategy; the films hold sums over the samples (scale by 1/spp for the
+/// Renders `spp` samples per pixel of `bdpt` (a [`Bdpt`], or a [`ManifoldBdpt`] whose manifold
+/// estimate gets the image s = t = 0; depth limited to `max_depth`) into one weighted and one
+/// unweighted film per strategy; the films hold sums over the samples (scale by 1/spp for the
 /// image) and count the non-finite values they dropped. None when cancelled.
 pub fn render_strategy_images(
     scene: &Scene,
-    bdpt: &Bdpt,
+    bdpt: impl Into<ManifoldBdpt>,
     max_depth: u32,
     spp: u32,
     seed: u64,
     progress: &Progress,
 ) -> Option<Vec<StrategyImages>> {
+    let ManifoldBdpt { bdpt, manifold } = bdpt.into();
     let bdpt = Bdpt { settings: super::BdptSettings { max_depth: bdpt.settings.max_depth.min(max_depth) } };
-    let list = strategy_list(bdpt.settings.max_depth);
+    let mut list = strategy_list(bdpt.settings.max_depth);
+    if manifold.enabled && !scene.casters.is_empty() {
+        list.push((0, 0));
+    }
     let index = |s: usize, t: usize| list.iter().position(|&st| st == (s, t));
     let (w, h) = (scene.camera.width, scene.camera.height);
     let bands = run_bands(w, h, spp, progress, |y0, y1| {
@@ -74,7 +82,7 @@ pub fn render_strategy_images(
                 for k in 0..spp {
                     let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::PixelSample, pixel, k));
                     scratch.splats.clear();
-                    bdpt.estimate_recorded(scene, x, y, &mut sampler, &mut scratch, &mut |r: StrategyRecord| {
+                    let record = &mut |r: StrategyRecord| {
                         let Some(i) = index(r.s, r.t) else { return };
                         let (wv, uv) = (r.l * r.weight, r.l);
                         if !(is_finite(wv) && is_finite(uv)) {
@@ -86,7 +94,8 @@ pub fn render_strategy_images(
                             out.sums[i][local][0] += wv.as_dvec3();
                             out.sums[i][local][1] += uv.as_dvec3();
                         }
-                    });
+                    };
+                    bdpt.estimate_recorded_partitioned(scene, (x, y), &mut sampler, &mut scratch, (manifold, record));
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! One bidirectional sample: the pixel estimator, and the path evaluations that Metropolis chains run
 //! on.
 
-use super::manifold::{camera_estimates, in_class, longest_chain};
+use super::manifold::{camera_estimates, in_class, longest_chain, Class};
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
 use crate::color::{luminance, Rgb};
 use crate::integrators::manifold::ManifoldSettings;
@@ -17,7 +17,9 @@ pub struct Bdpt {
     pub settings: BdptSettings,
 }
 
-/// One strategy's result on one sample, for the per-strategy debug images.
+/// One strategy's result on one sample, for the per-strategy debug images. With manifold sampling
+/// ([`ManifoldBdpt`](super::ManifoldBdpt)), s = t = 0 (no strategy of BDPT's) carries the manifold
+/// estimate, of weight 1.
 #[derive(Clone, Copy, Debug)]
 pub struct StrategyRecord {
     /// Light vertices.
@@ -131,7 +133,9 @@ impl Bdpt {
                 if paths != PathClass::All && !paths.counts(specular_prefix(scene, &p.light, &p.camera, s, t)) {
                     continue;
                 }
-                if chain > 0 && in_class(scene, &p.light, &p.camera, s, t, chain) {
+                if chain > 0
+                    && in_class(scene, &p.light, &p.camera, (s, t), Class { settings: &manifold, max_chain: chain })
+                {
                     continue;
                 }
                 let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
@@ -144,7 +148,11 @@ impl Bdpt {
             }
         }
         if chain > 0 {
-            emit(None, camera_estimates(scene, &manifold, &p.camera, max_depth, sampler, rays));
+            let l = camera_estimates(scene, &manifold, &p.camera, max_depth, sampler, rays);
+            if let Some(rec) = record {
+                rec(StrategyRecord { s: 0, t: 0, raster, l, weight: 1.0 });
+            }
+            emit(None, l);
         }
         SCRATCH.set(p);
     }
@@ -160,6 +168,19 @@ impl Bdpt {
         record: &mut dyn FnMut(StrategyRecord),
     ) {
         self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold: OFF });
+    }
+
+    /// [`Bdpt::estimate_recorded`] with the manifold class rendered by specular manifold sampling as
+    /// `manifold` says, its estimate reported as s = t = 0.
+    pub fn estimate_recorded_partitioned(
+        &self,
+        scene: &Scene,
+        (x, y): (u32, u32),
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+        (manifold, record): (ManifoldSettings, &mut dyn FnMut(StrategyRecord)),
+    ) {
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold });
     }
 
     /// One sample of pixel `(x, y)` with the manifold class rendered by specular manifold sampling

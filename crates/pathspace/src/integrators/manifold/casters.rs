@@ -61,6 +61,9 @@ pub struct Casters {
     dist: Option<Distribution1d>,
     /// Neighbours of the caster triangles, for steps across their edges.
     adjacency: Adjacency,
+    /// Per light of the scene, whether [`ManifoldMode::Auto`](super::ManifoldMode::Auto) gives it to
+    /// manifold sampling ([`auto`](super::auto)); empty until [`Casters::pick_lights`].
+    auto: Vec<bool>,
 }
 
 impl Casters {
@@ -79,7 +82,25 @@ impl Casters {
         }
         let dist = (!prims.is_empty()).then(|| Distribution1d::new(&areas));
         let adjacency = Adjacency::new(geometry, |shape| kinds.get(shape as usize).copied().flatten().is_some());
-        Self { kinds, prims, dist, adjacency }
+        Self { kinds, prims, dist, adjacency, auto: Vec::new() }
+    }
+
+    /// Decides, per light of the scene, whether Auto gives it to manifold sampling
+    /// ([`auto::auto_lights`](super::auto::auto_lights)).
+    pub fn pick_lights(&mut self, lights: &[crate::lights::Light], geometry: &Geometry) {
+        self.auto = super::auto::auto_lights(lights, geometry, self);
+    }
+
+    /// Whether Auto gives light `light` to manifold sampling (false for an unknown index). Asked
+    /// through [`ManifoldSettings::covers`](super::ManifoldSettings::covers).
+    #[inline]
+    pub fn auto_light(&self, light: usize) -> bool {
+        self.auto.get(light).copied().unwrap_or(false)
+    }
+
+    /// The caster primitives (indices into the geometry).
+    pub fn primitives(&self) -> &[u32] {
+        &self.prims
     }
 
     /// The casters' surfaces in `geometry` (the scene's), for the solver.

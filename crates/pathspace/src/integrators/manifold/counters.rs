@@ -7,6 +7,9 @@
 pub struct ManifoldCounters {
     /// Manifold next-event estimates started (one per chain length per shading point).
     pub estimates: u64,
+    /// Estimates whose light was not one manifold sampling covers (a light at infinity, or an area
+    /// light Auto leaves to the integrator's strategies): zero at the cost of the light choice.
+    pub other_light: u64,
     /// Newton solves run (first solves and trials).
     pub solves: u64,
     /// Newton steps taken over all solves.
@@ -42,6 +45,7 @@ pub struct ManifoldCounters {
 impl std::ops::AddAssign for ManifoldCounters {
     fn add_assign(&mut self, o: Self) {
         self.estimates += o.estimates;
+        self.other_light += o.other_light;
         self.solves += o.solves;
         self.newton_iterations += o.newton_iterations;
         self.failed += o.failed;

@@ -109,8 +109,10 @@ fn estimate(
     let u = sampler.next_2d();
     let Some((li, pmf, _)) = scene.light_distribution.sample(u_light) else { return Rgb::ZERO };
     let light = &scene.lights[li];
-    if !super::partition::solves(light) {
-        // The path tracer renders light from infinity through casters by itself.
+    if !settings.covers(scene, li) {
+        // A light at infinity, or one Auto leaves to the integrator's own strategies: they render
+        // its caustics themselves.
+        rays.manifold.other_light += 1;
         return Rgb::ZERO;
     }
     let Some(sample) = light.sample_li(&scene.geometry, sp.hit.p, uc, u) else { return Rgb::ZERO };

@@ -20,14 +20,29 @@
 //! non-specular vertex, then k caster vertices, then the light), so every path is counted once.
 //!
 //! Settings ([`ManifoldSettings`]) are not part of the scene format except the switch in the
-//! `render:` block (default off; the command line's `--manifold` and `--no-manifold` override it):
+//! `render:` block, a [`ManifoldMode`]: `Auto` (the default), `On` or `Off` (`true` and `false`
+//! read as On and Off; the command line's `--manifold` and `--no-manifold` override it):
 //!
 //! ```ron render
-//! (max_depth: 8, manifold: true)
+//! (max_depth: 8, manifold: Auto)
 //! ```
 //!
-//! Known limit (why it is off by default): the estimate is exact but, on a point light's caustic
-//! through a glass sphere, extremely heavy-tailed per pixel. The estimator itself has no measured
+//! Which light's caustics manifold sampling renders is one question, [`ManifoldSettings::covers`]
+//! (the light has a position, and under Auto it is one [`auto`] takes: point and spot lights, small
+//! area lights), asked by the path tracer, by BDPT's partition and by the estimate itself; the
+//! settings for a scene come from [`ManifoldSettings::resolve`].
+//!
+//! Why Auto (measured on `water-tank` with its light made 400, 200, 100, 40 and 4 mm across at the
+//! same power, 64x64, 128 samples per pixel on one thread, seeds 1 and 2, against a 1024-sample
+//! reference by pt with manifold sampling; relative MSE times user seconds for pt with manifold
+//! sampling, BDPT and pt, at light size over caster distance 0.40: 0.43, 0.14, 0.09; at 0.20: 0.41,
+//! 0.44, 0.32; at 0.10: 0.22, 2.05, 1.12; at 0.04: 0.31, 15.4, 3.5; at 0.004 pt and BDPT miss 12-15%
+//! of the light (luminance 0.85-0.88 of the reference), pt with manifold sampling gives 0.996-0.999.
+//! `pool` (0.126; 128x128, 16 samples, against scenes/refs/pool.exr): 0.36, 30, 18. Hence Auto
+//! below 0.15 ([`auto::MAX_SIZE_RATIO`]).
+//!
+//! Known limit: the estimate is exact but, on a point light's caustic through a glass sphere,
+//! extremely heavy-tailed per pixel. The estimator itself has no measured
 //! bias: against closed-form integrals on a flat glass interface (Fresnel, the radiance scale of
 //! refraction, the area density of the light) and a flat mirror (`analytic_tests.rs`), and against
 //! light tracing on `point-caustic`, both at points off the fold and for the power landing in a
@@ -45,6 +60,7 @@
 //!
 #[cfg(test)]
 mod analytic_tests;
+pub mod auto;
 mod bernoulli;
 pub mod casters;
 #[cfg(test)]
@@ -67,4 +83,4 @@ pub use casters::{CasterKind, Casters};
 pub use counters::ManifoldCounters;
 pub use estimate::next_event;
 pub use partition::Partition;
-pub use settings::{ManifoldSettings, Reciprocal};
+pub use settings::{ManifoldMode, ManifoldSettings, Reciprocal};

@@ -49,8 +49,11 @@ impl PathTracer {
                 break;
             };
             let wo = -ray.dir.normalize();
-            if bounces >= self.settings.min_depth && paths.counts(all_but_last_specular) && !partition.covered() {
-                if let Some((li, light)) = scene.area_light(&hit) {
+            if bounces >= self.settings.min_depth && paths.counts(all_but_last_specular) {
+                // A light hit after a short caster chain is the manifold estimate's when it covers
+                // this light (`ManifoldSettings::covers`), the tracer's own otherwise.
+                let own = |li: u32| !(partition.covered() && self.settings.manifold.covers(scene, li as usize));
+                if let Some((li, light)) = scene.area_light(&hit).filter(|&(li, _)| own(li)) {
                     let le = light.le(hit.ng, wo);
                     if le != Rgb::ZERO {
                         if specular {

@@ -59,7 +59,15 @@ fn scene_cornell_diffuse_loads() {
     };
     assert!(albedo_at(-1.0).x > 0.5 && albedo_at(-1.0).y < 0.1, "left wall red");
     assert!(albedo_at(1.0).y > 0.4 && albedo_at(1.0).x < 0.2, "right wall green");
-    assert_eq!(s.settings, crate::scene::RenderSettings { max_depth: 16, spp: 64, seed: 0, manifold: false });
+    assert_eq!(
+        s.settings,
+        crate::scene::RenderSettings {
+            max_depth: 16,
+            spp: 64,
+            seed: 0,
+            manifold: crate::integrators::manifold::ManifoldMode::Auto
+        }
+    );
 }
 
 #[test]

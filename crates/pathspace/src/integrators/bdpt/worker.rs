@@ -1,7 +1,7 @@
 //! One bidirectional sample: the pixel estimator, and the path evaluations that Metropolis chains run
 //! on.
 
-use super::manifold::{camera_estimates, in_class, longest_chain};
+use super::manifold::{camera_estimates, in_class, longest_chain, Class};
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
 use crate::color::{luminance, Rgb};
 use crate::integrators::manifold::ManifoldSettings;
@@ -17,7 +17,9 @@ pub struct Bdpt {
     pub settings: BdptSettings,
 }
 
-/// One strategy's result on one sample, for the per-strategy debug images.
+/// One strategy's result on one sample, for the per-strategy debug images. With manifold sampling
+/// ([`ManifoldBdpt`](super::ManifoldBdpt)), s = t = 0 (no strategy of BDPT's) carries the manifold
+/// estimate, of weight 1.
 #[derive(Clone, Copy, Debug)]
 pub struct StrategyRecord {
     /// Light vertices.
@@ -134,7 +136,9 @@ impl Bdpt {
                 if paths != PathClass::All && !paths.counts(specular_prefix(&p.light, &p.camera, s, t)) {
                     continue;
                 }
-                if chain > 0 && in_class(scene, &p.light, &p.camera, s, t, chain) {
+                if chain > 0
+                    && in_class(scene, &p.light, &p.camera, (s, t), Class { settings: &manifold, max_chain: chain })
+                {
                     continue;
                 }
                 let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
@@ -147,7 +151,11 @@ impl Bdpt {
             }
         }
         if chain > 0 && estimates {
-            emit(None, camera_estimates(scene, &manifold, &p.camera, max_depth, sampler, rays));
+            let l = camera_estimates(scene, &manifold, &p.camera, max_depth, sampler, rays);
+            if let Some(rec) = record {
+                rec(StrategyRecord { s: 0, t: 0, raster, l, weight: 1.0 });
+            }
+            emit(None, l);
         }
         SCRATCH.set(p);
     }
@@ -163,6 +171,19 @@ impl Bdpt {
         record: &mut dyn FnMut(StrategyRecord),
     ) {
         self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold: OFF });
+    }
+
+    /// [`Bdpt::estimate_recorded`] with the manifold class rendered by specular manifold sampling as
+    /// `manifold` says, its estimate reported as s = t = 0.
+    pub fn estimate_recorded_partitioned(
+        &self,
+        scene: &Scene,
+        (x, y): (u32, u32),
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+        (manifold, record): (ManifoldSettings, &mut dyn FnMut(StrategyRecord)),
+    ) {
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold });
     }
 
     /// One sample of pixel `(x, y)` with the manifold class rendered by specular manifold sampling
@@ -306,24 +327,25 @@ pub fn evaluate_strategy_outside(
 ) -> PathContribution {
     let mut p = SCRATCH.take();
     let chain = longest_chain(scene, manifold);
-    let out = evaluate_strategy_in(scene, StrategyQuery { depth, strategy, paths, chain }, sampler, &mut p);
+    let class = Class { settings: manifold, max_chain: chain };
+    let out = evaluate_strategy_in(scene, StrategyQuery { depth, strategy, paths, class }, sampler, &mut p);
     SCRATCH.set(p);
     out
 }
 
 /// What [`evaluate_strategy_in`] evaluates: the depth, the strategy (None: chosen by the state),
-/// the class of paths counted, and the longest manifold chain left out (0: none).
+/// the class of paths counted, and the manifold class left out (longest chain 0: none).
 #[derive(Clone, Copy)]
-struct StrategyQuery {
+struct StrategyQuery<'a> {
     depth: u32,
     strategy: Option<(usize, usize)>,
     paths: PathClass,
-    chain: usize,
+    class: Class<'a>,
 }
 
 /// [`evaluate_strategy`] with the subpaths stored in `p`.
 fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampler, p: &mut Paths) -> PathContribution {
-    let StrategyQuery { depth, strategy, paths, chain } = q;
+    let StrategyQuery { depth, strategy, paths, class } = q;
     let mut out = PathContribution::default();
     let n = strategy_count(depth);
     let (s, t) = match strategy {
@@ -362,7 +384,7 @@ fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampl
     if paths != PathClass::All && !paths.counts(specular_prefix(light, camera, s, t)) {
         return out;
     }
-    if chain > 0 && in_class(scene, light, camera, s, t, chain) {
+    if class.max_chain > 0 && in_class(scene, light, camera, (s, t), class) {
         return out;
     }
     sampler.start_stream(Stream::Connection);

@@ -19,6 +19,15 @@
 //! which BDPT's strategies find with tiny probability; the manifold estimate finds them at every
 //! sample, so a per-pixel pass renders them with no share of b and no chain correlation.
 //!
+//! Measured (128 x 128, one thread, seeds 0 to 4, relative MSE against `scenes/refs`), it does not
+//! pay yet, which is why manifold sampling stays off here by default: on `cornell-caustics` at 64
+//! mutations per pixel, with it 0.082/0.034/0.143/0.032/0.067 at 30-34 s user, without it
+//! 0.022/0.106/0.114/0.052/0.064 at 5-6 s; at equal time (512 mutations per pixel without it, 25-30
+//! s) 0.0042/0.018/0.091/0.026/0.018. The pass's own noise (the path tracer with manifold sampling
+//! alone measured 0.087 at 64 samples per pixel, 25 s) is what is left. On `point-caustic` (a point
+//! light's caustic, where the estimate is heaviest-tailed) at 64 mutations per pixel, with it
+//! 0.136/6.26/0.174/0.158/0.067, without it 0.120/0.0044/0.0075/0.0045/0.0085.
+//!
 //! This file is the one place the Metropolis render touches pathspace's manifold API. The target
 //! `pt` (`--mlt-target pt`) does not leave the class out and is refused with manifold sampling on.
 

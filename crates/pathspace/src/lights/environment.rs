@@ -9,14 +9,19 @@
 //!
 //! Mapping: in the map's own frame, texel column x covers phi = atan2(z, x) in [2 pi x / W, 2 pi
 //! (x + 1) / W) and row y covers theta (the angle from +y) in [pi y / H, pi (y + 1) / H): the top row
-//! is straight up (+y), column 0 starts at +x and phi grows towards +z. Radiance is the texel's
-//! (nearest lookup, constant per texel), times `scale`.
+//! is straight up (+y), column 0 starts at +x and phi grows towards +z. Radiance is bilinear between
+//! texel centres, times `scale`: at x = u W - 1/2, y = v H - 1/2 it blends the four texels around
+//! (x, y), columns wrapping around in phi and rows clamped at the poles, so a texel's centre has its
+//! own value.
 //!
-//! Sampling: a texel by [`Distribution2d`] with weight luminance times sin(theta) at the row's
-//! centre (a map black everywhere emits nothing and is never sampled), uniform inside the texel in
-//! (u, v); the density per solid angle is p(u, v) / (2 pi² sin theta). Emitted rays start on the disk
-//! of [`super::infinite`]. Power: pi R² times the integral of luminance over the sphere, exact for the
-//! constant-per-texel map.
+//! Sampling: a texel by [`Distribution2d`], uniform inside it in (u, v), with weight the largest
+//! luminance among the 3 x 3 texels around it (every texel the lookup blends inside it) times
+//! sin(theta) at the row's centre: piecewise constant like the texels, and positive wherever the
+//! bilinear radiance is (a map black everywhere emits nothing and is never sampled). Every density
+//! returned, to next-event estimation, MIS, BDPT and the chains, is this sampling density, p(u, v) /
+//! (2 pi² sin theta) per solid angle, and the radiance with a sample is the bilinear lookup there.
+//! Emitted rays start on the disk of [`super::infinite`]. Power: pi R² times the integral of the
+//! bilinear map's luminance over the sphere, exact.
 //!
 //! ```ron lights
 //! Environment(file: "sky.exr", scale: 1.5, rotation: [RotateY(90)]),
@@ -58,16 +63,15 @@ impl EnvironmentLight {
     /// `to_world` (a rotation).
     pub fn new(texels: Vec<Rgb>, width: usize, height: usize, to_world: Mat3) -> Self {
         assert_eq!(texels.len(), width * height);
+        let lum: Vec<f32> = texels.iter().map(|&t| luminance(t).max(0.0)).collect();
         let mut weights = Vec::with_capacity(texels.len());
         let mut integral = 0.0f64;
         for y in 0..height {
             let sin_c = (PI * (y as f32 + 0.5) / height as f32).sin();
-            let (t0, t1) = (PI * y as f32 / height as f32, PI * (y + 1) as f32 / height as f32);
-            let solid = 2.0 * PI as f64 / width as f64 * (t0.cos() - t1.cos()) as f64;
+            let row_weight = 2.0 * std::f64::consts::PI / width as f64 * row_solid_angle(y, height);
             for x in 0..width {
-                let l = luminance(texels[y * width + x]).max(0.0);
-                weights.push(l * sin_c);
-                integral += l as f64 * solid;
+                weights.push(footprint_max(&lum, width, height, x, y) * sin_c);
+                integral += lum[y * width + x] as f64 * row_weight;
             }
         }
         Self {
@@ -82,10 +86,18 @@ impl EnvironmentLight {
         }
     }
 
+    /// The bilinear radiance at map coordinates `uv` (columns wrap, rows clamp).
     fn texel(&self, uv: Vec2) -> Rgb {
-        let x = ((uv.x * self.width as f32) as usize).min(self.width - 1);
-        let y = ((uv.y * self.height as f32) as usize).min(self.height - 1);
-        self.texels[y * self.width + x]
+        let (w, h) = (self.width as i64, self.height as i64);
+        let uv = if uv.is_finite() { uv.clamp(Vec2::ZERO, Vec2::ONE) } else { Vec2::ZERO };
+        let x = uv.x as f64 * w as f64 - 0.5;
+        let y = uv.y as f64 * h as f64 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let at = |i: i64, j: i64| self.texels[(j.clamp(0, h - 1) * w + i.rem_euclid(w)) as usize];
+        (at(x0, y0) * (1.0 - fx) + at(x0 + 1, y0) * fx) * (1.0 - fy)
+            + (at(x0, y0 + 1) * (1.0 - fx) + at(x0 + 1, y0 + 1) * fx) * fy
     }
 
     /// Radiance arriving from unit world direction `wi`.
@@ -144,6 +156,38 @@ impl EnvironmentLight {
     pub fn power(&self) -> f32 {
         self.sphere.disk_area() * self.luminance_integral
     }
+}
+
+/// The integral over theta of row `y`'s bilinear weight times sin(theta): the hat from the previous
+/// row's centre to the next one's (constant from the centre to a pole in the first and last rows).
+/// Times 2 pi / W per texel (the columns' blend integrates exactly over phi), it makes the integral of
+/// the bilinear map.
+fn row_solid_angle(y: usize, height: usize) -> f64 {
+    use std::f64::consts::PI;
+    let centre = |j: usize| PI * (j as f64 + 0.5) / height as f64;
+    // The integral of (theta - a) / (b - a) sin(theta) over [a, b]: the rising half of a hat.
+    let rising = |a: f64, b: f64| (-(b - a) * b.cos() + b.sin() - a.sin()) / (b - a);
+    let c = centre(y);
+    let left = if y == 0 { 1.0 - c.cos() } else { rising(centre(y - 1), c) };
+    let right = if y + 1 == height {
+        c.cos() + 1.0
+    } else {
+        let b = centre(y + 1);
+        (c.cos() - b.cos()) - rising(c, b)
+    };
+    left + right
+}
+
+/// The largest of `lum` over the 3 x 3 texels around texel (x, y) (columns wrapping, rows clamped):
+/// every texel the bilinear lookup blends at a point of texel (x, y).
+fn footprint_max(lum: &[f32], width: usize, height: usize, x: usize, y: usize) -> f32 {
+    let mut m = 0.0f32;
+    for j in y.saturating_sub(1)..(y + 2).min(height) {
+        for i in [x + width - 1, x, x + 1] {
+            m = m.max(lum[j * width + i % width]);
+        }
+    }
+    m
 }
 
 /// The scene format's `Environment(file: "sky.exr", scale: 1, rotation: [...])`.

@@ -64,7 +64,9 @@ fn environment_samples_follow_the_pdf() {
     let mut s = IndependentSampler::new(5);
     for _ in 0..n {
         let (wi, le, pdf) = env.sample_direction(s.next_2d()).expect("the map is not black");
-        assert!(pdf.0 > 0.0 && le != Rgb::ZERO);
+        // Radiance may be zero at a sample: the piecewise-constant density covers the bilinear
+        // blend's whole footprint (half a texel into the black band around it).
+        assert!(pdf.0 > 0.0 && le.min_element() >= 0.0);
         assert!((pdf.0 - env.pdf_direction(wi).0).abs() <= 2e-3 * pdf.0, "{} vs {}", pdf.0, env.pdf_direction(wi).0);
         obs[bin(wi)] += 1.0;
     }
@@ -164,4 +166,38 @@ fn escaped_radiance_and_next_event_agree() {
     let exact = env.power() as f64 / env.sphere.disk_area() as f64;
     let z = (b.mean() - exact) / b.std_error();
     assert!(z.abs() < 3.89, "{} vs exact {exact}", b.mean());
+}
+
+#[test]
+fn environment_lookup_is_bilinear_and_sampled_wherever_it_is_positive() {
+    // One bright texel in a black 8 x 4 map: the lookup spreads it over the texels around, which the
+    // sampling density must cover.
+    let (w, h) = (8usize, 4usize);
+    let mut t = vec![Rgb::ZERO; w * h];
+    t[w + 7] = Rgb::new(4.0, 2.0, 1.0);
+    t[3 * w] = Rgb::splat(1.0);
+    let env = EnvironmentLight::new(t.clone(), w, h, Mat3::IDENTITY);
+    let dir = |u: f32, v: f32| crate::lights::infinite::uv_to_direction(Vec2::new(u, v)).0;
+    // A texel's centre has its value; halfway between two centres (across the phi seam) their mean.
+    let centre = |x: usize, y: usize| dir((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+    assert!((env.radiance(centre(7, 1)) - t[w + 7]).abs().max_element() < 1e-4);
+    let seam = env.radiance(dir(1.0 - 1e-7, 1.5 / h as f32));
+    assert!((seam - t[w + 7] * 0.5).abs().max_element() < 1e-3, "{seam:?}");
+    let mut s = IndependentSampler::new(5);
+    let (mut lit, mut n) = (0, 0);
+    for _ in 0..20_000 {
+        let d = warp::sample_uniform_sphere(s.next_2d());
+        n += 1;
+        if luminance(env.radiance(d)) > 0.0 {
+            lit += 1;
+            assert!(env.pdf_direction(d).0 > 0.0, "lit direction {d} has pdf 0");
+        }
+    }
+    assert!(lit > n / 20 && lit < n / 2, "{lit} of {n}");
+    // Every sample's radiance is the lookup at its direction and its density the pdf.
+    for _ in 0..2000 {
+        let (wi, le, pdf) = env.sample_direction(s.next_2d()).unwrap();
+        assert!((le - env.radiance(wi)).abs().max_element() < 1e-3 * (1.0 + le.max_element()));
+        assert!((pdf.0 - env.pdf_direction(wi).0).abs() <= 1e-3 * pdf.0);
+    }
 }

@@ -96,8 +96,9 @@ impl EnvironmentLight {
         let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
         let (x0, y0) = (x0 as i64, y0 as i64);
         let at = |i: i64, j: i64| self.texels[(j.clamp(0, h - 1) * w + i.rem_euclid(w)) as usize];
-        (at(x0, y0) * (1.0 - fx) + at(x0 + 1, y0) * fx) * (1.0 - fy)
-            + (at(x0, y0 + 1) * (1.0 - fx) + at(x0 + 1, y0 + 1) * fx) * fy
+        // As lerps, so that equal texels blend to exactly their value.
+        let lerp = |a: Rgb, b: Rgb, t: f32| a + (b - a) * t;
+        lerp(lerp(at(x0, y0), at(x0 + 1, y0), fx), lerp(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy)
     }
 
     /// Radiance arriving from unit world direction `wi`.

@@ -128,6 +128,6 @@ fn the_files_each_scene_reads_are_its_inputs() {
     let names = |s: &Scene| s.inputs.iter().map(|i| i.name.as_str()).collect::<Vec<_>>().join(" ");
     assert_eq!(names(&load("cornell-diffuse.ron")), "meshes/CornellBox-Original.mtl meshes/CornellBox-Original.obj");
     assert_eq!(names(&load("textured.ron")), "meshes/wall_quad.ply textures/tiles.png");
-    assert_eq!(names(&load("env-glass.ron")), "sky.exr");
+    assert_eq!(names(&load("env-glass.ron")), "sky.exr textures/floor.png");
     assert_eq!(names(&load("cornell-caustics.ron")), "");
 }

@@ -7,25 +7,13 @@ dark grout lines 2 pixels wide.
 Standard library only; run from anywhere: python3 scenes/tools/floor_texture.py
 """
 import os
-import struct
-import zlib
+
+from textured_assets import png  # the same minimal PNG writer
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENES = os.path.dirname(HERE)
 SIZE = 128
 TILE = 32
-
-
-def png(path, w, h, rows):
-    def chunk(kind, data):
-        c = struct.pack(">I", len(data)) + kind + data
-        return c + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-
-    raw = b"".join(b"\x00" + bytes(r) for r in rows)
-    data = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-    data += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
-    with open(path, "wb") as f:
-        f.write(data)
 
 
 def hash01(i, j, salt):

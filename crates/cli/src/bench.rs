@@ -13,6 +13,7 @@ pub mod peers;
 mod plot;
 pub mod refs;
 mod resummarize;
+pub mod scaling;
 mod scenes;
 mod spread;
 mod summary;
@@ -83,12 +84,16 @@ pub enum BenchAction {
     /// Caustic's integrators beside Mitsuba 3 and LuxCore on the shared peer box
     /// (`side-by-side.sh`), with the spread over repeated runs and the target ratios.
     Peers(peers::PeersArgs),
+    /// One scene at 1k to 10M triangles: build time, ns per ray, memory per triangle, and the plot.
+    Scaling(scaling::ScalingArgs),
 }
 
 /// Runs the benchmark and prints its figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if let Some(BenchAction::Peers(p)) = &args.action {
-        return peers::run(p);
+    match &args.action {
+        Some(BenchAction::Peers(p)) => return peers::run(p),
+        Some(BenchAction::Scaling(s)) => return scaling::run(s).map(drop),
+        None => {}
     }
     // Load the scene first, so a bad path fails before minutes of measurements.
     let t = Instant::now();
@@ -268,6 +273,7 @@ pub fn bench_scene(scene: &Scene, spp: u32) -> anyhow::Result<()> {
         }
         println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
     }
+    scaling::mlt_threads(scene, spp as u64)?;
     let (peak, rss) = memory_mib();
     println!("  memory after rendering: peak {peak:.0} MiB, resident {rss:.0} MiB");
     Ok(())

@@ -13,6 +13,7 @@ mod a_slurm_smoke;
 
 mod all_integrators;
 mod bench_path;
+mod bench_scaling;
 mod cli;
 mod erpt;
 mod hostile;

@@ -30,6 +30,30 @@ pub struct BvhStats {
     pub depth: usize,
 }
 
+/// Bytes used by the parts of a [`Geometry`](super::Geometry): element count times element size
+/// (spare capacity, which stays untouched and so not resident, and the allocator's bookkeeping are
+/// not counted).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MemoryUse {
+    /// The scene's primitive records ([`Primitive`]).
+    pub primitives: usize,
+    /// The triangles copied into leaf order (64 bytes per leaf slot).
+    pub leaf_triangles: usize,
+    /// The primitive index of each leaf slot.
+    pub ids: usize,
+    /// obvhs's own leaf-slot indices, kept with its nodes.
+    pub primitive_indices: usize,
+    /// The eight-wide nodes.
+    pub nodes: usize,
+}
+
+impl MemoryUse {
+    /// All parts together.
+    pub fn total(&self) -> usize {
+        self.primitives + self.leaf_triangles + self.ids + self.primitive_indices + self.nodes
+    }
+}
+
 /// Runs `$f` with a traversal stack just deep enough for a BVH of depth `$depth` (at most one entry per
 /// level is pushed): a small stack on the machine stack (each is zeroed per ray, so size matters), a
 /// heap stack for freakishly deep BVHs.
@@ -142,6 +166,20 @@ impl Bvh {
     /// Build statistics.
     pub fn stats(&self) -> BvhStats {
         self.stats
+    }
+
+    /// Bytes of the BVH's parts ([`MemoryUse::primitives`] left at zero).
+    pub fn memory(&self) -> MemoryUse {
+        fn bytes<T>(v: &[T]) -> usize {
+            std::mem::size_of_val(v)
+        }
+        MemoryUse {
+            primitives: 0,
+            leaf_triangles: bytes(&self.tris),
+            ids: bytes(&self.ids),
+            primitive_indices: bytes(&self.cwbvh.primitive_indices),
+            nodes: bytes(&self.cwbvh.nodes),
+        }
     }
 
     /// Closest primitive hit in (0, t_max): (primitive index, t).

@@ -18,7 +18,7 @@ mod test_scenes;
 mod traversal;
 mod triangle;
 
-pub use bvh::{Bvh, BvhStats};
+pub use bvh::{Bvh, BvhStats, MemoryUse};
 pub use differential::{tangent_frame, SurfaceDiff};
 pub use frame::Frame;
 pub use hit::{spawn_ray_between, SurfaceHit, SHADOW_EPSILON};
@@ -148,6 +148,11 @@ impl Geometry {
     /// Statistics of the acceleration structure (build time, node count).
     pub fn bvh_stats(&self) -> BvhStats {
         self.bvh.stats()
+    }
+
+    /// Bytes held by the primitive records and the BVH, by part.
+    pub fn memory(&self) -> MemoryUse {
+        MemoryUse { primitives: std::mem::size_of_val(self.prims.as_slice()), ..self.bvh.memory() }
     }
 
     /// Closest intersection along the ray within (0, t_max).

@@ -9,6 +9,10 @@
 //! the camera, lit by a small two-sided quad under the ceiling. Camera, image, samples, depth and
 //! seed are the same at every size, so only the tessellation changes.
 //!
+//! Times are CPU times of the process's threads (see [`CpuClock`]), so other work on a shared
+//! machine inflates them only through the caches and memory it shares, not through waiting; the
+//! BVH build is also given in wall-clock time, as the scene reports it.
+//!
 //! Memory is measured, not estimated: before each size the process's peak resident set (VmHWM) is
 //! reset through `/proc/self/clear_refs`, and the growth of VmRSS from before the triangles are
 //! generated to after the scene (primitive records, BVH, lights) is built, divided by the triangle
@@ -63,11 +67,11 @@ pub struct ScalingArgs {
 pub struct Row {
     /// Triangles of the scene (sphere, box and light).
     pub triangles: usize,
-    /// Seconds of the BVH build alone, and of the whole scene build (generation included).
+    /// Wall-clock seconds of the BVH build alone.
     pub bvh_seconds: f64,
-    /// Seconds from the first generated triangle to the built scene.
-    pub scene_seconds: f64,
-    /// Nanoseconds per ray (extension and shadow) of the fastest render, times the threads.
+    /// CPU seconds (all threads) from the first generated triangle to the built scene.
+    pub scene_cpu_seconds: f64,
+    /// CPU nanoseconds (all threads) per ray, extension and shadow, of the cheapest render.
     pub ns_per_ray: f64,
     /// Rays per sample.
     pub rays_per_sample: f64,
@@ -105,7 +109,7 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
     }
     println!(
         "  {:>10} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}   parts B/tri: prims leaf ids+idx nodes",
-        "triangles", "bvh ms", "scene ms", "ns/ray", "rays/spl", "RSS B/tri", "peak B/tri"
+        "triangles", "bvh ms", "cpu ms", "ns/ray", "rays/spl", "RSS B/tri", "peak B/tri"
     );
     let pool = pool(args.threads.max(1))?;
     let mut rows = Vec::new();
@@ -116,7 +120,7 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
             "  {:>10} {:>9.1} {:>9.1} {:>8.1} {:>9.2} {:>9.1} {:>9.1}   {:>5.1} {:>5.1} {:>4.1} {:>5.1}",
             row.triangles,
             row.bvh_seconds * 1e3,
-            row.scene_seconds * 1e3,
+            row.scene_cpu_seconds * 1e3,
             row.ns_per_ray,
             row.rays_per_sample,
             row.resident_per_tri,
@@ -145,18 +149,18 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
 fn measure(n: u64, args: &ScalingArgs) -> anyhow::Result<Row> {
     reset_peak();
     let (_, rss0) = memory_mib();
-    let t = Instant::now();
+    let t = CpuClock::start();
     let scene = scene(rings_for(n), args);
-    let scene_seconds = t.elapsed().as_secs_f64();
+    let scene_cpu_seconds = t.seconds();
     let (_, rss1) = memory_mib();
     let triangles = scene.geometry.primitives().len();
     let plan = PassPlan { pass: PassSize::Fixed(args.spp), ..PassPlan::new(PassBudget::Samples(args.spp), 7) };
     let mut best = f64::INFINITY;
     let mut rays = 0;
     for _ in 0..args.repeats.max(1) {
-        let t = Instant::now();
+        let t = CpuClock::start();
         let r = Integrator::Pt.render_pixels(&scene, plan.clone())?.rays;
-        best = best.min(t.elapsed().as_secs_f64());
+        best = best.min(t.seconds());
         rays = r.extension + r.shadow;
     }
     let (peak, _) = memory_mib();
@@ -167,13 +171,49 @@ fn measure(n: u64, args: &ScalingArgs) -> anyhow::Result<Row> {
     Ok(Row {
         triangles,
         bvh_seconds: scene.geometry.bvh_stats().build_time.as_secs_f64(),
-        scene_seconds,
-        ns_per_ray: best * 1e9 * rayon::current_num_threads() as f64 / rays.max(1) as f64,
+        scene_cpu_seconds,
+        ns_per_ray: best * 1e9 / rays.max(1) as f64,
         rays_per_sample: rays as f64 / samples,
         resident_per_tri: mib(rss1 - rss0),
         peak_per_tri: mib(peak - rss0),
         parts_per_tri: [per(m.primitives), per(m.leaf_triangles), per(m.ids + m.primitive_indices), per(m.nodes)],
     })
+}
+
+/// CPU time of the process: the sum over its threads of `/proc/self/task/*/schedstat`'s time on a
+/// CPU, so a shared machine's other work does not count (its cache and memory traffic still does).
+/// Where that is unreadable, or for spans under [`CPU_CLOCK_FLOOR_NS`] (the kernel advances it by
+/// scheduler ticks of a few milliseconds), wall-clock time times the rayon pool's threads.
+struct CpuClock {
+    wall: Instant,
+    cpu_ns: Option<u64>,
+}
+
+impl CpuClock {
+    fn start() -> Self {
+        Self { wall: Instant::now(), cpu_ns: cpu_ns() }
+    }
+
+    fn seconds(&self) -> f64 {
+        match (self.cpu_ns, cpu_ns()) {
+            (Some(a), Some(b)) if b >= a + CPU_CLOCK_FLOOR_NS => (b - a) as f64 * 1e-9,
+            _ => self.wall.elapsed().as_secs_f64() * rayon::current_num_threads() as f64,
+        }
+    }
+}
+
+/// The shortest span [`CpuClock`] measures in CPU time: five ticks of a 250 Hz scheduler.
+const CPU_CLOCK_FLOOR_NS: u64 = 20_000_000;
+
+/// Nanoseconds on a CPU of the process's live threads (the rayon pools' threads live as long as
+/// their pool), or None.
+fn cpu_ns() -> Option<u64> {
+    let mut total = 0;
+    for entry in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(entry.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
 }
 
 /// Resets VmHWM to the current resident set; false where the kernel refuses.
@@ -276,7 +316,7 @@ fn plot(path: &Path, rows: &[Row], fit: Option<(f64, f64)>, args: &ScalingArgs) 
     chart
         .configure_mesh()
         .x_desc("triangles")
-        .y_desc(format!("ns per ray ({} thread{})", args.threads, if args.threads == 1 { "" } else { "s" }))
+        .y_desc(format!("CPU ns per ray ({} thread{})", args.threads, if args.threads == 1 { "" } else { "s" }))
         .x_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(err)?;
@@ -339,7 +379,7 @@ mod tests {
         Row {
             triangles,
             bvh_seconds: 0.0,
-            scene_seconds: 0.0,
+            scene_cpu_seconds: 0.0,
             ns_per_ray,
             rays_per_sample: 1.0,
             resident_per_tri: 0.0,

@@ -118,24 +118,9 @@ impl Bvh {
         let (aabbs, indices): (Vec<Aabb>, Vec<u32>) =
             prims.iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip();
         let params = build_params(aabbs.len());
-        let cwbvh = if aabbs.is_empty() {
-            CwBvh::default()
-        } else {
-            // PLOC stores the given indices in its leaves and the wide-BVH converter then looks them up
-            // in those same indices again, so they must be the identity; `indices` maps back.
-            let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(aabbs.len()).build(
-                params.ploc_search_distance,
-                &aabbs,
-                (0..aabbs.len() as u32).collect(),
-                params.sort_precision,
-                params.search_depth_threshold,
-            );
-            obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
-                &mut bvh2,
-                params.reinsertion_batch_ratio,
-                None,
-            );
-            obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf, true, false)
+        let cwbvh = match bvh2(aabbs, &params) {
+            None => CwBvh::default(),
+            Some(bvh2) => obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf, true, false),
         };
         let mut tris = Vec::with_capacity(cwbvh.primitive_indices.len());
         let mut ids = Vec::with_capacity(cwbvh.primitive_indices.len());
@@ -234,6 +219,26 @@ impl Bvh {
         };
         with_stack!(self.stats.depth, |stack| traversal::any(&self.cwbvh, stack, &box_ray, ray.t_max, hit_prim))
     }
+}
+
+/// The binary BVH over `aabbs` (PLOC, then reinsertion), or None for no boxes. The boxes are
+/// dropped on return, before the wide-BVH conversion, whose cost tables (14 entries of 8 bytes per
+/// primitive) are the peak of the build.
+fn bvh2(aabbs: Vec<Aabb>, params: &BvhBuildParams) -> Option<obvhs::bvh2::Bvh2> {
+    if aabbs.is_empty() {
+        return None;
+    }
+    // PLOC stores the given indices in its leaves and the wide-BVH converter then looks them up in
+    // those same indices again, so they must be the identity; the caller's `indices` maps back.
+    let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(aabbs.len()).build(
+        params.ploc_search_distance,
+        &aabbs,
+        (0..aabbs.len() as u32).collect(),
+        params.sort_precision,
+        params.search_depth_threshold,
+    );
+    obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(&mut bvh2, params.reinsertion_batch_ratio, None);
+    Some(bvh2)
 }
 
 /// Depth of the deepest node (the root alone has depth 1; zero for an empty BVH).

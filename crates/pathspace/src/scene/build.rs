@@ -24,7 +24,8 @@ pub struct SceneBuilder {
     textures: Vec<Option<MaterialTextures>>,
     warnings: Vec<String>,
     shapes: Vec<ShapeInfo>,
-    shape_prims: Vec<Vec<u32>>,
+    /// The primitives of each emissive shape (None for the others: only area lights need the list).
+    shape_prims: Vec<Option<Vec<u32>>>,
     areas: Vec<PendingArea>,
     other_lights: Vec<Light>,
     dropped_triangles: usize,
@@ -69,7 +70,7 @@ impl SceneBuilder {
     fn new_shape(&mut self, material: u32, emission: Rgb, two_sided: bool) -> u32 {
         let shape = self.shapes.len() as u32;
         self.shapes.push(ShapeInfo { material, light: None });
-        self.shape_prims.push(Vec::new());
+        self.shape_prims.push((!is_black(emission)).then(Vec::new));
         if !is_black(emission) {
             self.areas.push(PendingArea { shape, emission, two_sided });
         }
@@ -77,7 +78,9 @@ impl SceneBuilder {
     }
 
     fn push_prim(&mut self, shape: u32, p: Primitive) {
-        self.shape_prims[shape as usize].push(self.prims.len() as u32);
+        if let Some(list) = &mut self.shape_prims[shape as usize] {
+            list.push(self.prims.len() as u32);
+        }
         self.prims.push(p);
     }
 
@@ -148,7 +151,7 @@ impl SceneBuilder {
         let geometry = Geometry::new(std::mem::take(&mut self.prims));
         let mut lights = Vec::new();
         for a in &self.areas {
-            let prims = std::mem::take(&mut self.shape_prims[a.shape as usize]);
+            let prims = self.shape_prims[a.shape as usize].take().unwrap_or_default();
             if prims.is_empty() {
                 continue;
             }

@@ -132,6 +132,11 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
         );
         rows.push(row);
     }
+    // Logarithmic growth adds the same cost for each tenfold of triangles.
+    let steps: Vec<String> = rows.windows(2).map(|w| format!("{:+.0}", w[1].ns_per_ray - w[0].ns_per_ray)).collect();
+    if !steps.is_empty() {
+        println!("  ns/ray added per tenfold of triangles: {}", steps.join(", "));
+    }
     let fit = log2_fit(&rows);
     if let Some((a, b)) = fit {
         println!("  fit: ns/ray = {a:.1} + {b:.2} log2(n)");
@@ -318,6 +323,7 @@ fn plot(path: &Path, rows: &[Row], fit: Option<(f64, f64)>, args: &ScalingArgs) 
         .x_desc("triangles")
         .y_desc(format!("CPU ns per ray ({} thread{})", args.threads, if args.threads == 1 { "" } else { "s" }))
         .x_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .draw()
         .map_err(err)?;
     let blue = RGBColor(40, 90, 200);

@@ -167,11 +167,16 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         return if m.kelemen_weights { f.with("kelemen weights", true) } else { f };
     }
     if m.mlt_estimator == metropolis::Estimator::Selective {
-        return f
+        let f = f
             .with("mlt estimator", m.mlt_estimator)
             .with("selective threshold", m.selective_threshold)
             .with("selective base share", m.selective_base_share)
             .with("selective pilot share", m.selective_pilot_share);
+        // The chains' base keeps the fingerprint it always had.
+        if m.selective_base == metropolis::render::selective_bdpt::SelectiveBase::Chains {
+            return f;
+        }
+        return f.with("selective base", m.selective_base).with("selective bdpt ratio", m.selective_bdpt_ratio);
     }
     f.with("mlt estimator", m.mlt_estimator)
         .with("erpt chain length", m.erpt_chain_length)

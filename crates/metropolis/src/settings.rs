@@ -17,6 +17,8 @@
 //! | `selective_threshold` | [selective](crate::render::selective) threshold: tau = this x the pilot's robust tile luminance | 8 |
 //! | `selective_base_share` | share of the mutation budget the selective base pass spends | 0.5 |
 //! | `selective_pilot_share` | share of the mutation budget the selective pilot spends | 0.05 |
+//! | `selective_base` | the selective base pass: `Chains` (the chains' one-strategy samples) or `Bdpt` ([per-pixel BDPT](crate::render::selective_bdpt)) | `Chains` |
+//! | `selective_bdpt_ratio` | samples per pixel of the `Bdpt` base pass per mutation per pixel | 0.1 |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -37,10 +39,13 @@
 //!     selective_threshold: 8.0,
 //!     selective_base_share: 0.5,
 //!     selective_pilot_share: 0.05,
+//!     selective_base: Chains,
+//!     selective_bdpt_ratio: 0.1,
 //! )
 //! ```
 
 use crate::error::MltError;
+pub use crate::render::selective_bdpt::SelectiveBase;
 use serde::{Deserialize, Serialize};
 
 /// How the Metropolis stage estimates the image.
@@ -133,6 +138,11 @@ pub struct MltSettings {
     pub selective_base_share: f64,
     /// Share of the mutation budget the selective pilot spends (it fixes the thresholds). Default 0.05.
     pub selective_pilot_share: f64,
+    /// Selective Metropolisation's base pass. Default [`SelectiveBase::Chains`].
+    pub selective_base: SelectiveBase,
+    /// Samples per pixel of the [`SelectiveBase::Bdpt`] base pass per mutation per pixel (the chains
+    /// then run the whole budget after the pilot). Default 0.1.
+    pub selective_bdpt_ratio: f64,
 }
 
 impl Default for MltSettings {
@@ -153,6 +163,8 @@ impl Default for MltSettings {
             selective_threshold: 8.0,
             selective_base_share: 0.5,
             selective_pilot_share: 0.05,
+            selective_base: SelectiveBase::Chains,
+            selective_bdpt_ratio: 0.1,
         }
     }
 }
@@ -189,6 +201,9 @@ impl MltSettings {
         if !(base > 0.0 && pilot > 0.0 && base + pilot < 1.0) {
             return bad("selective_base_share and selective_pilot_share must be positive and add up to less than 1");
         }
+        if !(self.selective_bdpt_ratio > 0.0 && self.selective_bdpt_ratio.is_finite()) {
+            return bad("selective_bdpt_ratio must be positive and finite");
+        }
         Ok(())
     }
 
@@ -222,6 +237,8 @@ mod tests {
         assert_eq!("erpt".parse::<Estimator>(), Ok(Estimator::Erpt));
         assert_eq!("selective".parse::<Estimator>(), Ok(Estimator::Selective));
         assert!(MltSettings { selective_base_share: 0.96, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { selective_bdpt_ratio: 0.0, ..Default::default() }.validate().is_err());
+        assert_eq!("bdpt".parse::<SelectiveBase>(), Ok(SelectiveBase::Bdpt));
         assert!(MltSettings { selective_threshold: 0.0, ..Default::default() }.validate().is_err());
         assert!(MltSettings::default().validate().is_ok());
     }

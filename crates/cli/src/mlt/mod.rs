@@ -15,6 +15,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use indicatif::ProgressBar;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState, Shard};
+use metropolis::render::selective_bdpt::SelectiveBase;
 use metropolis::{Estimator, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
@@ -31,6 +32,12 @@ pub fn target_parser() -> impl TypedValueParser<Value = MltTarget> {
 pub fn estimator_parser() -> impl TypedValueParser<Value = Estimator> {
     PossibleValuesParser::new(Estimator::ALL.map(Estimator::name))
         .map(|s| s.parse::<Estimator>().expect("a possible value"))
+}
+
+/// Parses `--selective-base`.
+pub fn selective_base_parser() -> impl TypedValueParser<Value = SelectiveBase> {
+    PossibleValuesParser::new(SelectiveBase::ALL.map(SelectiveBase::name))
+        .map(|s| s.parse::<SelectiveBase>().expect("a possible value"))
 }
 
 /// Metropolis options of `caustic render`; every default is [`MltSettings::default`]'s.
@@ -85,6 +92,13 @@ pub struct MltArgs {
     /// Share of the mutation budget the selective pilot (which fixes the thresholds) spends.
     #[arg(long, default_value_t = MltSettings::default().selective_pilot_share)]
     pub selective_pilot_share: f64,
+    /// Selective Metropolisation's base pass: `chains` (independent samples of the chains' own
+    /// targets) or `bdpt` (per-pixel BDPT, every strategy cut at the threshold).
+    #[arg(long, default_value_t = MltSettings::default().selective_base, value_parser = selective_base_parser())]
+    pub selective_base: SelectiveBase,
+    /// Samples per pixel of the BDPT base pass (`--selective-base bdpt`) per mutation per pixel.
+    #[arg(long, default_value_t = MltSettings::default().selective_bdpt_ratio)]
+    pub selective_bdpt_ratio: f64,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -113,6 +127,8 @@ impl MltArgs {
             selective_threshold: self.selective_threshold,
             selective_base_share: self.selective_base_share,
             selective_pilot_share: self.selective_pilot_share,
+            selective_base: self.selective_base,
+            selective_bdpt_ratio: self.selective_bdpt_ratio,
         }
     }
 }

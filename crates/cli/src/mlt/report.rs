@@ -27,6 +27,22 @@ fn selective(text: &mut String, session: &Session) {
         im.iter().map(|c| pathspace::color::luminance(*c) as f64).sum::<f64>() / im.len().max(1) as f64
     };
     let settings = &session.config().settings;
+    if b.kind == metropolis::render::selective_bdpt::SelectiveBase::Bdpt {
+        let _ = writeln!(
+            text,
+            "selective        pilot {} samples per depth ({} invalid), tiles of {} px, threshold {} x the tiles' median luminance; BDPT base pass {} samples per pixel ({} rays, {} values dropped), mean luminance {:.6e}; chains on the excess {:.6e}; the error image leaves out the base pass's variance",
+            p.samples,
+            p.invalid,
+            p.thresholds.tile,
+            settings.selective_threshold,
+            b.samples,
+            b.rays,
+            b.invalid,
+            mean(&b.image()),
+            mean(&session.chains_image()),
+        );
+        return;
+    }
     let _ = writeln!(
         text,
         "selective        pilot {} samples per depth ({} invalid), tiles of {} px, threshold {} x the tiles' median luminance; base pass {} samples per depth (the chains' bootstrap, {} invalid), mean luminance {:.6e}; chains on the excess {:.6e}; the error image leaves out the base pass's variance",

@@ -50,6 +50,7 @@ pub mod manifold;
 mod outputs;
 pub mod schedule;
 pub mod selective;
+pub mod selective_bdpt;
 mod selective_run;
 pub mod session;
 pub mod state;

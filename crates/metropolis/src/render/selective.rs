@@ -63,6 +63,7 @@
 //! bootstrap). Resume, shards and time budgets are refused before rendering: the session state
 //! holds no base pass, and the passes split a mutation budget.
 
+pub use super::selective_bdpt::SelectiveBase;
 use super::targets::RenderTarget;
 use crate::primary_sample::PrimarySample;
 use crate::settings::MltSettings;
@@ -114,6 +115,11 @@ impl Thresholds {
     /// Every pixel's threshold, row-major.
     pub fn values(&self) -> &[f32] {
         &self.tau
+    }
+
+    /// Every threshold times `k`.
+    pub fn scaled(&self, k: f32) -> Self {
+        Self { tau: self.tau.iter().map(|t| t * k).collect(), ..self.clone() }
     }
 }
 
@@ -316,6 +322,11 @@ pub struct BasePass {
     pub samples: u64,
     /// Invalid samples (dropped from the base, f* = NaN in the values, as the bootstrap counts them).
     pub invalid: u64,
+    /// Which base: `samples` per depth ([`SelectiveBase::Chains`]) or per pixel
+    /// ([`SelectiveBase::Bdpt`], whose invalid count is of dropped values and splats).
+    pub kind: SelectiveBase,
+    /// Rays the pass traced (counted by the BDPT base; 0 for the chains').
+    pub rays: u64,
 }
 
 impl BasePass {
@@ -353,12 +364,22 @@ impl BasePass {
             })
             .collect();
         let invalid = values.iter().filter(|f| !(f.is_finite() && **f >= 0.0)).count() as u64;
-        (Self { sums, samples: n, invalid }, values)
+        (Self { sums, samples: n, invalid, kind: SelectiveBase::Chains, rays: 0 }, values)
     }
 
-    /// The base's image: pixels / samples per depth x its sums (black without samples).
+    /// A per-pixel base pass of `spp` samples per pixel summed in `sums` ([`SelectiveBase::Bdpt`]).
+    pub fn per_pixel(sums: SplatSums, spp: u32, rays: u64) -> Self {
+        let invalid = sums.dropped();
+        Self { sums, samples: spp as u64, invalid, kind: SelectiveBase::Bdpt, rays }
+    }
+
+    /// The base's image: pixels / samples per depth x its sums, or its sums / samples per pixel
+    /// (black without samples).
     pub fn image(&self) -> Vec<Rgb> {
-        let pixels = self.sums.width() as f64 * self.sums.height() as f64;
-        self.sums.image(if self.samples > 0 { pixels / self.samples as f64 } else { 0.0 })
+        let per = match self.kind {
+            SelectiveBase::Chains => self.sums.width() as f64 * self.sums.height() as f64,
+            SelectiveBase::Bdpt => 1.0,
+        };
+        self.sums.image(if self.samples > 0 { per / self.samples as f64 } else { 0.0 })
     }
 }

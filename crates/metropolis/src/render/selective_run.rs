@@ -3,17 +3,20 @@
 //! chains' part of the mutation budget at [`Session::start`]; the refusals (resume, shards, time
 //! budgets) before anything renders.
 
+use super::config::SessionConfig;
 use super::schedule::Budget;
-use super::selective::{BasePass, Pilot};
+use super::selective::{BasePass, Pilot, SelectiveBase};
+use super::selective_bdpt;
 use super::session::{Observer, Session};
 use super::state::SessionState;
 use super::targets::RenderTarget;
 use crate::bootstrap::Bootstrap;
 use crate::direct::direct_spp_for;
 use crate::error::MltError;
-use crate::settings::{Estimator, MltSettings};
+use crate::settings::Estimator;
 use pathspace::color::Rgb;
 use pathspace::integrators::Progress;
+use pathspace::scene::Scene;
 use std::sync::Arc;
 
 /// The selective part of a session.
@@ -28,9 +31,11 @@ pub(super) struct SelectiveRun {
 }
 
 impl SelectiveRun {
-    /// Evaluations the pilot and the base pass spent (over every depth).
+    /// Mutations the pilot and the base pass take from the chains' budget (over every depth): the
+    /// chains' base is counted in evaluations, the BDPT base comes on top of the budget.
     pub(super) fn work(&self) -> u64 {
-        (self.pilot.samples + self.base.samples).saturating_mul(self.depths)
+        let base = if self.base.kind == SelectiveBase::Chains { self.base.samples } else { 0 };
+        (self.pilot.samples + base).saturating_mul(self.depths)
     }
 }
 
@@ -43,23 +48,33 @@ fn refuse(what: &str) -> MltError {
 /// the base pass run here when it is selective; otherwise the plain bootstrap of `targets`).
 pub(super) type Prepared<'a> = (Vec<RenderTarget<'a>>, Result<Bootstrap, MltError>, Option<SelectiveRun>);
 
-/// Prepares a session's targets and bootstrap; see [`Prepared`].
+/// Prepares the targets and bootstrap of a session of `scene` under `config`; see [`Prepared`].
 pub(super) fn prepare<'a>(
     targets: Vec<RenderTarget<'a>>,
-    settings: &MltSettings,
-    size: (u32, u32),
-    sharded: bool,
+    scene: &Scene,
+    config: &SessionConfig,
 ) -> Result<Prepared<'a>, MltError> {
+    let settings = &config.settings;
+    let size = (scene.camera.width, scene.camera.height);
     if settings.estimator != Estimator::Selective || targets.is_empty() {
         let bootstrap = Bootstrap::new(&targets, settings);
         return Ok((targets, bootstrap, None));
     }
-    if sharded {
+    if config.shard.is_some() {
         return Err(refuse("does not split into shards (its pilot and base pass are not sharded): render it whole"));
     }
     let d = targets.len();
     let total = settings.total_mutations(size.0 as u64 * size.1 as u64);
+    if settings.selective_base == SelectiveBase::Bdpt {
+        selective_bdpt::check(config)?;
+    }
     let pilot = Pilot::run(&targets, settings, Pilot::samples_for(settings, total, d), size);
+    if settings.selective_base == SelectiveBase::Bdpt {
+        let base = selective_bdpt::run_base(scene, config, &pilot.thresholds);
+        let targets = selective_bdpt::cut_targets(targets, scene, &pilot.thresholds);
+        let bootstrap = Bootstrap::new(&targets, settings);
+        return Ok((targets, bootstrap, Some(SelectiveRun { pilot, base, depths: d as u64 })));
+    }
     let thresholds = Arc::new(pilot.thresholds.clone());
     let n = BasePass::samples_for(settings, total, d);
     let (base, values) = BasePass::run(&targets, &thresholds, settings.seed, n, size);

@@ -91,9 +91,7 @@ impl<'a> Session<'a> {
         let created = Instant::now();
         super::manifold::check_target(config.target, &config.manifold)?;
         let targets = render_targets_outside(scene, config.target, config.max_depth, &config.manifold);
-        let size = (scene.camera.width, scene.camera.height);
-        let (targets, bootstrap, selective) =
-            super::selective_run::prepare(targets, &config.settings, size, config.shard.is_some())?;
+        let (targets, bootstrap, selective) = super::selective_run::prepare(targets, scene, &config)?;
         let bootstrap = match bootstrap {
             Ok(b) => Ok(b),
             Err(MltError::NoLight { states, invalid }) => Err((states, invalid)),

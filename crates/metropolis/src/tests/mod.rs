@@ -12,6 +12,7 @@ mod histogram;
 mod lazy;
 mod normalisation;
 mod selective;
+mod selective_bdpt;
 mod session;
 mod starts;
 mod stats;

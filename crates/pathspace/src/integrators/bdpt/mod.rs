@@ -18,6 +18,7 @@
 //! ([`evaluate_full`], [`evaluate_strategy`]): a path evaluated from whatever numbers a sampler gives.
 
 mod connect;
+mod cut;
 mod manifold;
 pub mod mis;
 mod settings;
@@ -27,6 +28,7 @@ mod walk;
 mod worker;
 
 pub use connect::{connect, Connection};
+pub use cut::{Cut, StrategyValue};
 pub use manifold::{ManifoldBdpt, ManifoldClass};
 pub use mis::mis_weight;
 pub use settings::BdptSettings;

@@ -2,7 +2,7 @@
 //! on.
 
 use super::manifold::{camera_estimates, in_class, longest_chain, Class};
-use super::{camera_subpath, connect, light_subpath, BdptSettings, Vertex};
+use super::{camera_subpath, connect, light_subpath, BdptSettings, Cut, StrategyValue, Vertex};
 use crate::color::{luminance, Rgb};
 use crate::integrators::manifold::ManifoldSettings;
 use crate::integrators::{has_specular_prefix, is_specular, PathClass, PixelEstimator, RayStats, SampleOutput};
@@ -79,6 +79,8 @@ struct Extras<'a> {
     record: Option<&'a mut dyn FnMut(StrategyRecord)>,
     /// Manifold sampling and its partition.
     manifold: ManifoldSettings,
+    /// A restricted and cut sample instead of the whole one ([`Bdpt::estimate_cut`]).
+    cut: Option<Cut<'a>>,
 }
 
 thread_local! {
@@ -89,8 +91,8 @@ thread_local! {
 
 /// Where one sample's camera subpath starts and which of its paths it counts: those of at least
 /// `min_depth` scattering events and of class `paths`.
-#[derive(Clone, Copy, Debug)]
-struct SampleAt {
+#[derive(Clone, Copy)]
+struct SampleAt<'a> {
     raster: Vec2,
     min_depth: u32,
     paths: PathClass,
@@ -99,6 +101,8 @@ struct SampleAt {
     /// Whether the manifold estimate renders the manifold class here (true for the pixel estimator);
     /// false leaves the class out altogether (the chains' targets, whose class another pass renders).
     estimates: bool,
+    /// What each strategy keeps of its value (None: all of it).
+    keep: Option<&'a (dyn Fn(StrategyValue) -> Rgb + Sync)>,
 }
 
 impl Bdpt {
@@ -114,7 +118,7 @@ impl Bdpt {
         mut emit: impl FnMut(Option<Vec2>, Rgb),
         mut record: Option<&mut dyn FnMut(StrategyRecord)>,
     ) {
-        let SampleAt { raster, min_depth, paths, manifold, estimates } = at;
+        let SampleAt { raster, min_depth, paths, manifold, estimates, keep } = at;
         let chain = longest_chain(scene, &manifold);
         let max_depth = self.settings.max_depth as usize;
         let mut p = SCRATCH.take();
@@ -147,7 +151,12 @@ impl Bdpt {
                 if let Some(rec) = record.as_deref_mut() {
                     rec(StrategyRecord { s, t, raster: c.raster.unwrap_or(raster), l: c.l, weight: c.weight });
                 }
-                emit(c.raster, c.l * c.weight);
+                let v = c.l * c.weight;
+                let v = match keep {
+                    None => v,
+                    Some(keep) => keep(StrategyValue { s, t, raster: c.raster.unwrap_or(raster), value: v }),
+                };
+                emit(c.raster, v);
             }
         }
         if chain > 0 && estimates {
@@ -170,7 +179,7 @@ impl Bdpt {
         out: &mut SampleOutput,
         record: &mut dyn FnMut(StrategyRecord),
     ) {
-        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold: OFF });
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold: OFF, cut: None });
     }
 
     /// [`Bdpt::estimate_recorded`] with the manifold class rendered by specular manifold sampling as
@@ -183,7 +192,7 @@ impl Bdpt {
         out: &mut SampleOutput,
         (manifold, record): (ManifoldSettings, &mut dyn FnMut(StrategyRecord)),
     ) {
-        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold });
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: Some(record), manifold, cut: None });
     }
 
     /// One sample of pixel `(x, y)` with the manifold class rendered by specular manifold sampling
@@ -196,7 +205,23 @@ impl Bdpt {
         out: &mut SampleOutput,
         manifold: ManifoldSettings,
     ) {
-        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: None, manifold });
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: None, manifold, cut: None });
+    }
+
+    /// One sample of pixel `(x, y)` restricted and cut as `cut` says: the strategies it counts add
+    /// what `cut.keep` returns for their value (t = 1 as a splat at its raster position, the others
+    /// to the pixel with the filter's weight, as [`PixelEstimator::estimate`] adds whole values).
+    /// The sample's subpaths and strategies are those of the whole sample, number for number.
+    pub fn estimate_cut(
+        &self,
+        scene: &Scene,
+        (x, y): (u32, u32),
+        sampler: &mut dyn Sampler,
+        out: &mut SampleOutput,
+        cut: Cut,
+    ) {
+        let manifold = cut.manifold;
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: None, manifold, cut: Some(cut) });
     }
 
     fn estimate_inner(
@@ -213,7 +238,7 @@ impl Bdpt {
         let mut splats = std::mem::take(&mut out.splats);
         let mut rays = RayStats::default();
         // The strategies that belong to the pixel carry the filter's weight in the records too.
-        let Extras { mut record, manifold } = extras;
+        let Extras { mut record, manifold, cut } = extras;
         let recording = record.is_some();
         let mut weighted = |r: StrategyRecord| {
             let l = if r.t == 1 { r.l } else { r.l * weight };
@@ -222,9 +247,20 @@ impl Bdpt {
             }
         };
         let record: Option<&mut dyn FnMut(StrategyRecord)> = if recording { Some(&mut weighted) } else { None };
+        let at = match cut {
+            None => SampleAt { raster, min_depth: 0, paths: PathClass::All, manifold, estimates: true, keep: None },
+            Some(c) => SampleAt {
+                raster,
+                min_depth: c.min_depth,
+                paths: c.paths,
+                manifold,
+                estimates: false,
+                keep: Some(c.keep),
+            },
+        };
         self.sample(
             scene,
-            SampleAt { raster, min_depth: 0, paths: PathClass::All, manifold, estimates: true },
+            at,
             sampler,
             &mut rays,
             |at, v| match at {
@@ -241,7 +277,7 @@ impl Bdpt {
 
 impl PixelEstimator for Bdpt {
     fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
-        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: None, manifold: OFF });
+        self.estimate_inner(scene, (x, y), sampler, out, Extras { record: None, manifold: OFF, cut: None });
     }
 }
 
@@ -289,7 +325,7 @@ pub fn evaluate_full_outside(
     let mut splats = Vec::new();
     bdpt.sample(
         scene,
-        SampleAt { raster, min_depth, paths, manifold: *manifold, estimates: false },
+        SampleAt { raster, min_depth, paths, manifold: *manifold, estimates: false, keep: None },
         sampler,
         &mut out.rays,
         |at, v| splats.push(at.map_or((raster, v * window), |p| (p, v))),

@@ -34,6 +34,7 @@ mod scale;
 mod scene_fuzz;
 mod seam;
 mod selective;
+mod selective_bdpt;
 mod shading_normals;
 mod textures;
 mod tiny_light;

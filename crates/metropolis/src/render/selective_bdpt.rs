@@ -221,7 +221,11 @@ pub fn check(config: &SessionConfig) -> Result<(), MltError> {
 }
 
 /// The chains' targets cut at their thresholds ([`chain_thresholds`]).
-pub fn cut_targets<'a>(targets: Vec<RenderTarget<'a>>, scene: &Scene, thresholds: &Thresholds) -> Vec<RenderTarget<'a>> {
+pub fn cut_targets<'a>(
+    targets: Vec<RenderTarget<'a>>,
+    scene: &Scene,
+    thresholds: &Thresholds,
+) -> Vec<RenderTarget<'a>> {
     let w = window_weight(scene);
     targets
         .into_iter()

@@ -83,7 +83,8 @@ fn each_bdpt_strategy_is_the_chains_state_of_that_strategy_number_for_number() {
             seen.lock().unwrap().push(v);
             v.value
         };
-        let cut = Cut { min_depth: CHAIN_MIN_DEPTH, paths: CHAIN_PATHS, manifold: ManifoldSettings::off(), keep: &keep };
+        let cut =
+            Cut { min_depth: CHAIN_MIN_DEPTH, paths: CHAIN_PATHS, manifold: ManifoldSettings::off(), keep: &keep };
         let streams = [[&[offset.x, offset.y][..], &camera].concat(), light.clone(), Vec::new()];
         let mut out = SampleOutput::default();
         bdpt.estimate_cut(&scene, (x, y), &mut Scripted::new(streams, CONNECTION), &mut out, cut);

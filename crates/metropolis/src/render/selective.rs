@@ -58,6 +58,10 @@
 //! at most tau_p in the base and, above it, a chain target whose normalisation rests on N samples
 //! (the tests in `tests/selective.rs` of this crate and `tests/suite/selective.rs`).
 //!
+//! With `selective_base: Bdpt` the base pass is per-pixel BDPT instead, every strategy cut at its
+//! landing pixel's threshold, and the chains take their own bootstrap of the excess
+//! ([`super::selective_bdpt`]); what follows describes the default base.
+//!
 //! Budget (equal work with the other estimators): pilot + base pass + chain mutations =
 //! pixels x `mutations_per_pixel` evaluations; `bootstrap` is unused (the base pass is the
 //! bootstrap). Resume, shards and time budgets are refused before rendering: the session state

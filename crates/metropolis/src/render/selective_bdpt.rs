@@ -60,8 +60,9 @@
 //!   multiplies by n_d. Class tests (specular prefix, manifold class, depth) are the same predicates
 //!   on the same prefixes.
 //!
-//! So E[base] + E[chains] is the chains' paths' image, and the direct pass adds the rest as it does
-//! for every estimator. Two caveats, both measure-zero in exact arithmetic: the chains evaluate n_d c
+//! So the expectation of the base plus that of the chains is the chains' paths' image, and the
+//! direct pass adds the rest as it does for every estimator. Two caveats, both measure-zero in exact
+//! arithmetic: the chains evaluate n_d c
 //! (and w n_d c) in f32 and cut it at T_d, which differs from n_d e(c) by f32 rounding (a relative
 //! 1e-7); and a sample whose throughput turns non-finite is dropped whole by BDPT (a walk past the
 //! prefix included) and by the chains only within the prefix: both drop and count such samples,
@@ -70,6 +71,29 @@
 //!
 //! The base pass is keyed (seed, pixel, sample) apart from the pilot, the bootstrap, the chains and
 //! the direct pass, and summed in exact fixed point, so the image does not depend on the threads.
+//!
+//! # Measured (not the default)
+//!
+//! At about equal CPU time with the default chains (`caustic render S --integrator mlt
+//! --mutations-per-pixel 100 --threads 1`: door 11 s, ring 5 s, pool 10 s, cornell-caustics at 128
+//! wide 8 s), seeds 0 and 1, `caustic compare` against `scenes/refs`, relative MSE:
+//!
+//! | scene | chains | threshold 1, ratio 0.1 | threshold 64, ratio 0.3 | bdpt |
+//! |---|---|---|---|---|
+//! | pool | 0.133, 0.210 | 0.237, 0.189 | 0.523, 0.203 | 0.038, 0.038 |
+//! | door | 0.0120, 0.0118 | 0.052, 0.055 | 0.049, 0.051 | 0.027, 0.027 |
+//! | ring | 0.065, 0.321 | 0.071, 0.337 | 0.057, 0.311 | 0.027, 0.021 |
+//! | cornell-caustics | 0.0150, 0.0706 | 0.0106, 0.0546 | 0.0088, 0.0557 | 0.0098, 0.0121 |
+//!
+//! (mutations per pixel 50/75/75/63 and 30/60/50/40 for door/ring/pool/cornell-caustics; bdpt at
+//! 17/150/10/44 samples per pixel, pool's with manifold sampling, which `render.manifold: Auto`
+//! turns on for pt and bdpt but not for mlt.) It beats the chains on cornell-caustics only. On
+//! ring and cornell-caustics at seed 1 the chains' image and the first column's are 0.021 and 0.016
+//! apart (relative MSE of one against the other) while each is 0.32 and 0.055 to 0.07 from the
+//! reference: that error is shared, and all the two share is the direct pass (the same keys under
+//! one seed), whose heavy tail no choice of chains or base moves. On door what BDPT samples poorly
+//! is everywhere, not in outliers: a lower threshold moves the estimate towards the plain chains
+//! (0.025 at threshold 0.25, seed 0).
 
 use super::config::SessionConfig;
 use super::selective::{excess, BasePass, Thresholds};
@@ -144,7 +168,7 @@ fn tau(thresholds: &Thresholds, w: f32, v: &StrategyValue) -> f32 {
     }
 }
 
-/// What the base keeps of strategy value `v`: c - e(c) at [`tau`].
+/// What the base keeps of strategy value `v`: c - e(c), cut at tau (t >= 2) or w tau (t = 1).
 pub fn base_part(thresholds: &Thresholds, w: f32, v: &StrategyValue) -> Rgb {
     let x = excess(v.value, tau(thresholds, w, v));
     if x == Rgb::ZERO {

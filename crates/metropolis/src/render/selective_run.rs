@@ -1,7 +1,9 @@
 //! Selective Metropolisation inside a render session ([`super::selective`]): the pilot, the
 //! thresholded targets, the base pass and the chains' bootstrap from it at [`Session::new`]; the
 //! chains' part of the mutation budget at [`Session::start`]; the refusals (resume, shards, time
-//! budgets) before anything renders.
+//! budgets) before anything renders. With the BDPT base ([`super::selective_bdpt`]) the pilot is
+//! the same, the base pass is per-pixel BDPT cut per strategy, and the chains on the excess take
+//! their own bootstrap; the base pass then comes on top of the mutation budget.
 
 use super::config::SessionConfig;
 use super::schedule::Budget;

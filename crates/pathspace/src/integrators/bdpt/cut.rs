@@ -26,10 +26,11 @@ pub struct StrategyValue {
     pub value: Rgb,
 }
 
-/// A pixel sample restricted to some paths and cut ([`Bdpt::estimate_cut`](super::Bdpt::estimate_cut)): only strategies
-/// forming paths of at least `min_depth` scattering events, of class `paths` and outside the
-/// manifold class of `manifold` count (the class is left out, not estimated), and each adds `keep`
-/// of its [`StrategyValue`] instead of the value itself.
+/// A pixel sample restricted to some paths and cut
+/// ([`Bdpt::estimate_cut`](super::Bdpt::estimate_cut)): only strategies forming paths of at least
+/// `min_depth` scattering events, of class `paths` and outside the manifold class of `manifold`
+/// count (the class is left out, not estimated), and each adds `keep` of its [`StrategyValue`]
+/// instead of the value itself.
 #[derive(Clone, Copy)]
 pub struct Cut<'a> {
     /// Shortest path counted.

@@ -15,7 +15,9 @@
 //! ```
 //!
 //! Besides the pixel estimator, this module is the evaluation seam of the Metropolis chains
-//! ([`evaluate_full`], [`evaluate_strategy`]): a path evaluated from whatever numbers a sampler gives.
+//! ([`evaluate_full`], [`evaluate_strategy`]): a path evaluated from whatever numbers a sampler gives;
+//! and [`Bdpt::estimate_cut`] is the pixel sample with a hook on every strategy's value ([`Cut`]),
+//! which selective Metropolisation's BDPT base pass splits between itself and the chains.
 
 mod connect;
 mod cut;

@@ -15,9 +15,12 @@
 //! ```
 //!
 //! Besides the pixel estimator, this module is the evaluation seam of the Metropolis chains
-//! ([`evaluate_full`], [`evaluate_strategy`]): a path evaluated from whatever numbers a sampler gives.
+//! ([`evaluate_full`], [`evaluate_strategy`]): a path evaluated from whatever numbers a sampler gives;
+//! and [`Bdpt::estimate_cut`] is the pixel sample with a hook on every strategy's value ([`Cut`]),
+//! which selective Metropolisation's BDPT base pass splits between itself and the chains.
 
 mod connect;
+mod cut;
 mod manifold;
 pub mod mis;
 mod settings;
@@ -27,6 +30,7 @@ mod walk;
 mod worker;
 
 pub use connect::{connect, Connection};
+pub use cut::{Cut, StrategyValue};
 pub use manifold::{ManifoldBdpt, ManifoldClass};
 pub use mis::mis_weight;
 pub use settings::BdptSettings;

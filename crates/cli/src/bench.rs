@@ -8,6 +8,7 @@
 //! some (not all) of the noise of a shared machine.
 
 mod errors;
+mod manifold;
 mod mlt;
 pub mod peers;
 mod plot;
@@ -17,6 +18,7 @@ mod scenes;
 mod spread;
 mod summary;
 pub mod trade;
+mod variant;
 
 use crate::integrator::Integrator;
 pub use mlt::{mlt_for, MltRun};
@@ -83,12 +85,16 @@ pub enum BenchAction {
     /// Caustic's integrators beside Mitsuba 3 and LuxCore on the shared peer box
     /// (`side-by-side.sh`), with the spread over repeated runs and the target ratios.
     Peers(peers::PeersArgs),
+    /// What specular manifold sampling costs the path tracer: Auto against Off at equal samples.
+    Manifold(manifold::ManifoldArgs),
 }
 
 /// Runs the benchmark and prints its figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if let Some(BenchAction::Peers(p)) = &args.action {
-        return peers::run(p);
+    match &args.action {
+        Some(BenchAction::Peers(p)) => return peers::run(p),
+        Some(BenchAction::Manifold(m)) => return manifold::run(m),
+        None => {}
     }
     // Load the scene first, so a bad path fails before minutes of measurements.
     let t = Instant::now();

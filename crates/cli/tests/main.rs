@@ -22,6 +22,7 @@ mod no_light;
 mod resume;
 mod shards;
 mod suite_scenes;
+mod trade_manifold;
 
 #[test]
 fn every_test_file_is_a_module_of_this_binary() {

@@ -3,6 +3,7 @@
 
 use metropolis::render::{Budget, Session, SessionConfig, Unobserved};
 use metropolis::{ChainStats, MltSettings, MltTarget};
+use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::scene::Scene;
 use std::time::Instant;
 
@@ -23,9 +24,22 @@ pub struct MltRun {
 
 /// Metropolis on `scene` (its max depth) with `target` and `settings`, unsharded, to `budget`: a
 /// mutation count gives the image of `caustic render --mutations-per-pixel` with the same seed, bit
-/// for bit; a time budget counts the bootstrap against it, as it would for a user.
+/// for bit; a time budget counts the bootstrap against it, as it would for a user. Manifold sampling
+/// is off (as `caustic render` has it for mlt under the default `render.manifold: Auto`).
 pub fn mlt_for(scene: &Scene, budget: Budget, target: MltTarget, settings: MltSettings) -> anyhow::Result<MltRun> {
-    let config = SessionConfig { target, ..SessionConfig::new(settings, scene.settings.max_depth) };
+    mlt_with_manifold(scene, budget, target, settings, ManifoldSettings::off())
+}
+
+/// [`mlt_for`] with specular manifold sampling as `manifold` says (its class leaves the chains for
+/// the per-pixel manifold pass when it is enabled, as `caustic render --integrator mlt --manifold`).
+pub fn mlt_with_manifold(
+    scene: &Scene,
+    budget: Budget,
+    target: MltTarget,
+    settings: MltSettings,
+    manifold: ManifoldSettings,
+) -> anyhow::Result<MltRun> {
+    let config = SessionConfig { target, manifold, ..SessionConfig::new(settings, scene.settings.max_depth) };
     let t = Instant::now();
     let mut session = Session::new(scene, config)?;
     let boot = t.elapsed();

@@ -3,13 +3,13 @@
 
 use super::summary::curve;
 use super::trade::Row;
-use crate::integrator::Integrator;
+use super::variant::Variant;
 use plotters::prelude::*;
 use std::path::Path;
 
 /// Writes the mean relative MSE over seeds against mean render time, one line per integrator, with
 /// every single render as a faint dot.
-pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Integrator]) -> anyhow::Result<()> {
+pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Variant]) -> anyhow::Result<()> {
     let pos: Vec<&Row> = rows.iter().filter(|r| r.rel_mse > 0.0 && r.seconds > 0.0).collect();
     anyhow::ensure!(!pos.is_empty(), "nothing to plot for {scene}");
     let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
@@ -60,10 +60,11 @@ pub fn error_vs_time(path: &Path, scene: &str, rows: &[Row], integrators: &[Inte
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrator::Integrator;
 
     #[test]
     fn writes_an_svg_with_one_line_per_integrator() {
-        let rows: Vec<Row> = [Integrator::Pt, Integrator::Mlt]
+        let rows: Vec<Row> = [Variant::PT, Integrator::Mlt.into()]
             .iter()
             .flat_map(|&i| {
                 [1.0, 2.0, 4.0].map(|b| Row {
@@ -80,12 +81,12 @@ mod tests {
             })
             .collect();
         let path = std::env::temp_dir().join(format!("caustic-trade-plot-{}.svg", std::process::id()));
-        error_vs_time(&path, "s", &rows, &[Integrator::Pt, Integrator::Mlt]).unwrap();
+        error_vs_time(&path, "s", &rows, &[Variant::PT, Integrator::Mlt.into()]).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         let _ = std::fs::remove_file(&path);
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
         assert!(svg.matches("<polyline").count() >= 2, "no lines in the plot");
         assert!(svg.contains("relative MSE"));
-        assert!(error_vs_time(&path, "s", &[], &[Integrator::Pt]).is_err());
+        assert!(error_vs_time(&path, "s", &[], &[Variant::PT]).is_err());
     }
 }

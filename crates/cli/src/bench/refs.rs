@@ -9,6 +9,7 @@ use crate::integrator::Integrator;
 use anyhow::Context;
 use pathspace::color::{luminance, Rgb};
 use pathspace::film::{read_exr, write_exr};
+use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::{PassBudget, PassPlan};
 use pathspace::scene::Scene;
 use std::fmt::Write as _;
@@ -153,6 +154,9 @@ impl Record<'_> {
         writeln!(t, "# reference of {} ({w}x{h})", self.path.display())?;
         writeln!(t, "command = {}", std::env::args().collect::<Vec<_>>().join(" "))?;
         writeln!(t, "integrator = {}", a.integrator)?;
+        // As render_batches renders: pt and BDPT resolve the scene's switch, mlt runs without.
+        let manifold = !mlt && ManifoldSettings::resolve(self.scene.settings.manifold, self.scene).enabled;
+        writeln!(t, "manifold = {} ({})", self.scene.settings.manifold, if manifold { "on" } else { "off" })?;
         writeln!(t, "max_depth = {}", self.scene.settings.max_depth)?;
         if mlt {
             writeln!(t, "bootstrap = {} samples per target and batch", a.bootstrap)?;

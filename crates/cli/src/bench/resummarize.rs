@@ -6,7 +6,7 @@
 
 use super::summary::write_summary;
 use super::trade::{Row, CSV_HEADER, SUITE};
-use crate::integrator::Integrator;
+use super::variant::Variant;
 use anyhow::{bail, Context};
 use std::path::PathBuf;
 
@@ -61,7 +61,7 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
     let rank = |n: &String| SUITE.iter().position(|s| super::trade::scene_name(std::path::Path::new(s)) == *n);
     names.sort_by_key(|n| (rank(n).unwrap_or(usize::MAX), n.clone()));
     let mut all = Vec::new();
-    let mut integrators: Vec<Integrator> = Vec::new();
+    let mut integrators: Vec<Variant> = Vec::new();
     for name in names {
         let path = a.dir.join(format!("{name}.csv"));
         let rows = parse_csv(&std::fs::read_to_string(&path)?).with_context(|| format!("{}", path.display()))?;
@@ -85,9 +85,9 @@ pub fn run(a: &SummaryArgs) -> anyhow::Result<()> {
 
 /// Redraws `<name>-errors.png` when the images of every integrator at the longest budget and the
 /// reference are at hand; says which is missing otherwise.
-fn redraw_errors(a: &SummaryArgs, name: &str, rows: &[Row], integrators: &[Integrator]) -> anyhow::Result<()> {
+fn redraw_errors(a: &SummaryArgs, name: &str, rows: &[Row], integrators: &[Variant]) -> anyhow::Result<()> {
     let top = rows.iter().map(|r| r.budget).fold(0.0, f64::max);
-    let present: Vec<Integrator> =
+    let present: Vec<Variant> =
         integrators.iter().copied().filter(|i| rows.iter().any(|r| r.integrator == *i)).collect();
     let paths: Vec<PathBuf> = present.iter().map(|i| a.dir.join(format!("{name}-{i}-{top}s.exr"))).collect();
     let reference = a.refs.iter().map(|d| d.join(format!("{name}.exr"))).find(|p| p.exists());
@@ -119,7 +119,7 @@ mod tests {
     fn csv_reads_back_what_it_wrote() {
         let rows = vec![Row {
             scene: "s".into(),
-            integrator: Integrator::Mlt,
+            integrator: crate::integrator::Integrator::Mlt.into(),
             budget: 4.0,
             seed: 1001,
             seconds: 4.25,

@@ -3,7 +3,7 @@
 //! there. A mean can hide a heavy tail (one seed far off, the others close); the spread shows it.
 
 use super::trade::Row;
-use crate::integrator::Integrator;
+use super::variant::Variant;
 use std::fmt::Write as _;
 
 /// The seeds' relative MSE at one integrator's longest budget.
@@ -35,7 +35,7 @@ impl SeedSpread {
 }
 
 /// The spread of `integrator`'s rows at its longest budget; None without rows.
-pub fn seed_spread(rows: &[Row], integrator: Integrator) -> Option<SeedSpread> {
+pub fn seed_spread(rows: &[Row], integrator: Variant) -> Option<SeedSpread> {
     let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == integrator).collect();
     let budget = own.iter().map(|r| r.budget).reduce(f64::max)?;
     let errs: Vec<f64> = own.iter().filter(|r| r.budget == budget).map(|r| r.rel_mse).collect();
@@ -51,7 +51,7 @@ pub fn seed_spread(rows: &[Row], integrator: Integrator) -> Option<SeedSpread> {
 
 /// The table "spread over seeds": per scene, each integrator's mean relative MSE at its longest
 /// budget and the largest over the smallest seed's (with the number of seeds).
-pub fn spread_table(scenes: &[(String, Option<f64>, Vec<Row>)], integrators: &[Integrator]) -> String {
+pub fn spread_table(scenes: &[(String, Option<f64>, Vec<Row>)], integrators: &[Variant]) -> String {
     let mut s = String::from("| scene |");
     for i in integrators {
         let name = i.name().to_uppercase();
@@ -85,7 +85,7 @@ pub fn spread_table(scenes: &[(String, Option<f64>, Vec<Row>)], integrators: &[I
 #[cfg(test)]
 mod tests {
     use super::*;
-    use Integrator::{Bdpt, Mlt, Pt};
+    use crate::integrator::Integrator::{Bdpt, Mlt, Pt};
 
     #[test]
     fn spread_is_largest_over_smallest_at_the_longest_budget() {
@@ -97,15 +97,15 @@ mod tests {
         }
         rows.push(Row::example(Pt, 32.0, 0, 0.01));
         rows.push(Row::example(Pt, 32.0, 1, 0.01));
-        let m = seed_spread(&rows, Mlt).unwrap();
+        let m = seed_spread(&rows, Mlt.into()).unwrap();
         assert_eq!((m.budget, m.seeds), (32.0, 5));
         assert!((m.ratio() - 230.0).abs() < 1e-9, "{m:?}");
         assert!((m.mean - 0.479 / 5.0).abs() < 1e-12, "{m:?}");
-        assert_eq!(seed_spread(&rows, Pt).unwrap().ratio(), 1.0);
-        assert!(seed_spread(&rows, Bdpt).is_none());
+        assert_eq!(seed_spread(&rows, Pt.into()).unwrap().ratio(), 1.0);
+        assert!(seed_spread(&rows, Bdpt.into()).is_none());
         let zero = SeedSpread { budget: 1.0, seeds: 2, mean: 0.5, min: 0.0, max: 1.0 };
         assert_eq!(zero.ratio(), f64::INFINITY);
-        let table = spread_table(&[("s".into(), None, rows)], &[Pt, Bdpt, Mlt]);
+        let table = spread_table(&[("s".into(), None, rows)], &[Pt.into(), Bdpt.into(), Mlt.into()]);
         assert!(table.contains("| s | 1.000e-2 (at 32 s) | x1.00 over 2 seeds"), "{table}");
         assert!(table.contains("| - | - |"), "{table}");
         assert!(table.contains("x230.00 over 5 seeds (2.000e-3 .. 4.600e-1) |"), "{table}");

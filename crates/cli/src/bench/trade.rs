@@ -1,6 +1,7 @@
 //! `caustic trade`: speed versus accuracy. For each scene and each integrator (path tracer, BDPT,
-//! MLT), a ladder of time budgets over several seeds; each render's relative MSE and mean-luminance
-//! error against the scene's reference (`caustic trade refs`), the samples or mutations it ran, a CSV
+//! MLT, each with specular manifold sampling as the scene says or forced on or off: [`Variant`]), a
+//! ladder of time budgets over several seeds; each render's relative MSE and mean-luminance error
+//! against the scene's reference (`caustic trade refs`), the samples or mutations it ran, a CSV
 //! and a log-log plot per scene, and a summary: the time each integrator needs to reach the path
 //! tracer's error at the longest budget, interpolated on the log-log curve, and the ratio. Every scene
 //! renders at `--width` (128) pixels wide. For the longest budget it also prints where each
@@ -12,6 +13,7 @@
 //! [`super::summary`] makes the tables of `summary.md` from the rows.
 
 use super::refs::{read_reference, recorded_error, RefsArgs};
+use super::variant::Variant;
 use crate::integrator::Integrator;
 use anyhow::Context;
 use pathspace::color::Rgb;
@@ -55,7 +57,9 @@ pub struct RunArgs {
     /// Seeds per budget (the summary gives the spread over them: largest over smallest error).
     #[arg(long, default_value_t = 5)]
     pub seeds: u32,
-    /// Integrators, comma-separated (pt, bdpt, mlt).
+    /// Integrators, comma-separated: pt, bdpt, mlt, each with specular manifold sampling as the
+    /// scene's render.manifold says (Auto by default, which is off for mlt, as in `caustic render`),
+    /// or with `-manifold` (On) or `-nomanifold` (Off) appended, e.g. `pt,bdpt,bdpt-nomanifold`.
     #[arg(long, default_value = "pt,bdpt,mlt")]
     pub integrators: String,
     /// Folders searched in order for `<scene name>.exr` references.
@@ -70,7 +74,7 @@ pub struct RunArgs {
 }
 
 /// The scene suite, in the order of scenes/README.md.
-pub const SUITE: [&str; 7] = [
+pub const SUITE: [&str; 8] = [
     "scenes/cornell-diffuse.ron",
     "scenes/cornell-caustics.ron",
     "scenes/point-caustic.ron",
@@ -78,6 +82,7 @@ pub const SUITE: [&str; 7] = [
     "scenes/door.ron",
     "scenes/ring.ron",
     "scenes/glossy-caustics.ron",
+    "scenes/water-tank.ron",
 ];
 
 /// Loads a scene and sets its image to `width` pixels wide, the height keeping its aspect (at least
@@ -123,7 +128,8 @@ pub fn parse_budgets(text: &str) -> anyhow::Result<Vec<f64>> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
     pub scene: String,
-    pub integrator: Integrator,
+    /// The integrator and its manifold switch.
+    pub integrator: Variant,
     pub budget: f64,
     pub seed: u64,
     /// Wall time of the render, including MLT's bootstrap and direct pass.
@@ -150,10 +156,10 @@ impl Row {
 impl Row {
     /// A row of scene `s` whose render took its budget, ran 10 samples (or mutations) per pixel per
     /// second and came out 10% too bright.
-    pub fn example(integrator: Integrator, budget: f64, seed: u64, err: f64) -> Row {
+    pub fn example(integrator: impl Into<Variant>, budget: f64, seed: u64, err: f64) -> Row {
         Row {
             scene: "s".into(),
-            integrator,
+            integrator: integrator.into(),
             budget,
             seed,
             seconds: budget,
@@ -196,16 +202,17 @@ pub fn csv(rows: &[Row]) -> String {
 /// Renders one scene with one integrator for `seconds`: the image and the work per pixel.
 fn render_for(
     scene: &Scene,
-    integrator: Integrator,
+    integrator: Variant,
     mlt_target: metropolis::MltTarget,
     seconds: f64,
     seed: u64,
 ) -> anyhow::Result<(Vec<Rgb>, f64)> {
     let (w, h) = (scene.camera.width, scene.camera.height);
-    if integrator == Integrator::Mlt {
+    if integrator.integrator == Integrator::Mlt {
         let settings = metropolis::MltSettings { seed, ..Default::default() };
         let budget = metropolis::render::Budget::Time(Duration::from_secs_f64(seconds));
-        let run = super::mlt_for(scene, budget, mlt_target, settings)?;
+        let manifold = integrator.settings(scene);
+        let run = super::mlt::mlt_with_manifold(scene, budget, mlt_target, settings, manifold)?;
         return Ok((run.image, run.mutations as f64 / (w as f64 * h as f64)));
     }
     // Passes of one sample per pixel, so a budget ends within one pass of its time (the renderer's
@@ -224,7 +231,7 @@ fn find_reference(dirs: &[PathBuf], name: &str) -> anyhow::Result<PathBuf> {
 }
 
 /// The integrators' names joined by `sep`.
-fn names(integrators: &[Integrator], sep: &str) -> String {
+fn names(integrators: &[Variant], sep: &str) -> String {
     integrators.iter().map(|i| i.name()).collect::<Vec<_>>().join(sep)
 }
 
@@ -238,7 +245,7 @@ struct Job {
 
 fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
     let budgets = parse_budgets(&a.budgets)?;
-    let integrators = Integrator::parse_list(&a.integrators)?;
+    let integrators = Variant::parse_list(&a.integrators)?;
     anyhow::ensure!(a.seeds >= 1, "--seeds must be at least 1");
     std::fs::create_dir_all(&a.out_dir).with_context(|| format!("creating {}", a.out_dir.display()))?;
     // Check every scene and reference before spending minutes on the first.
@@ -268,10 +275,13 @@ fn run_ladder(a: &RunArgs) -> anyhow::Result<()> {
 
 /// The ladder of one scene: every integrator, budget and seed; writes its CSV, its plot, the images
 /// at the longest budget and the error pictures.
-fn run_scene(a: &RunArgs, job: &Job, budgets: &[f64], integrators: &[Integrator]) -> anyhow::Result<Vec<Row>> {
+fn run_scene(a: &RunArgs, job: &Job, budgets: &[f64], integrators: &[Variant]) -> anyhow::Result<Vec<Row>> {
     let Job { name, scene, ref_path, reference } = job;
     let floor = recorded_error(ref_path).map_or("not recorded".into(), |e| format!("{e:.2e}"));
     println!("\n{name}: reference {} (its estimated relative MSE {floor})", ref_path.display());
+    let switches: Vec<String> =
+        integrators.iter().map(|v| format!("{v} {}", if v.settings(scene).enabled { "on" } else { "off" })).collect();
+    println!("  manifold sampling: {}", switches.join(", "));
     let mut rows = Vec::new();
     // The first seed's image at the longest budget, per integrator, for the error pictures.
     let mut longest: Vec<Vec<Rgb>> = Vec::new();
@@ -313,7 +323,7 @@ fn run_scene(a: &RunArgs, job: &Job, budgets: &[f64], integrators: &[Integrator]
 }
 
 /// One render of the ladder, measured against the reference and printed: its row and its image.
-fn render_row(a: &RunArgs, job: &Job, integ: Integrator, budget: f64, seed: u64) -> anyhow::Result<(Row, Vec<Rgb>)> {
+fn render_row(a: &RunArgs, job: &Job, integ: Variant, budget: f64, seed: u64) -> anyhow::Result<(Row, Vec<Rgb>)> {
     let t = Instant::now();
     let (img, work) = render_for(&job.scene, integ, a.mlt_target, budget, seed)?;
     let seconds = t.elapsed().as_secs_f64();
@@ -331,7 +341,7 @@ fn render_row(a: &RunArgs, job: &Job, integ: Integrator, budget: f64, seed: u64)
     };
     println!(
         "  {integ:<4} {budget:>5} s seed {seed}: {seconds:6.2} s, {work:9.1} {}/pixel, relative MSE {:.4e}, luminance {:+.2}%",
-        if integ == Integrator::Mlt { "mutations" } else { "samples" },
+        if integ.integrator == Integrator::Mlt { "mutations" } else { "samples" },
         m.rel_mse,
         100.0 * row.lum_error()
     );

@@ -8,6 +8,7 @@
 //! some (not all) of the noise of a shared machine.
 
 mod errors;
+mod manifold;
 mod mlt;
 pub mod peers;
 mod plot;
@@ -18,6 +19,7 @@ mod scenes;
 mod spread;
 mod summary;
 pub mod trade;
+mod variant;
 
 use crate::integrator::Integrator;
 pub use mlt::{mlt_for, MltRun};
@@ -86,6 +88,8 @@ pub enum BenchAction {
     Peers(peers::PeersArgs),
     /// One scene at 1k to 10M triangles: build time, ns per ray, memory per triangle, and the plot.
     Scaling(scaling::ScalingArgs),
+    /// What specular manifold sampling costs the path tracer: Auto against Off at equal samples.
+    Manifold(manifold::ManifoldArgs),
 }
 
 /// Runs the benchmark and prints its figures.
@@ -93,6 +97,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     match &args.action {
         Some(BenchAction::Peers(p)) => return peers::run(p),
         Some(BenchAction::Scaling(s)) => return scaling::run(s).map(drop),
+        Some(BenchAction::Manifold(m)) => return manifold::run(m),
         None => {}
     }
     // Load the scene first, so a bad path fails before minutes of measurements.

@@ -7,6 +7,7 @@
 //! timing. Each measurement is run `--repeats` times and the fastest run is reported, which filters
 //! some (not all) of the noise of a shared machine.
 
+mod cpu_time;
 mod errors;
 mod manifold;
 mod mlt;

@@ -16,6 +16,7 @@
 //! A scene without casters (`cornell-diffuse`) resolves Auto to off: the two renders are the same
 //! estimator, and their ratio shows what Auto costs there (nothing but the timing noise).
 
+use super::cpu_time::cpu_ns;
 use super::trade::{load_at_width, scene_name};
 use anyhow::Context;
 use pathspace::integrators::manifold::{ManifoldCounters, ManifoldMode, ManifoldSettings};
@@ -65,17 +66,6 @@ struct Measured {
     samples: f64,
     /// What the Auto render's manifold estimates did.
     counters: ManifoldCounters,
-}
-
-/// CPU nanoseconds of this process so far, summed over its live threads; None where Linux's
-/// per-thread schedstat is not readable.
-fn cpu_ns() -> Option<u64> {
-    let mut total = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let text = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 /// Renders `scene` with the path tracer and `manifold` at `spp` (one pass) on `pool`: its timing

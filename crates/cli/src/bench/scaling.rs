@@ -9,7 +9,7 @@
 //! the camera, lit by a small two-sided quad under the ceiling. Camera, image, samples, depth and
 //! seed are the same at every size, so only the tessellation changes.
 //!
-//! Times are CPU times of the process's threads (see [`CpuClock`]), so other work on a shared
+//! Times are CPU times of the process's threads (see [`CpuClock`](super::cpu_time::CpuClock)), so other work on a shared
 //! machine inflates them only through the caches and memory it shares, not through waiting; the
 //! BVH build is also given in wall-clock time, as the scene reports it.
 //!
@@ -19,6 +19,7 @@
 //! count, is the resident cost per triangle; the peak's growth over the same baseline includes
 //! the build's temporaries (the builder's lists, PLOC's buffers, the BVH2 before its conversion).
 
+use super::cpu_time::CpuClock;
 use super::{memory_mib, pool};
 use crate::integrator::Integrator;
 use glam::{Mat3, Vec3};
@@ -183,42 +184,6 @@ fn measure(n: u64, args: &ScalingArgs) -> anyhow::Result<Row> {
         peak_per_tri: mib(peak - rss0),
         parts_per_tri: [per(m.primitives), per(m.leaf_triangles), per(m.ids + m.primitive_indices), per(m.nodes)],
     })
-}
-
-/// CPU time of the process: the sum over its threads of `/proc/self/task/*/schedstat`'s time on a
-/// CPU, so a shared machine's other work does not count (its cache and memory traffic still does).
-/// Where that is unreadable, or for spans under [`CPU_CLOCK_FLOOR_NS`] (the kernel advances it by
-/// scheduler ticks of a few milliseconds), wall-clock time times the rayon pool's threads.
-struct CpuClock {
-    wall: Instant,
-    cpu_ns: Option<u64>,
-}
-
-impl CpuClock {
-    fn start() -> Self {
-        Self { wall: Instant::now(), cpu_ns: cpu_ns() }
-    }
-
-    fn seconds(&self) -> f64 {
-        match (self.cpu_ns, cpu_ns()) {
-            (Some(a), Some(b)) if b >= a + CPU_CLOCK_FLOOR_NS => (b - a) as f64 * 1e-9,
-            _ => self.wall.elapsed().as_secs_f64() * rayon::current_num_threads() as f64,
-        }
-    }
-}
-
-/// The shortest span [`CpuClock`] measures in CPU time: five ticks of a 250 Hz scheduler.
-const CPU_CLOCK_FLOOR_NS: u64 = 20_000_000;
-
-/// Nanoseconds on a CPU of the process's live threads (the rayon pools' threads live as long as
-/// their pool), or None.
-fn cpu_ns() -> Option<u64> {
-    let mut total = 0;
-    for entry in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(entry.ok()?.path().join("schedstat")).ok()?;
-        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 /// Resets VmHWM to the current resident set; false where the kernel refuses.

@@ -262,6 +262,9 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
         // On keeps the entry it always had; Auto's choice of lights follows from the scene file.
         print =
             if manifold.auto { print.with("manifold sampling", "auto") } else { print.with("manifold sampling", true) };
+        if a.integrator == Integrator::Mlt && a.mlt.manifold_pass != metropolis::ManifoldPass::Direct {
+            print = print.with("manifold pass", a.mlt.manifold_pass);
+        }
     }
     for (name, hash) in crate::inputs::hashes(&scene)? {
         print = print.with(&crate::inputs::entry_name(&name), format!("{hash:016x}"));

@@ -53,7 +53,7 @@ pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, start_sharing, ChainSet,
     ChainsResult,
 };
-pub use settings::{Estimator, MltSettings};
+pub use settings::{Estimator, ManifoldPass, MltSettings};
 pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};
 pub use target::{Evaluation, Target};
 pub use target_sums::{LargeSteps, TargetLayer, TargetSums};

@@ -17,6 +17,7 @@
 //! | `selective_threshold` | [selective](crate::render::selective) threshold: tau = this x the pilot's robust tile luminance | 8 |
 //! | `selective_base_share` | share of the mutation budget the selective base pass spends | 0.5 |
 //! | `selective_pilot_share` | share of the mutation budget the selective pilot spends | 0.05 |
+//! | `manifold_pass` | with manifold sampling on, where its class is rendered: `Direct` (per pixel) or `Chains` (chains of its own) | `Direct` |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -37,6 +38,7 @@
 //!     selective_threshold: 8.0,
 //!     selective_base_share: 0.5,
 //!     selective_pilot_share: 0.05,
+//!     manifold_pass: Direct,
 //! )
 //! ```
 
@@ -82,6 +84,46 @@ impl std::str::FromStr for Estimator {
 
     fn from_str(s: &str) -> Result<Self, String> {
         Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| format!("unknown estimator {s:?}"))
+    }
+}
+
+/// Where a render with specular manifold sampling on renders the manifold class (the paths the
+/// manifold estimate covers, which every other chain target leaves out): see
+/// [`render::manifold`](crate::render::manifold).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+pub enum ManifoldPass {
+    /// Per pixel, in the direct pass, beside the specular-prefix paths (the default).
+    #[default]
+    Direct,
+    /// By chains of their own over the estimate's primary samples: one more target, with its own b
+    /// and its share of the chains in proportion to it.
+    Chains,
+}
+
+impl ManifoldPass {
+    /// Both passes.
+    pub const ALL: [ManifoldPass; 2] = [ManifoldPass::Direct, ManifoldPass::Chains];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ManifoldPass::Direct => "direct",
+            ManifoldPass::Chains => "chains",
+        }
+    }
+}
+
+impl std::fmt::Display for ManifoldPass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ManifoldPass {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| format!("unknown manifold pass {s:?}"))
     }
 }
 
@@ -133,6 +175,8 @@ pub struct MltSettings {
     pub selective_base_share: f64,
     /// Share of the mutation budget the selective pilot spends (it fixes the thresholds). Default 0.05.
     pub selective_pilot_share: f64,
+    /// With manifold sampling on, where its class is rendered. Default [`ManifoldPass::Direct`].
+    pub manifold_pass: ManifoldPass,
 }
 
 impl Default for MltSettings {
@@ -153,6 +197,7 @@ impl Default for MltSettings {
             selective_threshold: 8.0,
             selective_base_share: 0.5,
             selective_pilot_share: 0.05,
+            manifold_pass: ManifoldPass::Direct,
         }
     }
 }
@@ -221,6 +266,12 @@ mod tests {
         assert!(MltSettings { erpt_chains_per_seed: 0.0, ..Default::default() }.validate().is_err());
         assert_eq!("erpt".parse::<Estimator>(), Ok(Estimator::Erpt));
         assert_eq!("selective".parse::<Estimator>(), Ok(Estimator::Selective));
+        assert_eq!("chains".parse::<ManifoldPass>(), Ok(ManifoldPass::Chains));
+        assert_eq!(
+            ron::from_str::<MltSettings>("(manifold_pass: Chains)").unwrap().manifold_pass,
+            ManifoldPass::Chains
+        );
+        assert!(ron::from_str::<MltSettings>("(manifold_pass: Both)").is_err());
         assert!(MltSettings { selective_base_share: 0.96, ..Default::default() }.validate().is_err());
         assert!(MltSettings { selective_threshold: 0.0, ..Default::default() }.validate().is_err());
         assert!(MltSettings::default().validate().is_ok());

@@ -15,7 +15,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use indicatif::ProgressBar;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState, Shard};
-use metropolis::{Estimator, MltSettings, MltTarget};
+use metropolis::{Estimator, ManifoldPass, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
 use std::path::{Path, PathBuf};
@@ -31,6 +31,12 @@ pub fn target_parser() -> impl TypedValueParser<Value = MltTarget> {
 pub fn estimator_parser() -> impl TypedValueParser<Value = Estimator> {
     PossibleValuesParser::new(Estimator::ALL.map(Estimator::name))
         .map(|s| s.parse::<Estimator>().expect("a possible value"))
+}
+
+/// The command-line values of `--manifold-pass`: the passes' own names.
+pub fn manifold_pass_parser() -> impl TypedValueParser<Value = ManifoldPass> {
+    PossibleValuesParser::new(ManifoldPass::ALL.map(ManifoldPass::name))
+        .map(|s| s.parse::<ManifoldPass>().expect("a possible value"))
 }
 
 /// Metropolis options of `caustic render`; every default is [`MltSettings::default`]'s.
@@ -85,6 +91,10 @@ pub struct MltArgs {
     /// Share of the mutation budget the selective pilot (which fixes the thresholds) spends.
     #[arg(long, default_value_t = MltSettings::default().selective_pilot_share)]
     pub selective_pilot_share: f64,
+    /// With manifold sampling on, where its class of paths is rendered: per pixel in the direct
+    /// pass (`direct`), or by chains of their own over the estimate's primary samples (`chains`).
+    #[arg(long, default_value_t = MltSettings::default().manifold_pass, value_parser = manifold_pass_parser())]
+    pub manifold_pass: ManifoldPass,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -113,6 +123,7 @@ impl MltArgs {
             selective_threshold: self.selective_threshold,
             selective_base_share: self.selective_base_share,
             selective_pilot_share: self.selective_pilot_share,
+            manifold_pass: self.manifold_pass,
         }
     }
 }
@@ -152,7 +163,7 @@ pub struct Job<'a> {
     pub seed: u64,
     /// Specular manifold sampling as the scene's `render.manifold` with the command line's override
     /// resolves ([`ManifoldSettings::resolve`](pathspace::integrators::manifold::ManifoldSettings::resolve)):
-    /// its class leaves the chains for the direct pass.
+    /// its class leaves the path targets for the direct pass or chains of its own (`--manifold-pass`).
     pub manifold: pathspace::integrators::manifold::ManifoldSettings,
     /// Time budget instead of a mutation count.
     pub time: Option<Duration>,

@@ -152,6 +152,7 @@ fn normalisation(text: &mut String, session: &Session) {
     for (t, (n, sp)) in targets.iter().zip(norm.targets.iter().zip(&bootstrap.spread)) {
         let name = match (t.depth(), targets.len() > 1) {
             (Some(d), true) => format!("  b[depth {d:>2}]    "),
+            _ if t.is_manifold_class() => "  b[manifold]    ".to_string(),
             _ => "  b              ".to_string(),
         };
         let _ = writeln!(
@@ -219,10 +220,15 @@ fn depths(text: &mut String, session: &Session, per: &[ChainStats]) {
         let _ = writeln!(text, "warning          depths without any chain in this render carry {:.3e} of b: absent from this image (present in expectation over seeds, so noisy, not biased); use more chains", lost);
     }
     for (t, s) in session.targets().iter().zip(per) {
-        if let (Some(d), true) = (t.depth(), s.proposed() > 0) {
+        let name = match t.depth() {
+            Some(d) => format!("depth {d:>2}  "),
+            None if t.is_manifold_class() => "manifold  ".to_string(),
+            None => continue,
+        };
+        if s.proposed() > 0 {
             let _ = writeln!(
                 text,
-                "  depth {d:>2}       acceptance {:.4} over {} proposals",
+                "  {name}     acceptance {:.4} over {} proposals",
                 rate(s.accepted(), s.proposed()),
                 s.proposed()
             );
@@ -238,7 +244,11 @@ fn direct(text: &mut String, session: &Session) {
         let _ = writeln!(
             text,
             "direct pass      specular-prefix paths{} per pixel: {} samples per pixel ({} per mutation per pixel), {:.2} Mrays, mean luminance {:.6e} (not in b), {} dropped samples",
-            if config.manifold.enabled { " and the manifold class" } else { "" },
+            if config.manifold.enabled && config.settings.manifold_pass == metropolis::ManifoldPass::Direct {
+                " and the manifold class"
+            } else {
+                ""
+            },
             direct.spp(),
             config.settings.direct_ratio,
             session.direct_rays() as f64 / 1e6,

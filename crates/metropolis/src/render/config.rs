@@ -59,8 +59,9 @@ pub struct SessionConfig {
     /// Whether the render has a direct pass (true for every image; false renders the chains'
     /// paths alone, e.g. to test them).
     pub direct_pass: bool,
-    /// Specular manifold sampling (default off): when on, its class of paths leaves the chains and
-    /// the direct pass renders it ([`super::manifold`]).
+    /// Specular manifold sampling (default off): when on, its class of paths leaves the path
+    /// targets and the direct pass or chains of its own render it (the settings' `manifold_pass`,
+    /// [`super::manifold`]).
     pub manifold: ManifoldSettings,
 }
 
@@ -127,7 +128,8 @@ impl SessionConfig {
     /// The memory a render of a `pixels`-pixel image needs.
     pub fn memory(&self, pixels: u64) -> MemoryEstimate {
         let s = &self.settings;
-        let targets = self.target.target_count(self.max_depth);
+        let class = super::manifold::in_chains(self) as u64;
+        let targets = self.target.target_count(self.max_depth) + class;
         let mut per_pixel = bytes_per_pixel(targets, s.kelemen_weights);
         if s.estimator == crate::Estimator::Selective {
             // The base pass's sums, the pilot's five images and the thresholds.

@@ -16,7 +16,7 @@ use super::config::SessionConfig;
 use super::diagnostics::statistics;
 use super::schedule::{Budget, Plan, PlanInput};
 use super::state::{restore, Group, SessionState};
-use super::targets::{render_targets_outside, RenderTarget};
+use super::targets::{manifold_class_target, render_targets_outside, RenderTarget};
 use crate::bootstrap::Bootstrap;
 use crate::direct::{direct_spp_for, DirectPass};
 use crate::error::MltError;
@@ -90,7 +90,10 @@ impl<'a> Session<'a> {
         config.settings.validate()?;
         let created = Instant::now();
         super::manifold::check_target(config.target, &config.manifold)?;
-        let targets = render_targets_outside(scene, config.target, config.max_depth, &config.manifold);
+        let mut targets = render_targets_outside(scene, config.target, config.max_depth, &config.manifold);
+        if super::manifold::in_chains(&config) && !targets.is_empty() {
+            targets.extend(manifold_class_target(scene, config.max_depth, &config.manifold));
+        }
         let size = (scene.camera.width, scene.camera.height);
         let (targets, bootstrap, selective) =
             super::selective_run::prepare(targets, &config.settings, size, config.shard.is_some())?;
@@ -100,7 +103,8 @@ impl<'a> Session<'a> {
             Err(MltError::TargetCount { found: 0, .. }) => Err((0, 0)),
             Err(e) => return Err(e),
         };
-        let direct = DirectPass::new(scene, config.settings.seed, config.max_depth).with_manifold(config.manifold);
+        let direct_manifold = super::manifold::direct_settings(&config);
+        let direct = DirectPass::new(scene, config.settings.seed, config.max_depth).with_manifold(direct_manifold);
         let bootstrap_time = created.elapsed();
         Ok(Self {
             scene,
@@ -284,8 +288,8 @@ fn restore_direct(
         if sizes != [(w, h); 2] {
             return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
         }
-        *direct =
-            DirectPass::from_state(d.clone(), config.settings.seed, config.max_depth).with_manifold(config.manifold);
+        *direct = DirectPass::from_state(d.clone(), config.settings.seed, config.max_depth)
+            .with_manifold(super::manifold::direct_settings(config));
     }
     Ok(())
 }

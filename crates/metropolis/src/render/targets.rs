@@ -14,7 +14,8 @@
 //! estimator with next-event estimation renders them with far less noise per unit of time than
 //! chains would, and keeps them out of the bootstrap's b.
 //!
-//! With manifold sampling on, the targets leave out the paths it renders ([`super::manifold`]).
+//! With manifold sampling on, the targets leave out the paths it renders ([`super::manifold`]);
+//! under `manifold_pass: Chains` one more target, [`manifold_class_target`], renders them.
 //!
 //! Settings come from the command line (`--mlt-target multiplexed|bdpt|pt`, `--max-depth`); a scene
 //! needs nothing extra.
@@ -24,7 +25,7 @@ use crate::direct::{CHAIN_MIN_DEPTH, CHAIN_PATHS};
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
-use pathspace::integrators::bdpt::{BdptSettings, PathContribution};
+use pathspace::integrators::bdpt::{BdptSettings, ManifoldClass, PathContribution};
 use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::pt::{self, PtSettings};
 use pathspace::sampling::Sampler;
@@ -88,6 +89,8 @@ enum Kind {
     Strategy(u32),
     Full(BdptSettings),
     Unidirectional(PtSettings),
+    /// The manifold class alone ([`super::manifold`], `manifold_pass: Chains`).
+    Class(ManifoldClass),
 }
 
 /// One rendering target.
@@ -111,6 +114,11 @@ impl RenderTarget<'_> {
         }
     }
 
+    /// True for the target of the manifold class's own chains ([`manifold_class_target`]).
+    pub fn is_manifold_class(&self) -> bool {
+        matches!(self.kind, Kind::Class(_))
+    }
+
     /// This target restricted to the excess of its splats over `thresholds` ([`super::selective`]).
     pub fn with_threshold(self, thresholds: Arc<Thresholds>) -> Self {
         Self { threshold: Some(thresholds), ..self }
@@ -127,6 +135,7 @@ impl RenderTarget<'_> {
             Kind::Strategy(depth) => super::manifold::strategy(self.scene, depth, &self.manifold, sampler),
             Kind::Full(settings) => super::manifold::full(self.scene, &settings, &self.manifold, sampler),
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
+            Kind::Class(class) => class.evaluate(self.scene, sampler),
         };
         Evaluation { f: c.contribution, splats: c.splats }
     }
@@ -162,6 +171,19 @@ pub fn render_targets_outside<'a>(
             ..PtSettings::default()
         }))],
     }
+}
+
+/// The target of the manifold class's own chains (`manifold_pass: Chains`, [`super::manifold`]):
+/// the class's estimate at every camera vertex of paths up to `max_depth` scattering events, as a
+/// function of its primary sample. None when manifold sampling renders nothing in `scene` (off, or
+/// no caster).
+pub fn manifold_class_target<'a>(
+    scene: &'a Scene,
+    max_depth: u32,
+    manifold: &ManifoldSettings,
+) -> Option<RenderTarget<'a>> {
+    let class = super::manifold::class(scene, max_depth, manifold)?;
+    Some(RenderTarget { scene, kind: Kind::Class(class), threshold: None, manifold: *manifold })
 }
 
 impl Target for RenderTarget<'_> {

@@ -25,13 +25,15 @@
 //! (max_depth: 8, manifold: Auto)
 //! ```
 
-use super::{camera_subpath, Bdpt, Vertex, VertexKind};
-use crate::color::Rgb;
-use crate::integrators::manifold::{self, ManifoldSettings};
+use super::worker::sample_raster;
+use super::{camera_subpath, Bdpt, PathContribution, Vertex, VertexKind};
+use crate::color::{luminance, Rgb};
+use crate::integrators::manifold::{self, ManifoldSettings, Trials};
 use crate::integrators::{PixelEstimator, RayStats, SampleOutput, ShadingPoint};
 use crate::materials::{Material, TransportMode};
 use crate::sampling::{Sampler, Stream};
 use crate::scene::Scene;
+use glam::Vec2;
 
 /// BDPT with the manifold class rendered by specular manifold sampling.
 #[derive(Clone, Copy, Debug)]
@@ -48,14 +50,23 @@ impl PixelEstimator for ManifoldBdpt {
     }
 }
 
-/// The manifold class alone, per pixel: a camera subpath of up to `max_depth` vertices (the same
-/// walk as BDPT's) and the manifold estimate at each of its non-delta surface vertices, for every
-/// chain length that keeps the path within `max_depth` scattering events, with Russian roulette on
-/// the estimates past the [`ROULETTE_AFTER`]-th vertex (they are most of the cost: measured on
+/// The manifold class alone: a camera subpath of up to `max_depth` vertices (the same walk as
+/// BDPT's) and the manifold estimate at each of its non-delta surface vertices, for every chain
+/// length that keeps the path within `max_depth` scattering events, with Russian roulette on the
+/// estimates past the [`ROULETTE_AFTER`]-th vertex (they are most of the cost: measured on
 /// `cornell-caustics`, depth 16, the pass without roulette cost more than the whole path tracer
-/// with manifold sampling at the same sample count). Its mean is the light of exactly the paths [`in_class`] assigns to manifold sampling, so
-/// added to an estimator that leaves them out it gives the whole image. Zero when manifold sampling
-/// is off or the scene has no casters (it then draws no numbers).
+/// with manifold sampling at the same sample count). Its mean is the light of exactly the paths
+/// [`in_class`] assigns to manifold sampling, so added to an estimator that leaves them out it
+/// gives the whole image. Zero when manifold sampling is off or the scene has no casters (it then
+/// draws no numbers).
+///
+/// One estimate, [`ManifoldClass::radiance`], serves both ways of rendering it: per pixel (the
+/// [`PixelEstimator`], from the pixel's filtered raster position) and as a Metropolis target
+/// ([`ManifoldClass::evaluate`], from a raster position over the camera's window, splatted there).
+/// Its Bernoulli trials draw from streams keyed by one number of the sampler each
+/// ([`Trials::Keyed`]), so an estimate reads a fixed count of the sampler's numbers per vertex and
+/// chain length: the value is a deterministic function of the numbers read, as a chain's target
+/// must be, and the numbers behind one vertex's estimate do not move when another's trials change.
 #[derive(Clone, Copy, Debug)]
 pub struct ManifoldClass {
     /// Longest path, in scattering events.
@@ -68,6 +79,43 @@ pub struct ManifoldClass {
 /// roulette depth, 3, plus the lens vertex).
 pub const ROULETTE_AFTER: usize = 4;
 
+impl ManifoldClass {
+    /// The class's light arriving at raster position `raster` (not weighted by any filter): the
+    /// camera subpath from the camera stream, the estimates from the connection stream and the
+    /// roulette's decisions from the camera stream after the subpath. NaN (dropped and counted
+    /// by the film) when a material gave a non-finite throughput.
+    pub fn radiance(&self, scene: &Scene, raster: Vec2, sampler: &mut dyn Sampler, rays: &mut RayStats) -> Rgb {
+        if longest_chain(scene, &self.manifold) == 0 {
+            return Rgb::ZERO;
+        }
+        let max_depth = self.max_depth as usize;
+        let mut camera = Vec::with_capacity(max_depth);
+        if !camera_subpath(scene, raster, sampler, max_depth, &mut camera, rays) {
+            return Rgb::splat(f32::NAN);
+        }
+        let walk = Walk { camera: &camera, max_depth, roulette: Some(ROULETTE_AFTER), trials: Trials::Keyed };
+        camera_estimates_rouletted(scene, &self.manifold, walk, sampler, rays)
+    }
+
+    /// One Metropolis state of the class: a raster position uniform over the camera's window (the
+    /// first two numbers of the camera stream), then [`radiance`](Self::radiance) there, splatted at
+    /// that position with the window's weight; f is the splat's luminance. A state outside the class
+    /// (or the class empty) carries nothing.
+    pub fn evaluate(&self, scene: &Scene, sampler: &mut dyn Sampler) -> PathContribution {
+        let mut out = PathContribution::default();
+        if longest_chain(scene, &self.manifold) == 0 {
+            return out;
+        }
+        let (raster, window) = sample_raster(scene, sampler);
+        let l = self.radiance(scene, raster, sampler, &mut out.rays);
+        if l != Rgb::ZERO {
+            out.splats.push((raster, l * window));
+        }
+        out.contribution = luminance(l * window);
+        out
+    }
+}
+
 impl PixelEstimator for ManifoldClass {
     fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn Sampler, out: &mut SampleOutput) {
         out.value = Rgb::ZERO;
@@ -76,15 +124,7 @@ impl PixelEstimator for ManifoldClass {
         }
         sampler.start_stream(Stream::Camera);
         let (raster, weight) = scene.camera.filter.sample_raster(x, y, sampler.next_2d());
-        let mut camera = Vec::with_capacity(self.max_depth as usize);
-        let max_depth = self.max_depth as usize;
-        out.value = if camera_subpath(scene, raster, sampler, max_depth, &mut camera, &mut out.rays) {
-            let at = (camera.as_slice(), max_depth);
-            camera_estimates_rouletted(scene, &self.manifold, at, Some(ROULETTE_AFTER), sampler, &mut out.rays) * weight
-        } else {
-            // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
-            Rgb::splat(f32::NAN)
-        };
+        out.value = self.radiance(scene, raster, sampler, &mut out.rays) * weight;
     }
 }
 
@@ -157,7 +197,7 @@ pub(super) fn in_class(
 }
 
 /// The manifold estimates at the camera subpath's non-delta surface vertices, for every chain
-/// length that keeps the path within `max_depth` scattering events.
+/// length that keeps the path within `max_depth` scattering events (trials from the sampler).
 pub(super) fn camera_estimates(
     scene: &Scene,
     settings: &ManifoldSettings,
@@ -166,10 +206,21 @@ pub(super) fn camera_estimates(
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Rgb {
-    camera_estimates_rouletted(scene, settings, (camera, max_depth), None, sampler, rays)
+    let walk = Walk { camera, max_depth, roulette: None, trials: Trials::Sampler };
+    camera_estimates_rouletted(scene, settings, walk, sampler, rays)
 }
 
-/// [`camera_estimates`], with Russian roulette past vertex `roulette` when given: before the
+/// The camera subpath whose estimates [`camera_estimates_rouletted`] sums, and how.
+struct Walk<'a> {
+    camera: &'a [Vertex],
+    max_depth: usize,
+    /// Russian roulette past this vertex (None: every estimate runs).
+    roulette: Option<usize>,
+    /// Where the Bernoulli trials draw their numbers.
+    trials: Trials,
+}
+
+/// [`camera_estimates`], with Russian roulette past vertex `walk.roulette` when given: before the
 /// estimates at a later vertex, the rest of the path's estimates survive with probability
 /// q = min(1, the largest channel of the throughput so far divided by the survival probabilities
 /// so far) and are divided by q when they do (one number from the sampler per decision), so the
@@ -177,11 +228,11 @@ pub(super) fn camera_estimates(
 fn camera_estimates_rouletted(
     scene: &Scene,
     settings: &ManifoldSettings,
-    (camera, max_depth): (&[Vertex], usize),
-    roulette: Option<usize>,
+    walk: Walk,
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Rgb {
+    let Walk { camera, max_depth, roulette, trials } = walk;
     let max_chain = longest_chain(scene, settings);
     let mut l = Rgb::ZERO;
     let mut survival = 1.0f32;
@@ -200,7 +251,7 @@ fn camera_estimates_rouletted(
         }
         let sp = ShadingPoint::new(*hit, v.wo, material, TransportMode::Radiance);
         for k in (1..=max_chain).filter(|k| i + k <= max_depth) {
-            l += v.beta * manifold::next_event(scene, settings, &sp, k, sampler, rays) / survival;
+            l += v.beta * manifold::next_event_with(scene, settings, (&sp, k, trials), sampler, rays) / survival;
         }
     }
     l

@@ -247,7 +247,7 @@ impl PixelEstimator for Bdpt {
 
 /// Uniform raster position over the camera's window (the image and the filter's margin) from the
 /// camera stream, with the weight of the camera paths started there ([`crate::camera::Camera::sample_window`]).
-fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> (Vec2, f32) {
+pub(super) fn sample_raster(scene: &Scene, sampler: &mut dyn Sampler) -> (Vec2, f32) {
     sampler.start_stream(Stream::Camera);
     scene.camera.sample_window(sampler.next_2d())
 }

@@ -2,8 +2,13 @@
 //! a light point, a seed chain, Newton to a solution, its value (BSDF, specular throughput, emitted
 //! light, generalized geometry term, visibility by tracing the chain) times the estimate of the
 //! solution's reciprocal probability.
+//!
+//! Where the Bernoulli trials draw their numbers is the caller's choice ([`Trials`]): from the
+//! sampler, after the first solve (the path tracer and BDPT), or from a counter-based stream keyed by
+//! one number of the sampler ([`Trials::Keyed`], for an estimate that must be a deterministic
+//! function of a fixed number of the sampler's numbers, as a Metropolis chain's target must be).
 
-use super::bernoulli::{distinct, trials_until};
+use super::bernoulli::{distinct, trials_until, KeyedStream};
 use super::casters::{differential_error, CasterKind, Casters};
 use super::constraint::{unit, ChainVertex, Event, MAX_CHAIN};
 use super::seed::seed_chain;
@@ -70,9 +75,36 @@ struct LightPoint<'a> {
     pdf: f32,
 }
 
+/// Where the Bernoulli trials of an estimate draw their numbers (the light point and the first
+/// solve always come from the sampler).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Trials {
+    /// From the sampler, after the first solve: an estimate reads 4 numbers for its light point,
+    /// then 4 + k per solve (k the chain length), as many as the trials take (the path tracer's and
+    /// BDPT's estimates; the default).
+    #[default]
+    Sampler,
+    /// From a counter-based stream (SplitMix64) keyed by one number of the sampler, read after the
+    /// light point's: the estimate then reads exactly [`keyed_numbers`] numbers of the sampler
+    /// whatever happens (padded when it ends early), so it is a deterministic function of those
+    /// numbers and the estimates after it read the same coordinates whatever the trials did.
+    Keyed,
+}
+
+/// Numbers of the sampler an estimate with [`Trials::Keyed`] reads for a chain of `len` vertices:
+/// the light point's 4, the key, and the solves': one seed of 4 + `len` for Bernoulli trials, the
+/// fixed number of seeds for [`Reciprocal::Fixed`].
+pub fn keyed_numbers(settings: &ManifoldSettings, len: usize) -> usize {
+    let seeds = match settings.reciprocal {
+        Reciprocal::Bernoulli => 1,
+        Reciprocal::Fixed => settings.fixed_trials as usize,
+    };
+    5 + seeds * (4 + len)
+}
+
 /// The manifold next-event estimate at `sp` through chains of `len` specular vertices (without the
 /// path throughput up to `sp`). Random numbers come from the connection stream; the camera stream is
-/// selected again on return.
+/// selected again on return. The trials draw from the sampler ([`Trials::Sampler`]).
 pub fn next_event(
     scene: &Scene,
     settings: &ManifoldSettings,
@@ -81,11 +113,32 @@ pub fn next_event(
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Rgb {
+    next_event_with(scene, settings, (sp, len, Trials::Sampler), sampler, rays)
+}
+
+/// [`next_event`] at `sp` through chains of `len` vertices, with the trials drawing from `trials`.
+pub fn next_event_with(
+    scene: &Scene,
+    settings: &ManifoldSettings,
+    (sp, len, trials): (&ShadingPoint, usize, Trials),
+    sampler: &mut dyn Sampler,
+    rays: &mut RayStats,
+) -> Rgb {
     if scene.casters.is_empty() || !(1..=MAX_CHAIN).contains(&len) {
         return Rgb::ZERO;
     }
     sampler.start_stream(Stream::Connection);
-    let v = estimate(scene, settings, sp, len, sampler, rays);
+    let v = match trials {
+        Trials::Sampler => estimate(scene, settings, (sp, len, trials), sampler, rays),
+        Trials::Keyed => {
+            let mut counted = Counted { inner: sampler, read: 0 };
+            let v = estimate(scene, settings, (sp, len, trials), &mut counted, rays);
+            for _ in counted.read..keyed_numbers(settings, len) {
+                counted.inner.next_1d();
+            }
+            v
+        }
+    };
     sampler.start_stream(Stream::Camera);
     if is_finite(v) {
         v
@@ -95,11 +148,27 @@ pub fn next_event(
     }
 }
 
+/// A sampler that counts the numbers read through it.
+struct Counted<'a> {
+    inner: &'a mut dyn Sampler,
+    read: usize,
+}
+
+impl Sampler for Counted<'_> {
+    fn start_stream(&mut self, stream: Stream) {
+        self.inner.start_stream(stream);
+    }
+
+    fn next_1d(&mut self) -> f32 {
+        self.read += 1;
+        self.inner.next_1d()
+    }
+}
+
 fn estimate(
     scene: &Scene,
     settings: &ManifoldSettings,
-    sp: &ShadingPoint,
-    len: usize,
+    (sp, len, trials): (&ShadingPoint, usize, Trials),
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Rgb {
@@ -107,6 +176,7 @@ fn estimate(
     let u_light = sampler.next_1d();
     let uc = sampler.next_1d();
     let u = sampler.next_2d();
+    let key = (trials == Trials::Keyed).then(|| sampler.next_1d());
     let Some((li, pmf, _)) = scene.light_distribution.sample(u_light) else { return Rgb::ZERO };
     let light = &scene.lights[li];
     if !settings.covers(scene, li) {
@@ -129,9 +199,14 @@ fn estimate(
                 rays.manifold.blocked += 1;
                 return Rgb::ZERO;
             }
+            let mut keyed = key.map(KeyedStream::new);
+            let numbers: &mut dyn Sampler = match &mut keyed {
+                Some(k) => k,
+                None => sampler,
+            };
             let c = &mut rays.manifold;
             let (n, capped) =
-                trials_until(settings.max_trials, || solve.run(sampler, c).is_some_and(|s| same(&first, &s)));
+                trials_until(settings.max_trials, || solve.run(numbers, c).is_some_and(|s| same(&first, &s)));
             c.trials += n as u64;
             c.capped += capped as u64;
             value * n as f32

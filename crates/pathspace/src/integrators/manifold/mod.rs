@@ -78,9 +78,9 @@ pub mod walk;
 #[cfg(test)]
 mod water_tests;
 
-pub use bernoulli::{distinct, trials_until};
+pub use bernoulli::{distinct, trials_until, KeyedStream};
 pub use casters::{CasterKind, Casters};
 pub use counters::ManifoldCounters;
-pub use estimate::next_event;
+pub use estimate::{keyed_numbers, next_event, next_event_with, Trials};
 pub use partition::Partition;
 pub use settings::{ManifoldMode, ManifoldSettings, Reciprocal};

@@ -10,6 +10,7 @@ mod erpt;
 mod errors;
 mod histogram;
 mod lazy;
+mod manifold;
 mod normalisation;
 mod selective;
 mod session;

@@ -85,6 +85,29 @@ fn with_manifold_sampling_the_session_resumes_merges_and_ignores_the_thread_coun
     merged_shards_on(&scene, manifold_config());
 }
 
+#[test]
+fn with_the_manifold_class_in_chains_the_session_resumes_merges_and_ignores_the_thread_count() {
+    let scene = caster_scene();
+    let chains = || {
+        let mut c = manifold_config();
+        c.settings.manifold_pass = crate::ManifoldPass::Chains;
+        c
+    };
+    let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let image = |n: usize| pool(n).install(|| Session::render(&scene, chains(), Budget::Mutations(TOTAL)).unwrap());
+    let (one, two) = (image(1), image(2));
+    assert!(one.image() == two.image(), "1 and 2 threads differ");
+    // The class is one more target and out of the direct pass, which is the plain render's.
+    let plain = Session::render(&scene, config(), Budget::Mutations(TOTAL)).unwrap();
+    assert_eq!(one.targets().len(), plain.targets().len() + 1);
+    assert!(one.targets().last().is_some_and(|t| t.is_manifold_class()));
+    assert_eq!(one.direct().sums(), plain.direct().sums(), "the direct pass leaves the class to the chains");
+    let class_b = one.bootstrap().unwrap().per_target.last().unwrap().mean;
+    assert!(class_b > 0.0, "the class carries light");
+    resumed_of(&scene, chains());
+    merged_shards_on(&scene, chains());
+}
+
 fn resumed_of(scene: &Scene, config: SessionConfig) {
     let config = || config;
     let straight = Session::render(scene, config(), Budget::Mutations(TOTAL)).unwrap();

@@ -24,10 +24,15 @@ fn render(scene: &Path, integrator: &str, out: &Path, extra: &[&str]) -> String 
 
 /// Renders the three shards of `integrator` into `dir/part-N.exr`.
 fn shards(scene: &Path, integrator: &str, dir: &Path) -> Vec<PathBuf> {
+    shards_with(scene, integrator, dir, &[])
+}
+
+/// [`shards`] with the options `extra`.
+fn shards_with(scene: &Path, integrator: &str, dir: &Path, extra: &[&str]) -> Vec<PathBuf> {
     (0..3)
         .map(|i| {
             let p = dir.join(format!("part-{i}.exr"));
-            render(scene, integrator, &p, &["--shard", &format!("{i}/3"), "--threads", "2"]);
+            render(scene, integrator, &p, &[&["--shard", &format!("{i}/3"), "--threads", "2"], extra].concat());
             p
         })
         .collect()
@@ -42,14 +47,19 @@ fn glob_all(dir: &Path) -> Vec<String> {
 }
 
 fn merged_equals_single(integrator: &str) {
-    let d = scratch(&format!("shards-{integrator}"));
+    merged_equals_single_with(integrator, "", &[]);
+}
+
+/// [`merged_equals_single`] with the options `extra` (named `name` in the scratch folder).
+fn merged_equals_single_with(integrator: &str, name: &str, extra: &[&str]) {
+    let d = scratch(&format!("shards-{integrator}{name}"));
     let scene = d.join("box.ron");
     let (single, one) = (d.join("single.exr"), d.join("one.exr"));
-    render(&scene, integrator, &single, &["--threads", "2"]);
-    render(&scene, integrator, &one, &["--threads", "1"]);
+    render(&scene, integrator, &single, &[&["--threads", "2"], extra].concat());
+    render(&scene, integrator, &one, &[&["--threads", "1"], extra].concat());
     assert!(bytes(&single) == bytes(&one), "{integrator}: 1 and 2 threads give different EXR files");
     let parts = d.join("parts");
-    shards(&scene, integrator, &parts);
+    shards_with(&scene, integrator, &parts, extra);
     // No auxiliary image matches the parts' glob: only part-N.exr end in .exr in the folder.
     let exrs: Vec<String> = glob_all(&parts).into_iter().filter(|p| p.ends_with(".exr")).collect();
     assert_eq!(exrs.len(), 3, "{integrator}: {exrs:?}");
@@ -82,6 +92,13 @@ fn bdpt_shards_merge_to_the_single_run_byte_for_byte() {
 #[test]
 fn mlt_shards_merge_from_a_folder_to_the_single_run_byte_for_byte() {
     merged_equals_single("mlt");
+}
+
+/// The box's glass sphere under manifold sampling, its class in chains of their own.
+#[test]
+fn mlt_shards_with_the_manifold_class_in_chains_merge_to_the_single_run_byte_for_byte() {
+    let extra = ["--manifold", "--manifold-pass", "chains", "--bootstrap", "5000", "--chains", "64"];
+    merged_equals_single_with("mlt", "-manifold-chains", &extra);
 }
 
 #[test]

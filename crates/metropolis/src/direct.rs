@@ -28,8 +28,8 @@
 //! thread count, nor on how the samples were grouped into steps (rounds of a `--time` render, of a
 //! mutation count, or of a resumed render).
 //!
-//! With manifold sampling on ([`DirectPass::with_manifold`]), each sample also renders the paths
-//! specular manifold sampling covers, which the chains then leave out
+//! With manifold sampling on and `manifold_pass: Direct` ([`DirectPass::with_manifold`]), each
+//! sample also renders the paths specular manifold sampling covers, which the chains then leave out
 //! ([`render::manifold`](crate::render::manifold)): after the path tracer's numbers, the same sample
 //! stream drives a camera subpath with the manifold estimate at its non-specular vertices, and the
 //! sample is the sum of both.

@@ -74,8 +74,9 @@ pub struct RenderArgs {
     pub resume: bool,
     /// Sample the caustics of every light with a position through mirrors and glass by specular
     /// manifold sampling (`render.manifold: On`; overrides the scene's setting, whose default Auto
-    /// takes point and spot lights and small area lights); with `--integrator mlt` the class of
-    /// paths it renders leaves the chains for the per-pixel direct pass.
+    /// takes point and spot lights and small area lights, in `mlt` the small area lights alone);
+    /// with `--integrator mlt` the class of paths it renders leaves the chains' path targets for
+    /// the direct pass or chains of its own (`--manifold-pass`).
     #[arg(long, conflicts_with = "no_manifold")]
     pub manifold: bool,
     /// No specular manifold sampling (`render.manifold: Off`; overrides the scene's setting).
@@ -217,10 +218,11 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         return Ok(Outcome::Complete);
     }
     describe(a, &s.scene);
-    if a.integrator == Integrator::Mlt && s.settings.manifold == ManifoldMode::Auto && !s.scene.casters.is_empty() {
-        eprintln!("manifold sampling (Auto): off for mlt (render.manifold: On or --manifold turns its per-pixel pass on)");
-    } else if let Some(line) = manifold::coverage(&s.scene, s.settings.manifold, &s.manifold) {
+    if let Some(line) = manifold::coverage(&s.scene, s.settings.manifold, &s.manifold) {
         eprintln!("{line}");
+        if a.integrator == Integrator::Mlt && s.settings.manifold == ManifoldMode::Auto {
+            eprintln!("  (Auto in mlt leaves point and spot lights to the chains; --manifold takes them too)");
+        }
     }
     if a.integrator == Integrator::Mlt {
         return run_mlt(a, s, budget, &pool);
@@ -284,13 +286,24 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
 }
 
 /// Manifold sampling for `integrator` under `mode`. The path tracer and BDPT resolve Auto for the
-/// scene ([`ManifoldSettings::resolve`]). For `mlt` Auto is off and only On turns the per-pixel
-/// manifold pass on: measured at equal time on cornell-caustics (128x128, seeds 0-4) the pass
-/// doubled the relative MSE, and on point-caustic it raised it tenfold or more (see
-/// `metropolis::render::manifold`).
+/// scene ([`ManifoldSettings::resolve`]). For `mlt` Auto takes the small area lights Auto picks but
+/// leaves point and spot lights to the chains: measured at equal work (single thread, about 20-30 s
+/// per render, seeds 0 and 1, relative MSE against `scenes/refs`), on point-caustic the chains
+/// alone gave 0.0042/0.0008 against 0.014/0.015 with the class in chains of its own and 6.2/1.0
+/// with it in the direct pass, while on pool the direct pass gave 0.023/0.022 against 0.077/0.047
+/// without the class (and 0.10/0.12 in chains), and on water-tank it avoids the chains' rare
+/// unconnectable paths (relative MSE 1.07 at one seed without it); see
+/// `metropolis::render::manifold` for every figure.
 fn resolve_manifold(integrator: Integrator, mode: ManifoldMode, scene: &Scene) -> ManifoldSettings {
     match (integrator, mode) {
-        (Integrator::Mlt, ManifoldMode::Auto) => ManifoldSettings::off(),
+        (Integrator::Mlt, ManifoldMode::Auto) => {
+            let s = ManifoldSettings { delta_lights: false, ..ManifoldSettings::auto() };
+            if (0..scene.lights.len()).any(|i| s.covers(scene, i)) {
+                s
+            } else {
+                ManifoldSettings::off()
+            }
+        }
         _ => ManifoldSettings::resolve(mode, scene),
     }
 }
@@ -394,4 +407,22 @@ fn run_mlt(a: &RenderArgs, s: Setup, budget: u64, pool: &rayon::ThreadPool) -> R
         checkpoint: crate::mlt::Checkpointing { path: &ckpt_path, fingerprint: &print, resume },
     };
     crate::mlt::run(&job, &a.mlt, pool)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_in_mlt_takes_the_small_area_lights_and_leaves_point_lights_to_the_chains() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let load = |name: &str| load_scene_with(&root.join(name), &LoadOptions::default()).unwrap();
+        let (point, pool) = (load("point-caustic.ron"), load("pool.ron"));
+        assert!(!resolve_manifold(Integrator::Mlt, ManifoldMode::Auto, &point).enabled);
+        assert!(resolve_manifold(Integrator::Pt, ManifoldMode::Auto, &point).covers(&point, 0));
+        assert!(resolve_manifold(Integrator::Mlt, ManifoldMode::On, &point).covers(&point, 0));
+        let m = resolve_manifold(Integrator::Mlt, ManifoldMode::Auto, &pool);
+        assert!(m.enabled && (0..pool.lights.len()).any(|i| m.covers(&pool, i)));
+        assert_eq!(m, ManifoldSettings { delta_lights: false, ..ManifoldSettings::auto() });
+    }
 }

@@ -42,13 +42,34 @@
 //! through the glass sphere and lit through it, which BDPT's strategies find with tiny
 //! probability; the manifold estimate finds them at every sample.
 //!
-//! Measured for the direct pass before the chains' variant (128 x 128, one thread, seeds 0 to 4,
-//! relative MSE against `scenes/refs`): on `cornell-caustics` at 64 mutations per pixel, with it
-//! 0.082/0.034/0.143/0.032/0.067 at 30-34 s user, without it 0.022/0.106/0.114/0.052/0.064 at
-//! 5-6 s; at equal time (512 mutations per pixel without it, 25-30 s)
-//! 0.0042/0.018/0.091/0.026/0.018. On `point-caustic` (a point light's caustic, where the estimate
-//! is heaviest-tailed) at 64 mutations per pixel, with it 0.136/6.26/0.174/0.158/0.067, without it
-//! 0.120/0.0044/0.0075/0.0045/0.0085.
+//! Measured at equal work (one thread, mutation counts set from pilot runs for about 20 s of user
+//! time each, which came out at 18-30 s; the machine was shared, so CPU time rather than wall time),
+//! 128 x 128, seeds 0 and 1, relative MSE by `caustic compare` against `scenes/refs/<scene>.exr`:
+//! `caustic render S --integrator mlt --no-manifold | --manifold --manifold-pass direct|chains
+//! --mutations-per-pixel N --seed 0|1 --threads 1`. Per scene: off, direct, chains (N; user s).
+//!
+//! | scene | off | direct | chains |
+//! |---|---|---|---|
+//! | point-caustic | 0.0042, 0.0008 (466; 18 s) | 6.2, 1.05 (170; 22 s) | 0.014, 0.015 (61; 24-28 s) |
+//! | cornell-caustics | 0.0063, 0.026 (300; 18-20 s) | 0.14, 0.049 (40; 23 s) | 0.0092, 0.20 (90; 20-21 s) |
+//! | pool | 0.077, 0.047 (270; 25-28 s) | 0.023, 0.022 (26; 29-30 s) | 0.10, 0.12 (10; 25-26 s) |
+//! | water-tank | 1.07, 0.049 (365; 25-30 s) | 0.071, 0.11 (51; 24-25 s) | 0.025, 0.024 (40; 26 s) |
+//!
+//! water-tank has no reference in `scenes/refs`: its provisional one is `pt` with manifold
+//! sampling (Auto), 1024 samples per pixel (two shards of 512, seed 4242, merged; the two halves
+//! differ by a relative MSE of 0.18). cornell-caustics' light is one Auto leaves out, so those
+//! figures are `--manifold`'s (On) alone. The chains' variant spends most of its mutations on the
+//! class where the class holds most of b (pool: 10 mutations per pixel in 26 s against the direct
+//! pass's 26), and a class state costs the manifold estimates at several vertices; the direct pass
+//! pays one estimate per vertex per sample with no share of b. Neither pass wins everywhere: the
+//! chains are best on water-tank (3-4x below the direct pass), the direct pass on pool (5x below
+//! the chains, which lose to no manifold sampling there), and no manifold sampling on the point
+//! light's caustic seen directly (point-caustic, found by light tracing and explored well by the
+//! chains) and on cornell-caustics. Hence the defaults: `manifold_pass: Direct` (never worse
+//! than no manifold sampling on the two scenes Auto takes, pool and water-tank), and Auto in
+//! `mlt` (the `caustic` binary's `resolve_manifold`) takes the small area lights Auto picks and
+//! leaves point and spot lights to the chains
+//! ([`ManifoldSettings::delta_lights`](pathspace::integrators::manifold::ManifoldSettings::delta_lights)).
 //!
 //! This file is the one place the Metropolis render touches pathspace's manifold API. The target
 //! `pt` (`--mlt-target pt`) does not leave the class out and is refused with manifold sampling on.

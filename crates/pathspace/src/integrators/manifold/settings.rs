@@ -94,6 +94,11 @@ pub struct ManifoldSettings {
     /// only those of the lights [`ManifoldMode::Auto`] picks (`Casters::auto_light`). Which lights
     /// are covered is asked through [`ManifoldSettings::covers`] alone.
     pub auto: bool,
+    /// When enabled: true (the default) renders the caustics of point and spot lights too; false
+    /// leaves them to the integrator's own strategies (Metropolis under Auto, whose chains render a
+    /// point light's caustic seen directly better than the estimate: measured in
+    /// `metropolis::render::manifold`). Asked through [`ManifoldSettings::covers`] alone.
+    pub delta_lights: bool,
     /// Longest specular chain solved, 1 or 2. Default 2.
     pub max_chain: u32,
     /// Newton steps before a solve fails. Default 20.
@@ -124,6 +129,7 @@ impl ManifoldSettings {
         Self {
             enabled: false,
             auto: false,
+            delta_lights: true,
             max_chain: 2,
             max_iterations: 20,
             tolerance: 1e-9,
@@ -166,7 +172,10 @@ impl ManifoldSettings {
     pub fn covers(&self, scene: &Scene, light: usize) -> bool {
         self.enabled
             && !scene.casters.is_empty()
-            && scene.lights.get(light).is_some_and(super::partition::solves)
+            && scene
+                .lights
+                .get(light)
+                .is_some_and(|l| super::partition::solves(l) && (self.delta_lights || !l.is_delta()))
             && (!self.auto || scene.casters.auto_light(light))
     }
 

@@ -220,7 +220,8 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
     describe(a, &s.scene);
     if let Some(line) = manifold::coverage(&s.scene, s.settings.manifold, &s.manifold) {
         eprintln!("{line}");
-        if a.integrator == Integrator::Mlt && s.settings.manifold == ManifoldMode::Auto {
+        let point_lights = s.scene.lights.iter().any(|l| l.is_delta() && !l.is_infinite());
+        if a.integrator == Integrator::Mlt && s.settings.manifold == ManifoldMode::Auto && point_lights {
             eprintln!("  (Auto in mlt leaves point and spot lights to the chains; --manifold takes them too)");
         }
     }

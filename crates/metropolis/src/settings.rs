@@ -19,6 +19,7 @@
 //! | `selective_pilot_share` | share of the mutation budget the selective pilot spends | 0.05 |
 //! | `selective_base` | the selective base pass: `Chains` (the chains' one-strategy samples) or `Bdpt` ([per-pixel BDPT](crate::render::selective_bdpt)) | `Chains` |
 //! | `selective_bdpt_ratio` | samples per pixel of the `Bdpt` base pass per mutation per pixel | 0.1 |
+//! | `manifold_pass` | with manifold sampling on, where its class is rendered: `Direct` (per pixel) or `Chains` (chains of its own) | `Direct` |
 //!
 //! In RON (every field optional, unknown fields rejected):
 //!
@@ -41,6 +42,7 @@
 //!     selective_pilot_share: 0.05,
 //!     selective_base: Chains,
 //!     selective_bdpt_ratio: 0.1,
+//!     manifold_pass: Direct,
 //! )
 //! ```
 
@@ -87,6 +89,46 @@ impl std::str::FromStr for Estimator {
 
     fn from_str(s: &str) -> Result<Self, String> {
         Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| format!("unknown estimator {s:?}"))
+    }
+}
+
+/// Where a render with specular manifold sampling on renders the manifold class (the paths the
+/// manifold estimate covers, which every other chain target leaves out): see
+/// [`render::manifold`](crate::render::manifold).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+pub enum ManifoldPass {
+    /// Per pixel, in the direct pass, beside the specular-prefix paths (the default).
+    #[default]
+    Direct,
+    /// By chains of their own over the estimate's primary samples: one more target, with its own b
+    /// and its share of the chains in proportion to it.
+    Chains,
+}
+
+impl ManifoldPass {
+    /// Both passes.
+    pub const ALL: [ManifoldPass; 2] = [ManifoldPass::Direct, ManifoldPass::Chains];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ManifoldPass::Direct => "direct",
+            ManifoldPass::Chains => "chains",
+        }
+    }
+}
+
+impl std::fmt::Display for ManifoldPass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ManifoldPass {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| format!("unknown manifold pass {s:?}"))
     }
 }
 
@@ -143,6 +185,8 @@ pub struct MltSettings {
     /// Samples per pixel of the [`SelectiveBase::Bdpt`] base pass per mutation per pixel (the chains
     /// then run the whole budget after the pilot). Default 0.1.
     pub selective_bdpt_ratio: f64,
+    /// With manifold sampling on, where its class is rendered. Default [`ManifoldPass::Direct`].
+    pub manifold_pass: ManifoldPass,
 }
 
 impl Default for MltSettings {
@@ -165,6 +209,7 @@ impl Default for MltSettings {
             selective_pilot_share: 0.05,
             selective_base: SelectiveBase::Chains,
             selective_bdpt_ratio: 0.1,
+            manifold_pass: ManifoldPass::Direct,
         }
     }
 }
@@ -236,6 +281,12 @@ mod tests {
         assert!(MltSettings { erpt_chains_per_seed: 0.0, ..Default::default() }.validate().is_err());
         assert_eq!("erpt".parse::<Estimator>(), Ok(Estimator::Erpt));
         assert_eq!("selective".parse::<Estimator>(), Ok(Estimator::Selective));
+        assert_eq!("chains".parse::<ManifoldPass>(), Ok(ManifoldPass::Chains));
+        assert_eq!(
+            ron::from_str::<MltSettings>("(manifold_pass: Chains)").unwrap().manifold_pass,
+            ManifoldPass::Chains
+        );
+        assert!(ron::from_str::<MltSettings>("(manifold_pass: Both)").is_err());
         assert!(MltSettings { selective_base_share: 0.96, ..Default::default() }.validate().is_err());
         assert!(MltSettings { selective_bdpt_ratio: 0.0, ..Default::default() }.validate().is_err());
         assert_eq!("bdpt".parse::<SelectiveBase>(), Ok(SelectiveBase::Bdpt));

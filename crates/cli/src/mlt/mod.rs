@@ -16,7 +16,7 @@ use clap::Args;
 use indicatif::ProgressBar;
 use metropolis::render::selective_bdpt::SelectiveBase;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState, Shard};
-use metropolis::{Estimator, MltSettings, MltTarget};
+use metropolis::{Estimator, ManifoldPass, MltSettings, MltTarget};
 use pathspace::film::{write_exr, write_png};
 use pathspace::scene::Scene;
 use std::path::{Path, PathBuf};
@@ -38,6 +38,12 @@ pub fn estimator_parser() -> impl TypedValueParser<Value = Estimator> {
 pub fn selective_base_parser() -> impl TypedValueParser<Value = SelectiveBase> {
     PossibleValuesParser::new(SelectiveBase::ALL.map(SelectiveBase::name))
         .map(|s| s.parse::<SelectiveBase>().expect("a possible value"))
+}
+
+/// The command-line values of `--manifold-pass`: the passes' own names.
+pub fn manifold_pass_parser() -> impl TypedValueParser<Value = ManifoldPass> {
+    PossibleValuesParser::new(ManifoldPass::ALL.map(ManifoldPass::name))
+        .map(|s| s.parse::<ManifoldPass>().expect("a possible value"))
 }
 
 /// Metropolis options of `caustic render`; every default is [`MltSettings::default`]'s.
@@ -99,6 +105,10 @@ pub struct MltArgs {
     /// Samples per pixel of the BDPT base pass (`--selective-base bdpt`) per mutation per pixel.
     #[arg(long, default_value_t = MltSettings::default().selective_bdpt_ratio)]
     pub selective_bdpt_ratio: f64,
+    /// With manifold sampling on, where its class of paths is rendered: per pixel in the direct
+    /// pass (`direct`), or by chains of their own over the estimate's primary samples (`chains`).
+    #[arg(long, default_value_t = MltSettings::default().manifold_pass, value_parser = manifold_pass_parser())]
+    pub manifold_pass: ManifoldPass,
     /// Run shard I of N (chains split into N contiguous ranges); write exact sums for `caustic merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
@@ -129,6 +139,7 @@ impl MltArgs {
             selective_pilot_share: self.selective_pilot_share,
             selective_base: self.selective_base,
             selective_bdpt_ratio: self.selective_bdpt_ratio,
+            manifold_pass: self.manifold_pass,
         }
     }
 }
@@ -168,7 +179,7 @@ pub struct Job<'a> {
     pub seed: u64,
     /// Specular manifold sampling as the scene's `render.manifold` with the command line's override
     /// resolves ([`ManifoldSettings::resolve`](pathspace::integrators::manifold::ManifoldSettings::resolve)):
-    /// its class leaves the chains for the direct pass.
+    /// its class leaves the path targets for the direct pass or chains of its own (`--manifold-pass`).
     pub manifold: pathspace::integrators::manifold::ManifoldSettings,
     /// Time budget instead of a mutation count.
     pub time: Option<Duration>,

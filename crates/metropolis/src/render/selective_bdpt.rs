@@ -241,6 +241,12 @@ pub fn check(config: &SessionConfig) -> Result<(), MltError> {
                 .into(),
         ));
     }
+    if super::manifold::in_chains(config) {
+        return Err(MltError::InvalidSettings(
+            "--selective-base bdpt leaves the manifold class out of its base pass, so it cannot cut that class's chains (--manifold-pass chains): use --manifold-pass direct"
+                .into(),
+        ));
+    }
     Ok(())
 }
 

@@ -300,8 +300,9 @@ fn a_checkpoint_is_refused_once_a_file_the_scene_reads_has_changed() {
     write_image(&d.join("sky.exr"), 0.25);
     let e = resume();
     assert!(e.contains("contents of sky.exr (FNV-1a) is") && !e.contains("wood.exr"), "{e}");
-    // Restored, the checkpoint resumes.
+    // Restored, the checkpoint resumes (by time: a fixed --spp could be below what the first
+    // 0.05 s already rendered on a fast machine).
     write_image(&d.join("sky.exr"), 0.5);
-    ok(&["render", s(&scene), "--spp", "128", "--resume", "--quiet", "-o", s(&out)]);
+    ok(&["render", s(&scene), "--time", "0.05", "--resume", "--quiet", "-o", s(&out)]);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -23,11 +23,12 @@ fn the_readme_slurm_workflow_merges_to_the_single_run_on_a_real_slurm() {
     }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scripts/slurm-smoke.sh");
     // Smaller budgets than the array job's defaults, through the environment as the README shows:
-    // 32 spp is four passes of 8, one per shard (pool's default manifold sampling makes pt and
-    // BDPT samples costly), and the merge must still equal the single run byte for byte.
+    // 32 spp is four passes of 8, one per shard, and 8 mutations per pixel (pool's default manifold
+    // sampling makes every integrator's samples costly there), and the merge must still equal the
+    // single run byte for byte.
     let o = Command::new(script)
         .arg(env!("CARGO_BIN_EXE_caustic"))
-        .envs([("SPP", "32"), ("MPP", "16")])
+        .envs([("SPP", "32"), ("MPP", "8")])
         .output()
         .expect("run scripts/slurm-smoke.sh");
     let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));

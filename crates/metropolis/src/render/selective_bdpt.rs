@@ -87,11 +87,14 @@
 //!
 //! (mutations per pixel 50/75/75/63 and 30/60/50/40 for door/ring/pool/cornell-caustics; bdpt at
 //! 17/150/10/44 samples per pixel, pool's with manifold sampling, which `render.manifold: Auto`
-//! turns on for pt and bdpt but not for mlt.) It beats the chains on cornell-caustics only. On
-//! ring and cornell-caustics at seed 1 the chains' image and the first column's are 0.021 and 0.016
-//! apart (relative MSE of one against the other) while each is 0.32 and 0.055 to 0.07 from the
-//! reference: that error is shared, and all the two share is the direct pass (the same keys under
-//! one seed), whose heavy tail no choice of chains or base moves. On door what BDPT samples poorly
+//! then turned on for pt and bdpt but not yet for mlt.) It beats the chains on cornell-caustics
+//! only. On ring and cornell-caustics at seed 1 the chains' image and the first column's are 0.021
+//! and 0.016 apart (relative MSE of one against the other) while each is 0.32 and 0.055 to 0.07
+//! from the reference: the two renders share their bootstrap's primary samples (the same seed,
+//! domain and index), so both find and clone the same bright state. The direct pass is not the
+//! cause: chains of one seed with the direct pass of another (seeds 0-3) change the error by at
+//! most 1.5%, and each tail is one to three pixels holding one bootstrap state's light (27-93% of
+//! its depth's b). No choice of base moves that tail. On door what BDPT samples poorly
 //! is everywhere, not in outliers: a lower threshold moves the estimate towards the plain chains
 //! (0.025 at threshold 0.25, seed 0).
 

@@ -10,7 +10,7 @@
 #
 # SMOKE_INTEGRATORS (default "pt bdpt mlt") narrows the renders; the lost task is pt's. Settings
 # the array job reads from the environment (SPP, MPP, SCENE, SEED) apply to its single
-# run too: the test suite passes smaller ones. --install lets it install Debian's `slurm-wlm` and `munge` with apt-get when they are missing
+# run too: the test suite passes a smaller scene and budgets. --install lets it install Debian's `slurm-wlm` and `munge` with apt-get when they are missing
 # (root only). Without them, or without root, it prints why it skipped and exits 0. The daemons it
 # starts run from a temporary folder (their own configuration, state, logs and ports) and are
 # stopped at the end; nothing under /etc is changed but what the packages install.
@@ -155,6 +155,10 @@ if [[ " ${SMOKE_INTEGRATORS:-pt bdpt mlt} " == *" pt "* ]] && [ -f "$tmp/work/pt
         echo "slurm-smoke: pt: task 2 stopped by SIGTERM: $(grep -ho 'interrupted: completed [0-9]* spp' caustic-"${job}"_2.out || echo 'checkpoint written')"
         sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
         how="stopped by SIGTERM and resubmitted with 'sbatch --array=2' (resumed from its checkpoint)"
+    elif grep -q 'interrupted' caustic-"${job}"_2.out 2> /dev/null; then
+        echo "slurm-smoke: pt: task 2 stopped by SIGTERM before its first pass finished (nothing to checkpoint: $(grep -ho 'no sample completed[^,]*' caustic-"${job}"_2.out)); resubmitting it from scratch"
+        sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log
+        how="resubmitted with 'sbatch --array=2' after SIGTERM"
     else
         echo "slurm-smoke: pt: task 2 finished before SIGTERM reached it ($(tail -n 3 caustic-"${job}"_2.out | tr '\n' ' ')); resubmitting it from scratch"
         sbatch --wait --array=2 examples/cluster/slurm-array.sh > resubmit.log

@@ -22,13 +22,15 @@ fn the_readme_slurm_workflow_merges_to_the_single_run_on_a_real_slurm() {
         return;
     }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scripts/slurm-smoke.sh");
-    // Smaller budgets than the array job's defaults, through the environment as the README shows:
-    // 32 spp is four passes of 8, one per shard, and 8 mutations per pixel (pool's default manifold
-    // sampling makes every integrator's samples costly there), and the merge must still equal the
-    // single run byte for byte.
+    // A small scene and small budgets, through the environment as the README shows:
+    // examples/cluster/box.ron (cornell-caustics at 128 x 128, 6 bounces) at 32 spp, four passes of 8,
+    // one per shard, and 8 mutations per pixel; the merge must still equal the single run byte for
+    // byte. With one pass per shard, the lost pt task has no pass to checkpoint when SIGTERM comes;
+    // the script's default budgets (64 spp per shard) exercise its resume from a checkpoint, and
+    // crates/cli/tests/interrupt.rs and resume.rs cover SIGTERM and --resume without Slurm.
     let o = Command::new(script)
         .arg(env!("CARGO_BIN_EXE_caustic"))
-        .envs([("SPP", "32"), ("MPP", "8")])
+        .envs([("SCENE", "examples/cluster/box.ron"), ("SPP", "32"), ("MPP", "8")])
         .output()
         .expect("run scripts/slurm-smoke.sh");
     let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));

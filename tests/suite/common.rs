@@ -11,8 +11,10 @@ use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use rayon::prelude::*;
 
+mod estimators;
 mod mlt;
 mod shared;
+pub use estimators::{assert_estimator_matches_pt, caustic_box, diffuse_box, glass_box};
 pub use mlt::{mlt_chains_image, mlt_run_stats, mlt_session};
 pub use shared::{shared_batch_stats, shared_pixel_stats};
 

@@ -2,14 +2,10 @@
 //! pixel, on the diffuse box and the caustic box (tolerance from independent renders and the
 //! reference's own variance); and the same image at any thread count and through a checkpoint.
 
-use crate::common::{assert_blocks_agree, cornell, mlt_session, shared_batch_stats, CornellExtras};
+use crate::common::{assert_estimator_matches_pt, caustic_box, diffuse_box, glass_box, CornellExtras};
 use crate::ALPHA;
-use glam::Mat4;
 use metropolis::render::{Budget, Observer, Session, SessionConfig, SessionState};
-use metropolis::{Estimator, MltSettings, MltTarget};
-use pathspace::color::Rgb;
-use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::materials::{Glass, Material};
+use metropolis::{Estimator, MltSettings};
 use pathspace::scene::Scene;
 
 const DEPTH: u32 = 4;
@@ -28,31 +24,22 @@ fn settings(mpp: u64, seed: u64) -> MltSettings {
 /// Independent ERPT renders (each with its own bootstrap, seeds and direct pass) against a long
 /// path-traced reference in 2x2 blocks.
 fn check_against_the_path_tracer(what: &str, scene: &Scene) {
-    let pt = PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } };
-    let reference = shared_batch_stats(scene, &pt, 256, 40, 9);
-    let images: Vec<Vec<Rgb>> = (0..16u64)
-        .map(|k| {
-            let session = mlt_session(scene, MltTarget::Multiplexed, DEPTH, &settings(1024, 300 + k), true);
-            let e = session.erpt_state().expect("an erpt render");
-            assert_eq!(e.sums().dropped(), 0);
-            assert!(e.stats.chains > 0);
-            session.image()
-        })
-        .collect();
-    assert_blocks_agree(what, &images, (scene.camera.width, scene.camera.height), &reference, ALPHA);
+    let inspect = |session: &Session<'_>| {
+        let e = session.erpt_state().expect("an erpt render");
+        assert_eq!(e.sums().dropped(), 0);
+        assert!(e.stats.chains > 0);
+    };
+    assert_estimator_matches_pt(what, scene, (DEPTH, 300, ALPHA), |seed| settings(1024, seed), inspect);
 }
 
 #[test]
 fn erpt_matches_the_path_tracer_on_the_diffuse_box() {
-    let scene = cornell(Mat4::IDENTITY, CornellExtras::default(), 16, 16);
-    check_against_the_path_tracer("erpt vs pt, diffuse box", &scene);
+    check_against_the_path_tracer("erpt vs pt, diffuse box", &diffuse_box(16, 16));
 }
 
 #[test]
 fn erpt_matches_the_path_tracer_on_the_caustic_box() {
-    let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), light_half_size: 0.4 }, 16, 16);
-    check_against_the_path_tracer("erpt vs pt, caustic box", &scene);
+    check_against_the_path_tracer("erpt vs pt, caustic box", &caustic_box(16, 16));
 }
 
 /// Stops after `rounds` rounds.
@@ -73,8 +60,7 @@ impl Observer for StopAfter {
 
 #[test]
 fn erpt_is_the_same_at_one_and_two_threads_and_through_a_checkpoint() {
-    let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), ..CornellExtras::default() }, 12, 12);
+    let scene = glass_box(CornellExtras::default().light_half_size, 12, 12);
     let config = SessionConfig::new(settings(200, 5), DEPTH);
     let budget = Budget::Mutations(config.settings.total_mutations(144));
     let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();

@@ -3,17 +3,12 @@
 //! the reference's own variance); the same image at any thread count; and resume, time budgets and
 //! shards refused before anything renders.
 
-use crate::common::{assert_blocks_agree, cornell, mlt_session, shared_batch_stats, CornellExtras};
+use crate::common::{assert_estimator_matches_pt, caustic_box, diffuse_box, glass_box, CornellExtras};
 use crate::ALPHA;
-use glam::Mat4;
 use metropolis::render::{Budget, Session, SessionConfig, Shard};
-use metropolis::{Estimator, MltSettings, MltTarget};
-use pathspace::color::Rgb;
+use metropolis::{Estimator, MltSettings};
 use pathspace::filters::{FilterDesc, TentDesc};
-use pathspace::integrators::pt::{PathTracer, PtSettings};
-use pathspace::materials::{Glass, Material};
 use pathspace::scene::Scene;
-use pathspace::stats::Running;
 use std::time::Duration;
 
 const DEPTH: u32 = 4;
@@ -34,51 +29,35 @@ fn settings(mpp: u64, seed: u64) -> MltSettings {
 /// Independent selective renders (each with its own pilot, base pass, chains and direct pass)
 /// against a long path-traced reference in 2x2 blocks.
 fn check_against_the_path_tracer(what: &str, scene: &Scene) {
-    let pt = PathTracer { settings: PtSettings { max_depth: DEPTH, ..PtSettings::default() } };
-    let reference = shared_batch_stats(scene, &pt, 256, 40, 9);
-    let mut shares = Running::default();
-    let images: Vec<Vec<Rgb>> = (0..16u64)
-        .map(|k| {
-            let session = mlt_session(scene, MltTarget::Multiplexed, DEPTH, &settings(512, 500 + k), true);
-            assert!(session.bootstrap().is_some(), "the chains found no excess: the test has no power");
-            assert_eq!(session.selective_base().expect("a selective render").sums.dropped(), 0);
-            let (all, chains) = (session.image(), session.chains_image());
-            let lum = |im: &[Rgb]| im.iter().map(|c| c.y as f64).sum::<f64>();
-            shares.push(lum(&chains) / lum(&all));
-            all
-        })
-        .collect();
-    eprintln!("{what}: the chains carry {:.3} of the image", shares.mean());
-    assert_blocks_agree(what, &images, (scene.camera.width, scene.camera.height), &reference, ALPHA);
+    let inspect = |session: &Session<'_>| {
+        assert!(session.bootstrap().is_some(), "the chains found no excess: the test has no power");
+        assert_eq!(session.selective_base().expect("a selective render").sums.dropped(), 0);
+    };
+    assert_estimator_matches_pt(what, scene, (DEPTH, 500, ALPHA), |seed| settings(512, seed), inspect);
 }
 
 #[test]
 fn selective_matches_the_path_tracer_on_the_diffuse_box() {
-    let scene = cornell(Mat4::IDENTITY, CornellExtras::default(), 16, 16);
-    check_against_the_path_tracer("selective vs pt, diffuse box", &scene);
+    check_against_the_path_tracer("selective vs pt, diffuse box", &diffuse_box(16, 16));
 }
 
 #[test]
 fn selective_matches_the_path_tracer_on_the_caustic_box() {
-    let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), light_half_size: 0.4 }, 16, 16);
-    check_against_the_path_tracer("selective vs pt, caustic box", &scene);
+    check_against_the_path_tracer("selective vs pt, caustic box", &caustic_box(16, 16));
 }
 
 /// Under a wide tent filter the partition is cut on the unfiltered splats and both parts are
 /// filtered after: the image is still the path tracer's filtered image.
 #[test]
 fn selective_matches_the_path_tracer_under_a_tent_filter() {
-    let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let mut scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), light_half_size: 0.4 }, 16, 16);
+    let mut scene = caustic_box(16, 16);
     scene.camera.filter = FilterDesc::Tent(TentDesc { radius: 1.5 }).build();
     check_against_the_path_tracer("selective vs pt, caustic box, tent 1.5", &scene);
 }
 
 #[test]
 fn selective_is_the_same_at_one_and_two_threads_and_refuses_what_it_cannot_do() {
-    let glass = Material::Glass(Glass { ior: 1.5, tint: Rgb::ONE });
-    let scene = cornell(Mat4::IDENTITY, CornellExtras { sphere: Some(glass), ..CornellExtras::default() }, 12, 12);
+    let scene = glass_box(CornellExtras::default().light_half_size, 12, 12);
     let config = SessionConfig::new(settings(200, 5), DEPTH);
     let budget = Budget::Mutations(config.settings.total_mutations(144));
     let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();

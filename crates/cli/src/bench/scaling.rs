@@ -1,7 +1,8 @@
 //! How cost scales: `caustic bench scaling` renders one fixed scene at 1k, 10k, 100k, 1M and 10M
-//! triangles and reports per size the build time, the path tracer's nanoseconds per ray, the peak
-//! and resident memory per triangle and what each part of the geometry holds, then plots ns/ray
-//! against triangles (log x axis) with its least-squares fit a + b log2(n); and [`mlt_threads`],
+//! triangles and reports per size the build time (wall, and CPU on a rebuild), the path tracer's
+//! nanoseconds per ray, the peak and resident memory per triangle, what each part of the geometry
+//! holds and a hash of the BVH (equal at every `--threads` when the build is deterministic), then
+//! plots ns/ray against triangles (log x axis) with its least-squares fit a + b log2(n); and [`mlt_threads`],
 //! the Metropolis chains' rate on one and two threads for `caustic bench`.
 //!
 //! The scene is generated in memory: a sphere of radius 1 with sum-of-sines displacement (the
@@ -26,6 +27,7 @@ use glam::{Mat3, Vec3};
 use metropolis::render::Budget;
 use pathspace::camera::Camera;
 use pathspace::color::Rgb;
+use pathspace::geometry::Geometry;
 use pathspace::integrators::manifold::ManifoldMode;
 use pathspace::integrators::{PassBudget, PassPlan, PassSize};
 use pathspace::materials::{Diffuse, Material};
@@ -70,6 +72,9 @@ pub struct Row {
     pub triangles: usize,
     /// Wall-clock seconds of the BVH build alone.
     pub bvh_seconds: f64,
+    /// CPU seconds (all threads) of the BVH build alone, timed on a second build of the same
+    /// primitives once the scene is dropped.
+    pub bvh_cpu_seconds: f64,
     /// CPU seconds (all threads) from the first generated triangle to the built scene.
     pub scene_cpu_seconds: f64,
     /// CPU nanoseconds (all threads) per ray, extension and shadow, of the cheapest render.
@@ -83,6 +88,9 @@ pub struct Row {
     /// The geometry's parts in bytes per triangle: primitive records, leaf triangles, ids and
     /// obvhs's indices, nodes.
     pub parts_per_tri: [f64; 4],
+    /// [`Geometry::bvh_fingerprint`](pathspace::geometry::Geometry::bvh_fingerprint) of the BVH: equal
+    /// at every thread count when the build is deterministic.
+    pub bvh_fingerprint: u64,
 }
 
 /// Triangle counts measured (each rounded to the sphere's tessellation, plus the box's 12).
@@ -109,8 +117,8 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
         println!("  (VmHWM could not be reset: the peak is the process's, not each size's)");
     }
     println!(
-        "  {:>10} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}   parts B/tri: prims leaf ids+idx nodes",
-        "triangles", "bvh ms", "cpu ms", "ns/ray", "rays/spl", "RSS B/tri", "peak B/tri"
+        "  {:>10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}   parts B/tri: prims leaf ids+idx nodes   tree hash",
+        "triangles", "bvh ms", "bvh cpu", "cpu ms", "ns/ray", "rays/spl", "RSS B/tri", "peak B/tri"
     );
     let pool = pool(args.threads.max(1))?;
     let mut rows = Vec::new();
@@ -118,9 +126,10 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
         let row = pool.install(|| measure(n, args))?;
         let p = row.parts_per_tri;
         println!(
-            "  {:>10} {:>9.1} {:>9.1} {:>8.1} {:>9.2} {:>9.1} {:>9.1}   {:>5.1} {:>5.1} {:>4.1} {:>5.1}",
+            "  {:>10} {:>9.1} {:>9.1} {:>9.1} {:>8.1} {:>9.2} {:>9.1} {:>9.1}   {:>5.1} {:>5.1} {:>4.1} {:>5.1}   {:016x}",
             row.triangles,
             row.bvh_seconds * 1e3,
+            row.bvh_cpu_seconds * 1e3,
             row.scene_cpu_seconds * 1e3,
             row.ns_per_ray,
             row.rays_per_sample,
@@ -129,7 +138,8 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
             p[0],
             p[1],
             p[2],
-            p[3]
+            p[3],
+            row.bvh_fingerprint
         );
         rows.push(row);
     }
@@ -174,15 +184,25 @@ fn measure(n: u64, args: &ScalingArgs) -> anyhow::Result<Row> {
     let per = |bytes: usize| bytes as f64 / triangles as f64;
     let mib = |v: f64| v * 1024.0 * 1024.0 / triangles as f64;
     let samples = args.width as f64 * args.height as f64 * args.spp as f64;
+    let bvh_seconds = scene.geometry.bvh_stats().build_time.as_secs_f64();
+    let bvh_fingerprint = scene.geometry.bvh_fingerprint();
+    let prims = scene.geometry.primitives().to_vec();
+    drop(scene);
+    let t = CpuClock::start();
+    let rebuilt = Geometry::new(prims);
+    let bvh_cpu_seconds = t.seconds();
+    drop(rebuilt);
     Ok(Row {
         triangles,
-        bvh_seconds: scene.geometry.bvh_stats().build_time.as_secs_f64(),
+        bvh_seconds,
+        bvh_cpu_seconds,
         scene_cpu_seconds,
         ns_per_ray: best * 1e9 / rays.max(1) as f64,
         rays_per_sample: rays as f64 / samples,
         resident_per_tri: mib(rss1 - rss0),
         peak_per_tri: mib(peak - rss0),
         parts_per_tri: [per(m.primitives), per(m.leaf_triangles), per(m.ids + m.primitive_indices), per(m.nodes)],
+        bvh_fingerprint,
     })
 }
 
@@ -350,12 +370,14 @@ mod tests {
         Row {
             triangles,
             bvh_seconds: 0.0,
+            bvh_cpu_seconds: 0.0,
             scene_cpu_seconds: 0.0,
             ns_per_ray,
             rays_per_sample: 1.0,
             resident_per_tri: 0.0,
             peak_per_tri: 0.0,
             parts_per_tri: [0.0; 4],
+            bvh_fingerprint: 0,
         }
     }
 

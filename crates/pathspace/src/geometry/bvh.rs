@@ -1,5 +1,8 @@
-//! The acceleration structure over the scene's primitives: one obvhs CWBVH (eight-wide compressed
-//! BVH, built by PLOC with reinsertion) over triangles and analytic spheres together.
+//! The acceleration structure over the scene's primitives: one eight-wide compressed BVH (obvhs's
+//! CWBVH node layout) over triangles and analytic spheres together. obvhs builds the binary BVH
+//! (PLOC with reinsertion, serial: its `parallel` feature builds a different, if thread-count
+//! independent, tree, which would change images); [`super::wide`] converts it to eight-wide nodes in
+//! parallel, node for node as obvhs's own serial `bvh2_to_cwbvh` would.
 //!
 //! Triangles are copied into leaf order as [`LeafTriangle`]s (64 bytes, one cache line each), so a leaf's
 //! primitives sit next to each other in memory; spheres keep their slot but are intersected exactly by
@@ -9,12 +12,14 @@
 
 use super::leaf::LeafTriangle;
 use super::traversal::{self, BoxRay};
+use super::wide;
 use super::{Primitive, Ray};
 use glam::UVec2;
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::CwBvh;
 use obvhs::faststack::{HeapStack, StackStack};
 use obvhs::BvhBuildParams;
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Build statistics.
@@ -98,15 +103,15 @@ pub struct Bvh {
 }
 
 /// Build settings: PLOC's medium preset up to 2^18 primitives, then the fast preset (a million
-/// triangles build in about 0.8 s instead of 1.1 s; half of it is obvhs's BVH2-to-CWBVH conversion);
-/// up to three primitives per wide-BVH leaf.
-fn build_params(n: usize) -> BvhBuildParams {
+/// triangles build in about 0.8 s instead of 1.1 s on one thread, of which the wide-BVH conversion
+/// was about half); up to three primitives per wide-BVH leaf.
+pub(super) fn build_params(n: usize) -> BvhBuildParams {
     let mut p = if n <= 1 << 18 { BvhBuildParams::medium_build() } else { BvhBuildParams::fast_build() };
     p.max_prims_per_leaf = 3;
     p
 }
 
-fn aabb(p: &Primitive) -> Option<Aabb> {
+pub(super) fn aabb(p: &Primitive) -> Option<Aabb> {
     let b = p.bounds();
     (b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()).then(|| Aabb::new(b.min.into(), b.max.into()))
 }
@@ -115,28 +120,25 @@ impl Bvh {
     /// Builds over `prims` (on rayon's current pool).
     pub fn build(prims: &[Primitive]) -> Self {
         let start = Instant::now();
+        // Boxes, conversion and leaf copy run on the pool; rayon keeps every list in input order.
         let (aabbs, indices): (Vec<Aabb>, Vec<u32>) =
-            prims.iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip();
+            prims.par_iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip();
         let params = build_params(aabbs.len());
         let cwbvh = match bvh2(aabbs, &params) {
             None => CwBvh::default(),
-            Some(bvh2) => obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&bvh2, params.max_prims_per_leaf, true, false),
+            Some(bvh2) => wide::convert(&bvh2, params.max_prims_per_leaf),
         };
-        let mut tris = Vec::with_capacity(cwbvh.primitive_indices.len());
-        let mut ids = Vec::with_capacity(cwbvh.primitive_indices.len());
-        for &pos in &cwbvh.primitive_indices {
-            let i = indices[pos as usize];
-            match &prims[i as usize] {
-                Primitive::Triangle(t) => {
-                    tris.push(LeafTriangle::new(&t.p));
-                    ids.push(i);
+        let (tris, ids): (Vec<LeafTriangle>, Vec<u32>) = cwbvh
+            .primitive_indices
+            .par_iter()
+            .map(|&pos| {
+                let i = indices[pos as usize];
+                match &prims[i as usize] {
+                    Primitive::Triangle(t) => (LeafTriangle::new(&t.p), i),
+                    Primitive::Sphere(_) => (LeafTriangle::default(), i | SPHERE),
                 }
-                Primitive::Sphere(_) => {
-                    tris.push(LeafTriangle::default());
-                    ids.push(i | SPHERE);
-                }
-            }
-        }
+            })
+            .unzip();
         let stats = BvhStats {
             build_time: Duration::ZERO,
             primitives: ids.len(),
@@ -165,6 +167,21 @@ impl Bvh {
             primitive_indices: bytes(&self.cwbvh.primitive_indices),
             nodes: bytes(&self.cwbvh.nodes),
         }
+    }
+
+    /// A hash of the tree: every node's bytes, the leaf order and the primitive of each slot. Equal
+    /// trees give equal fingerprints, so builds can be checked for determinism.
+    pub fn fingerprint(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        for n in &self.cwbvh.nodes {
+            n.p.to_array().map(f32::to_bits).hash(&mut h);
+            (n.e, n.imask, n.child_base_idx, n.primitive_base_idx, n.child_meta).hash(&mut h);
+            (n.child_min_x, n.child_max_x, n.child_min_y, n.child_max_y, n.child_min_z, n.child_max_z).hash(&mut h);
+        }
+        self.cwbvh.primitive_indices.hash(&mut h);
+        self.ids.hash(&mut h);
+        h.finish()
     }
 
     /// Closest primitive hit in (0, t_max): (primitive index, t).
@@ -222,9 +239,9 @@ impl Bvh {
 }
 
 /// The binary BVH over `aabbs` (PLOC, then reinsertion), or None for no boxes. The boxes are
-/// dropped on return, before the wide-BVH conversion, whose cost tables (14 entries of 8 bytes per
-/// primitive) are the peak of the build.
-fn bvh2(aabbs: Vec<Aabb>, params: &BvhBuildParams) -> Option<obvhs::bvh2::Bvh2> {
+/// dropped on return, before the wide-BVH conversion (whose decision table is 8 bytes per binary
+/// node); PLOC's buffers are the peak of the build.
+pub(super) fn bvh2(aabbs: Vec<Aabb>, params: &BvhBuildParams) -> Option<obvhs::bvh2::Bvh2> {
     if aabbs.is_empty() {
         return None;
     }

@@ -148,3 +148,25 @@ fn hit_indices_refer_to_the_original_order() {
         check_against_brute(&g, &ray);
     }
 }
+
+/// The build is the same tree run to run and on one or two threads (obvhs's parallel PLOC, sort and
+/// reinsertion), so a seed gives the same image at any thread count. Enough triangles that PLOC's
+/// neighbour search runs in parallel chunks; every tenth triangle is repeated, so equal Morton codes
+/// test the sort's order of ties.
+#[test]
+fn build_is_deterministic_across_thread_counts() {
+    let mut s = IndependentSampler::new(14);
+    let mut prims = soup(&mut s, Vec3::ZERO, Vec3::ONE, BUILD_DETERMINISM_PRIMS);
+    let repeats: Vec<Primitive> = prims.iter().step_by(10).copied().collect();
+    prims.extend(repeats);
+    let build = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("rayon pool");
+        pool.install(|| Geometry::new(prims.clone()).bvh_fingerprint())
+    };
+    let one = build(1);
+    assert_eq!(build(2), one, "two threads built another tree than one");
+    assert_eq!(build(2), one, "two runs on two threads built different trees");
+}
+
+/// Primitives of [`build_is_deterministic_across_thread_counts`] before the repeats.
+const BUILD_DETERMINISM_PRIMS: usize = 40_000;

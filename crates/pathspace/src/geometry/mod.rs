@@ -17,6 +17,9 @@ mod sphere;
 mod test_scenes;
 mod traversal;
 mod triangle;
+mod wide;
+#[cfg(test)]
+mod wide_tests;
 
 pub use bvh::{Bvh, BvhStats, MemoryUse};
 pub use differential::{tangent_frame, SurfaceDiff};
@@ -148,6 +151,11 @@ impl Geometry {
     /// Statistics of the acceleration structure (build time, node count).
     pub fn bvh_stats(&self) -> BvhStats {
         self.bvh.stats()
+    }
+
+    /// Hash of the acceleration structure's nodes and leaf order (equal trees, equal hashes).
+    pub fn bvh_fingerprint(&self) -> u64 {
+        self.bvh.fingerprint()
     }
 
     /// Bytes held by the primitive records and the BVH, by part.

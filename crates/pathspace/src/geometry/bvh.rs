@@ -116,15 +116,29 @@ pub(super) fn aabb(p: &Primitive) -> Option<Aabb> {
     (b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()).then(|| Aabb::new(b.min.into(), b.max.into()))
 }
 
+/// PLOC reads each box once, straight from the scene's records, so no list of boxes is held while
+/// it builds (only called when every primitive's box is finite).
+impl obvhs::Boundable for Primitive {
+    fn aabb(&self) -> Aabb {
+        let b = self.bounds();
+        Aabb::new(b.min.into(), b.max.into())
+    }
+}
+
 impl Bvh {
     /// Builds over `prims` (on rayon's current pool).
     pub fn build(prims: &[Primitive]) -> Self {
         let start = Instant::now();
-        // Boxes, conversion and leaf copy run on the pool; rayon keeps every list in input order.
-        let (aabbs, indices): (Vec<Aabb>, Vec<u32>) =
-            prims.par_iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip();
-        let params = build_params(aabbs.len());
-        let cwbvh = match bvh2(aabbs, &params) {
+        // Checks, conversion and leaf copy run on the pool; rayon keeps every list in input order.
+        // Where some primitive is not finite, the others' boxes are listed with their indices.
+        let listed: Option<(Vec<Aabb>, Vec<u32>)> = (!prims.par_iter().all(|p| aabb(p).is_some()))
+            .then(|| prims.par_iter().enumerate().filter_map(|(i, p)| Some((aabb(p)?, i as u32))).unzip());
+        let params = build_params(listed.as_ref().map_or(prims.len(), |(aabbs, _)| aabbs.len()));
+        let (bvh2, indices) = match listed {
+            None => (bvh2(prims, &params), None),
+            Some((aabbs, indices)) => (bvh2(&aabbs, &params), Some(indices)),
+        };
+        let cwbvh = match bvh2 {
             None => CwBvh::default(),
             Some(bvh2) => wide::convert(&bvh2, params.max_prims_per_leaf),
         };
@@ -132,7 +146,7 @@ impl Bvh {
             .primitive_indices
             .par_iter()
             .map(|&pos| {
-                let i = indices[pos as usize];
+                let i = indices.as_ref().map_or(pos, |ix| ix[pos as usize]);
                 match &prims[i as usize] {
                     Primitive::Triangle(t) => (LeafTriangle::new(&t.p), i),
                     Primitive::Sphere(_) => (LeafTriangle::default(), i | SPHERE),
@@ -238,19 +252,18 @@ impl Bvh {
     }
 }
 
-/// The binary BVH over `aabbs` (PLOC, then reinsertion), or None for no boxes. The boxes are
-/// dropped on return, before the wide-BVH conversion (whose decision table is 8 bytes per binary
-/// node); PLOC's buffers are the peak of the build.
-pub(super) fn bvh2(aabbs: Vec<Aabb>, params: &BvhBuildParams) -> Option<obvhs::bvh2::Bvh2> {
-    if aabbs.is_empty() {
+/// The binary BVH over `boxes` (PLOC, then reinsertion), or None for no boxes. PLOC's buffers are
+/// the peak of the build; the wide-BVH conversion that follows holds 8 bytes per binary node.
+pub(super) fn bvh2<T: obvhs::Boundable>(boxes: &[T], params: &BvhBuildParams) -> Option<obvhs::bvh2::Bvh2> {
+    if boxes.is_empty() {
         return None;
     }
     // PLOC stores the given indices in its leaves and the wide-BVH converter then looks them up in
     // those same indices again, so they must be the identity; the caller's `indices` maps back.
-    let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(aabbs.len()).build(
+    let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(boxes.len()).build(
         params.ploc_search_distance,
-        &aabbs,
-        (0..aabbs.len() as u32).collect(),
+        boxes,
+        (0..boxes.len() as u32).collect(),
         params.sort_precision,
         params.search_depth_threshold,
     );

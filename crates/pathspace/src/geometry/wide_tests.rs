@@ -12,8 +12,8 @@ use obvhs::faststack::HeapStack;
 
 /// The binary BVH of `prims` and both conversions of it.
 fn both(prims: &[Primitive], max_leaf: u32) -> (CwBvh, CwBvh) {
-    let aabbs = prims.iter().map(|p| aabb(p).expect("finite test primitive")).collect();
-    let b2 = bvh2(aabbs, &build_params(prims.len())).expect("non-empty");
+    let aabbs: Vec<_> = prims.iter().map(|p| aabb(p).expect("finite test primitive")).collect();
+    let b2 = bvh2(&aabbs, &build_params(prims.len())).expect("non-empty");
     (wide::convert(&b2, max_leaf), obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(&b2, max_leaf, true, false))
 }
 

@@ -37,8 +37,9 @@ use std::path::{Path, PathBuf};
 /// Version of the format written (4: the whole body is postcard, the film payload the library's
 /// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds; 6: the film payload
 /// holds exact fixed-point sums and the first sample of its run; 7: the chain groups' sums are per
-/// depth, with each depth's mutations and large-step tally).
-pub const VERSION: u32 = 7;
+/// depth, with each depth's mutations and large-step tally; 8: the chains' statistics, the direct
+/// pass and energy redistribution's counts hold the manifold counters).
+pub const VERSION: u32 = 8;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.

@@ -51,14 +51,29 @@ pub fn run(a: &MergeArgs) -> Result<()> {
         let given: Vec<String> = a.parts.iter().map(|p| p.display().to_string()).collect();
         bail!("no shard parts in {} (a part is an image with its shard record and sums beside it)", given.join(", "));
     };
-    let (w, h, image, what) = match first {
+    let m = match first {
         Part::Mlt(..) => merge_mlt(&parts)?,
         Part::Passes(..) => merge_passes(&parts)?,
     };
-    write_exr(&a.output, w, h, &image)?;
-    write_png(&a.output.with_extension("png"), w, h, &image, a.exposure)?;
-    eprintln!("merged {} shards ({what}) into {}", parts.len(), a.output.display());
+    let (w, h) = (m.width, m.height);
+    write_exr(&a.output, w, h, &m.image)?;
+    write_png(&a.output.with_extension("png"), w, h, &m.image, a.exposure)?;
+    eprintln!("merged {} shards ({}) into {}", parts.len(), m.what, a.output.display());
+    for line in &m.notes {
+        eprintln!("{line}");
+    }
     Ok(())
+}
+
+/// A merged image and what to say about it.
+struct Merged {
+    width: u32,
+    height: u32,
+    image: Vec<Rgb>,
+    /// The one-line description.
+    what: String,
+    /// Lines printed after it (a Metropolis render's manifold counters, summed over the shards).
+    notes: Vec<String>,
 }
 
 /// Fails unless the parts' shard indices are 0..count, each once.
@@ -117,7 +132,7 @@ fn mlt_records(parts: &[Part]) -> Result<Vec<(&Path, &ShardRecord)>> {
                 if let Some(what) = first.difference(rec) {
                     return Err(foreign(first_path, p, &what));
                 }
-                out.push((p.as_path(), rec));
+                out.push((p.as_path(), &**rec));
             }
             Part::Passes(p, rec) => {
                 return Err(foreign(first_path, p, &format!("integrator: mlt and {}", rec.integrator)))
@@ -129,7 +144,7 @@ fn mlt_records(parts: &[Part]) -> Result<Vec<(&Path, &ShardRecord)>> {
 
 /// Metropolis shards: their splat sums and mutations added, calibrated with the direct pass of
 /// shard 0.
-fn merge_mlt(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
+fn merge_mlt(parts: &[Part]) -> Result<Merged> {
     let records = mlt_records(parts)?;
     check_indices(&records.iter().map(|(p, r)| (*p, r.shard)).collect::<Vec<_>>())?;
     let first = records[0].1;
@@ -156,11 +171,21 @@ fn merge_mlt(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
         "mlt, {} mutations, bootstrap b = {:.6e}, refined per depth by the shards' large steps",
         total.mutations, first.b
     );
-    Ok((first.width, first.height, image, what))
+    let mut counters = pathspace::integrators::manifold::ManifoldCounters::default();
+    for (_, rec) in &records {
+        counters += rec.manifold_counters;
+    }
+    Ok(Merged {
+        width: first.width,
+        height: first.height,
+        image,
+        what,
+        notes: crate::render::manifold::summary(&counters),
+    })
 }
 
 /// `pt` and `bdpt` shards: their exact pass sums added; the image of samples 0..spp.
-fn merge_passes(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
+fn merge_passes(parts: &[Part]) -> Result<Merged> {
     let Part::Passes(first_path, first) = &parts[0] else { unreachable!("called on pass parts") };
     let mut records: Vec<(&Path, &PassShardRecord)> = Vec::new();
     for part in parts {
@@ -194,5 +219,5 @@ fn merge_passes(parts: &[Part]) -> Result<(u32, u32, Vec<Rgb>, String)> {
     }
     let state = PassState { first: 0, done: first.spp, sums };
     let what = format!("{}, {} spp, {} dropped samples", first.integrator, first.spp, state.sums.dropped());
-    Ok((first.width, first.height, state.image(), what))
+    Ok(Merged { width: first.width, height: first.height, image: state.image(), what, notes: Vec::new() })
 }

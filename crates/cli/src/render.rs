@@ -2,7 +2,7 @@
 //! the EXR and the PNG preview; a render stopped before its total leaves a checkpoint that `--resume`
 //! continues from to the image of one uninterrupted render ([`crate::checkpoint`]).
 
-mod manifold;
+pub(crate) mod manifold;
 mod pixels;
 pub mod shard;
 

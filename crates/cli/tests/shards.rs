@@ -2,7 +2,9 @@
 //! every integrator merged from a folder or from everything a glob for the parts gives equal the
 //! single render's EXR byte for byte (`cmp`), at any thread count; auxiliary images stay out of the
 //! parts' names; a missing, duplicated, foreign or truncated part, a folder without parts and
-//! shards that cannot split the passes are refused, naming the file.
+//! shards that cannot split the passes are refused, naming the file. A Metropolis render with
+//! manifold sampling prints its counters (in the lines pt and bdpt print), the same at one and two
+//! threads, and the merge prints the single render's.
 
 use crate::common;
 use common::{bytes, ok, refused, s, scratch};
@@ -51,13 +53,15 @@ fn merged_equals_single(integrator: &str) {
 }
 
 /// [`merged_equals_single`] with the options `extra` (named `name` in the scratch folder).
-fn merged_equals_single_with(integrator: &str, name: &str, extra: &[&str]) {
+fn merged_equals_single_with(integrator: &str, name: &str, extra: &[&str]) -> [Vec<String>; 2] {
     let d = scratch(&format!("shards-{integrator}{name}"));
     let scene = d.join("box.ron");
     let (single, one) = (d.join("single.exr"), d.join("one.exr"));
-    render(&scene, integrator, &single, &[&["--threads", "2"], extra].concat());
-    render(&scene, integrator, &one, &[&["--threads", "1"], extra].concat());
+    let said = render(&scene, integrator, &single, &[&["--threads", "2"], extra].concat());
+    let said_one = render(&scene, integrator, &one, &[&["--threads", "1"], extra].concat());
     assert!(bytes(&single) == bytes(&one), "{integrator}: 1 and 2 threads give different EXR files");
+    let counters = manifold_lines(&said);
+    assert_eq!(counters, manifold_lines(&said_one), "{integrator}: 1 and 2 threads count differently");
     let parts = d.join("parts");
     shards_with(&scene, integrator, &parts, extra);
     // No auxiliary image matches the parts' glob: only part-N.exr end in .exr in the folder.
@@ -75,8 +79,15 @@ fn merged_equals_single_with(integrator: &str, name: &str, extra: &[&str]) {
     args.extend(glob_all(&parts));
     args.extend(["-o".into(), s(&image).into()]);
     std::fs::remove_file(&image).unwrap();
-    ok(&args);
+    let merged = ok(&args);
     assert!(bytes(&image) == bytes(&single), "{integrator}: merged glob differs from the single run");
+    [counters, manifold_lines(&merged)]
+}
+
+/// The manifold counters' lines of a render's or a merge's output.
+fn manifold_lines(text: &str) -> Vec<String> {
+    let start = text.lines().position(|l| l.starts_with("  manifold sampling: "));
+    start.map_or(Vec::new(), |i| text.lines().skip(i).take(3).map(str::to_string).collect())
 }
 
 #[test]
@@ -98,7 +109,15 @@ fn mlt_shards_merge_from_a_folder_to_the_single_run_byte_for_byte() {
 #[test]
 fn mlt_shards_with_the_manifold_class_in_chains_merge_to_the_single_run_byte_for_byte() {
     let extra = ["--manifold", "--manifold-pass", "chains", "--bootstrap", "5000", "--chains", "64"];
-    merged_equals_single_with("mlt", "-manifold-chains", &extra);
+    let [single, merged] = merged_equals_single_with("mlt", "-manifold-chains", &extra);
+    assert!(
+        single.len() == 3 && single[0].contains(" estimates (") && single[0].contains(" Newton steps ("),
+        "{single:?}"
+    );
+    assert!(single[1].contains(" solutions (") && single[1].contains("Bernoulli trials per solution"), "{single:?}");
+    assert!(single[2].contains(" failed solves (") && single[2].contains(" rejected (converged"), "{single:?}");
+    assert!(!single[0].starts_with("  manifold sampling: 0 estimates"), "{single:?}");
+    assert_eq!(merged, single, "the shards' counters add up to the single render's");
 }
 
 #[test]

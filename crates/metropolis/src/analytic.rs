@@ -209,7 +209,7 @@ impl Target for Analytic {
         }
         let n = self.bins as f32;
         let raster = Vec2::new(x * n, if self.dims == 2 { y * n } else { 0.5 });
-        Evaluation { f, splats: vec![(raster, Rgb::splat(f))] }
+        Evaluation { f, splats: vec![(raster, Rgb::splat(f))], ..Evaluation::default() }
     }
 }
 
@@ -232,7 +232,7 @@ impl<T: Target> Target for PoisonedTarget<T> {
         match probe.first {
             Some(x) if x >= self.lo && x < self.hi => {
                 let splats = e.splats.iter().map(|(p, _)| (*p, Rgb::splat(f32::NAN))).collect();
-                Evaluation { f: f32::NAN, splats }
+                Evaluation { f: f32::NAN, splats, ..Evaluation::default() }
             }
             _ => e,
         }

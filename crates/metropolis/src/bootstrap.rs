@@ -22,9 +22,13 @@ use crate::primary_sample::PrimarySample;
 use crate::settings::MltSettings;
 use crate::starts;
 use crate::target::{Evaluation, Target};
+use pathspace::integrators::manifold::ManifoldCounters;
 use pathspace::sampling::{derive_seed, SeedDomain};
 use pathspace::stats::Running;
 use rayon::prelude::*;
+
+/// Bootstrap states evaluated per parallel task.
+const CHUNK: usize = 64;
 
 /// A Monte Carlo estimate with its standard error.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -89,6 +93,9 @@ pub struct Bootstrap {
     pub spread: Vec<Spread>,
     /// Invalid states (f NaN, infinite or negative), counted as 0.
     pub invalid: u64,
+    /// What specular manifold sampling did in the states' evaluations (zero for a bootstrap made
+    /// [`from_values`](Self::from_values)).
+    pub manifold: ManifoldCounters,
     /// f of state i * D + d (0 for invalid states).
     values: Vec<f32>,
     /// Inclusive prefix sums of `values` taken target by target (state (i, d) at position d N + i),
@@ -105,9 +112,29 @@ impl Bootstrap {
             return Err(MltError::TargetCount { expected: 1, found: 0 });
         }
         let (n, d) = (settings.bootstrap, targets.len());
-        let raw: Vec<f32> =
-            (0..n * d).into_par_iter().map(|index| evaluate_state(targets, settings.seed, index).f).collect();
-        Self::from_values(raw, n, d, settings.seed)
+        // In chunks, each with its own counters: per-state counters would cost more memory than
+        // the values themselves.
+        let chunks: Vec<(Vec<f32>, ManifoldCounters)> = (0..(n * d).div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut m = ManifoldCounters::default();
+                let f = (c * CHUNK..((c + 1) * CHUNK).min(n * d))
+                    .map(|index| {
+                        let mut e = evaluate_state(targets, settings.seed, index);
+                        m += e.take_manifold();
+                        e.f
+                    })
+                    .collect();
+                (f, m)
+            })
+            .collect();
+        let mut manifold = ManifoldCounters::default();
+        let mut raw = Vec::with_capacity(n * d);
+        for (f, m) in chunks {
+            raw.extend(f);
+            manifold += m;
+        }
+        Ok(Self { manifold, ..Self::from_values(raw, n, d, settings.seed)? })
     }
 
     /// The bootstrap of `n` samples of `d` targets whose f (state i * D + d at i * D + d, as
@@ -150,6 +177,7 @@ impl Bootstrap {
             per_target,
             spread,
             invalid,
+            manifold: ManifoldCounters::default(),
             cumulative: starts::cumulative(&by_target(&values, d)),
             values,
         })

@@ -25,6 +25,7 @@ use crate::settings::MltSettings;
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::manifold::ManifoldCounters;
 use pathspace::sampling::{derive_seed, SeedDomain};
 use rand_pcg::Pcg32;
 use serde::{Deserialize, Serialize};
@@ -43,6 +44,9 @@ pub struct ChainStats {
     /// Proposals rejected because their f was NaN, infinite or negative (included in the
     /// proposal counts).
     pub invalid: u64,
+    /// What specular manifold sampling did in the proposals' evaluations (the chain's start,
+    /// rebuilt from the bootstrap, is the bootstrap's).
+    pub manifold: ManifoldCounters,
 }
 
 impl ChainStats {
@@ -53,6 +57,7 @@ impl ChainStats {
         self.large_proposed += o.large_proposed;
         self.large_accepted += o.large_accepted;
         self.invalid += o.invalid;
+        self.manifold += o.manifold;
     }
 
     /// The counts added since `before` (an earlier copy of these counts).
@@ -63,6 +68,7 @@ impl ChainStats {
             large_proposed: self.large_proposed - before.large_proposed,
             large_accepted: self.large_accepted - before.large_accepted,
             invalid: self.invalid - before.invalid,
+            manifold: self.manifold.since(&before.manifold),
         }
     }
 
@@ -136,7 +142,9 @@ impl Chain {
     ) -> Result<Self, MltError> {
         let rng = pcg(derive_seed(settings.seed, SeedDomain::ChainDecisions, index as u64));
         let (i, d) = Self::start_of(bootstrap, settings, index);
-        let (mut sample, current) = bootstrap.rebuild(targets, settings, i, d)?;
+        let (mut sample, mut current) = bootstrap.rebuild(targets, settings, i, d)?;
+        // The rebuilt state's estimates were the bootstrap's and counted there.
+        let _ = current.take_manifold();
         sample.reseed(derive_seed(settings.seed, SeedDomain::ChainMutations, index as u64));
         Ok(Self { index, target: d, start: (i, d), sample, current, rng, steps: 0, stats: ChainStats::default() })
     }
@@ -234,7 +242,8 @@ impl Chain {
             self.stats.small_proposed += 1;
         }
         self.sample.start_iteration(large);
-        let proposal = target.evaluate(&mut self.sample);
+        let mut proposal = target.evaluate(&mut self.sample);
+        self.stats.manifold += proposal.take_manifold();
         let f = self.current.f;
         // The denominators' offset p b (0 without Kelemen's weights).
         let offset = kelemen.map_or(0.0, |b| settings.large_step_prob as f64 * b);

@@ -37,7 +37,7 @@
 use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
-use pathspace::integrators::manifold::ManifoldSettings;
+use pathspace::integrators::manifold::{ManifoldCounters, ManifoldSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
 use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
@@ -78,13 +78,14 @@ pub fn direct_spp_for(ratio: f64, mutations: u64, pixels: u64) -> u32 {
 /// range of the values' own sums while holding 40 fractional bits, plenty for an error estimate.
 const SQUARE_SCALE: f32 = 1.0 / 4_294_967_296.0;
 
-/// The direct pass's exact sums, the exact sums of its samples' squares (for its standard error) and
-/// the samples per pixel they hold.
+/// The direct pass's exact sums, the exact sums of its samples' squares (for its standard error),
+/// the samples per pixel they hold and what manifold sampling did in them.
 #[derive(Clone, Debug)]
 pub struct DirectPass {
     sums: SplatSums,
     squares: SplatSums,
     spp: u32,
+    counters: ManifoldCounters,
     seed: u64,
     max_depth: u32,
     /// Manifold sampling: its class is rendered here too when on.
@@ -96,7 +97,7 @@ impl DirectPass {
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
         let (w, h) = (scene.camera.width, scene.camera.height);
         let (sums, squares, manifold) = (SplatSums::new(w, h), SplatSums::new(w, h), ManifoldSettings::off());
-        Self { sums, squares, spp: 0, seed, max_depth, manifold }
+        Self { sums, squares, spp: 0, counters: ManifoldCounters::default(), seed, max_depth, manifold }
     }
 
     /// This pass also rendering the class of paths manifold sampling covers under `manifold` (when
@@ -107,13 +108,19 @@ impl DirectPass {
 
     /// A pass restored from its state (a checkpoint).
     pub fn from_state(state: DirectState, seed: u64, max_depth: u32) -> Self {
-        let DirectState { spp, sums, squares } = state;
-        Self { sums, squares, spp, seed, max_depth, manifold: ManifoldSettings::off() }
+        let DirectState { spp, sums, squares, manifold: counters } = state;
+        Self { sums, squares, spp, counters, seed, max_depth, manifold: ManifoldSettings::off() }
     }
 
     /// The pass's resumable state.
     pub fn state(&self) -> DirectState {
-        DirectState { spp: self.spp, sums: self.sums.clone(), squares: self.squares.clone() }
+        let (sums, squares) = (self.sums.clone(), self.squares.clone());
+        DirectState { spp: self.spp, sums, squares, manifold: self.counters }
+    }
+
+    /// What manifold sampling did in the samples so far (those before a resume included).
+    pub fn manifold_counters(&self) -> ManifoldCounters {
+        self.counters
     }
 
     /// Samples per pixel so far.
@@ -167,10 +174,12 @@ impl DirectPass {
         self.sums.merge(&step);
         self.squares.merge(&step_squares);
         self.spp = target;
-        Some(rays.into_iter().fold(RayStats::default(), |mut a, b| {
+        let rays = rays.into_iter().fold(RayStats::default(), |mut a, b| {
             a += b;
             a
-        }))
+        });
+        self.counters += rays.manifold;
+        Some(rays)
     }
 
     /// The calibrated image (black before the first sample).
@@ -205,8 +214,8 @@ impl DirectPass {
     }
 }
 
-/// What a checkpoint keeps of the direct pass: its samples per pixel and the exact sums of its
-/// samples and of their squares.
+/// What a checkpoint keeps of the direct pass: its samples per pixel, the exact sums of its
+/// samples and of their squares, and its manifold counters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DirectState {
     /// Samples per pixel.
@@ -215,6 +224,8 @@ pub struct DirectState {
     pub sums: SplatSums,
     /// Exact sums of the samples' squares, times 2^-32.
     pub squares: SplatSums,
+    /// What manifold sampling did in those samples.
+    pub manifold: ManifoldCounters,
 }
 
 /// The direct image of `scene` at `spp` samples per pixel, in one pass.

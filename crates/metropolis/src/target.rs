@@ -9,9 +9,15 @@
 //!
 //! A state whose `f` is NaN, infinite or negative is invalid: chains reject it and count it, the
 //! bootstrap counts it and treats it as zero.
+//!
+//! An evaluation also says what specular manifold sampling did to compute it
+//! ([`Evaluation::manifold`]); whoever evaluates (a chain, the bootstrap, a seed) adds those
+//! counters into its own and takes them out of the evaluation it keeps, so a stored state never
+//! holds them.
 
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::manifold::ManifoldCounters;
 use pathspace::sampling::Sampler;
 
 /// The value of one primary-sample state.
@@ -21,12 +27,22 @@ pub struct Evaluation {
     pub f: f32,
     /// Contributions to raster positions.
     pub splats: Vec<(Vec2, Rgb)>,
+    /// What specular manifold sampling did while evaluating the state (zero for a target without
+    /// it); not part of the state, so never stored.
+    #[serde(skip)]
+    pub manifold: ManifoldCounters,
 }
 
 impl Evaluation {
     /// A state carrying no light.
     pub fn zero() -> Self {
         Self::default()
+    }
+
+    /// The manifold counters of this evaluation, taken out of it (left zero).
+    #[inline]
+    pub fn take_manifold(&mut self) -> ManifoldCounters {
+        std::mem::take(&mut self.manifold)
     }
 
     /// True when `f` is finite and non-negative.

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 /// A shard part: its image path and the record read from beside it.
 pub enum Part {
     /// A Metropolis shard.
-    Mlt(PathBuf, mlt_shard::ShardRecord),
+    Mlt(PathBuf, Box<mlt_shard::ShardRecord>),
     /// A `pt` or `bdpt` shard.
     Passes(PathBuf, pass_shard::PassShardRecord),
 }
@@ -86,7 +86,7 @@ fn files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
 fn read_part(image: &Path) -> Result<Option<Part>> {
     let mlt_record = mlt_shard::paths(image).0;
     if mlt_record.exists() {
-        return Ok(Some(Part::Mlt(image.to_path_buf(), mlt_shard::read_record(image)?)));
+        return Ok(Some(Part::Mlt(image.to_path_buf(), Box::new(mlt_shard::read_record(image)?))));
     }
     match pass_shard::read_record(image) {
         Some(rec) => Ok(Some(Part::Passes(image.to_path_buf(), rec?))),

@@ -391,6 +391,9 @@ fn direct_only(
     } else {
         eprintln!("b = 0 for paths of depth {} and more ({states} bootstrap paths carry nothing): the image holds only the direct pass (the paths with a specular prefix, {spp} samples per pixel)", metropolis::CHAIN_MIN_DEPTH);
     }
+    for line in crate::render::manifold::summary(&session.manifold_counters()) {
+        eprintln!("{line}");
+    }
     job.write_image(job.output, &image)?;
     let interrupted = session.interrupted() || job.interrupt.requested();
     Ok(if interrupted { Outcome::Interrupted } else { Outcome::Complete })

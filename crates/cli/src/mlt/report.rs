@@ -1,8 +1,9 @@
 //! The report written beside every Metropolis image (`out.report.txt`, also printed): normalisation
 //! (per depth b from the bootstrap, from the chains' large steps and pooled, with standard errors,
 //! effective sample size and largest sample's share), chain starts shared,
-//! acceptance, rejected proposals, the selective passes, the direct pass, timings, and the
-//! convergence check over independent groups of chains (R-hat and the error image, computed by
+//! acceptance, rejected proposals, the selective passes, the direct pass, the manifold counters (in
+//! the lines `caustic render` prints for pt and bdpt, summed over every part of the render:
+//! [`Session::manifold_counters`]), timings, and the convergence check over independent groups of chains (R-hat and the error image, computed by
 //! [`metropolis::render::diagnostics`]).
 
 use super::Job;
@@ -69,6 +70,9 @@ pub fn write(job: &Job, session: &Session) -> Result<()> {
     }
     selective(&mut text, session);
     direct(&mut text, session);
+    for line in crate::render::manifold::summary(&session.manifold_counters()) {
+        let _ = writeln!(text, "{line}");
+    }
     let pixels = job.pixels();
     let _ = writeln!(
         text,

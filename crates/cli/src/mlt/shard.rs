@@ -13,6 +13,7 @@
 use anyhow::{bail, Context, Result};
 use metropolis::render::Session;
 use metropolis::{MltSettings, MltTarget, Prior, TargetSums};
+use pathspace::integrators::manifold::ManifoldCounters;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -65,6 +66,13 @@ pub struct ShardRecord {
     /// Specular manifold sampling on: its class is in shard 0's direct pass, not in the chains.
     #[serde(default)]
     pub manifold: bool,
+    /// This shard's share of the render's manifold counters
+    /// ([`Session::manifold_counters_share`]: its chains' or seeds', shard 0's direct pass, and the
+    /// bootstrap, which every shard repeats, in shard 0's share alone), so the merge's sum over the
+    /// shards is what one process rendering them all counts. Zero in records written before they
+    /// were recorded.
+    #[serde(default)]
+    pub manifold_counters: ManifoldCounters,
 }
 
 impl ShardRecord {
@@ -169,6 +177,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         prior: session.prior().cloned(),
         inputs: crate::inputs::hashes(job.scene)?,
         manifold: config.manifold.enabled,
+        manifold_counters: session.manifold_counters_share(),
     };
     // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a
     // record is only ever beside the files it describes.

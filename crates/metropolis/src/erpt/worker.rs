@@ -15,6 +15,7 @@ use crate::seeds::pcg;
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::manifold::ManifoldCounters;
 use pathspace::sampling::{derive_seed, mix64, SeedDomain};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,8 @@ pub struct ErptStats {
     pub invalid: u64,
     /// Largest c / e of a seed (its expected chains before the cap).
     pub max_lambda: f64,
+    /// What specular manifold sampling did in the seeds' and the proposals' evaluations.
+    pub manifold: ManifoldCounters,
 }
 
 impl ErptStats {
@@ -51,6 +54,7 @@ impl ErptStats {
         self.accepted += o.accepted;
         self.invalid += o.invalid;
         self.max_lambda = self.max_lambda.max(o.max_lambda);
+        self.manifold += o.manifold;
     }
 }
 
@@ -66,7 +70,8 @@ pub fn run_seed<T: Target + ?Sized>(
     let mut stats = ErptStats { seeds: 1, ..ErptStats::default() };
     let mut sample = PrimarySample::new(derive_seed(params.seed, SeedDomain::ErptSeed, index), params.sigma);
     sample.start_iteration(true);
-    let seed = target.evaluate(&mut sample);
+    let mut seed = target.evaluate(&mut sample);
+    stats.manifold += seed.take_manifold();
     sample.accept();
     if !seed.is_valid() {
         stats.invalid += 1;
@@ -113,7 +118,8 @@ impl Walk {
     fn step<T: Target + ?Sized>(&mut self, target: &T, stats: &mut ErptStats, splat: &mut impl FnMut(Vec2, Rgb)) {
         stats.steps += 1;
         self.sample.start_iteration(false);
-        let proposal = target.evaluate(&mut self.sample);
+        let mut proposal = target.evaluate(&mut self.sample);
+        stats.manifold += proposal.take_manifold();
         let f = self.current.f as f64;
         if !proposal.is_valid() {
             stats.invalid += 1;

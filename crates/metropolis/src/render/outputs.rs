@@ -1,5 +1,13 @@
 //! What a session has made so far: the calibrated image, the merged chains' sums, the resumable
 //! state, the diagnostics, and the figures a report prints.
+//!
+//! Among them the manifold counters ([`Session::manifold_counters`]): what specular manifold
+//! sampling did in every evaluation of the render, summed over the parts that evaluate (the
+//! bootstrap, the chains' proposals, energy redistribution's seeds and steps, the selective pilot and
+//! base pass, the direct pass). Each part keeps its own counters (each chain in its statistics,
+//! each worker of a pass in its own sum, added when it ends), so the sums are the same at any thread
+//! count; the chains' and the direct pass's are in the checkpoint, so a resumed render counts
+//! what an uninterrupted one does (its bootstrap is recomputed, and counted, once per process).
 
 use super::calibrate::calibrate;
 use super::config::SessionConfig;
@@ -13,6 +21,7 @@ use crate::direct::DirectPass;
 use crate::normalisation::{Normalisation, Prior};
 use crate::run::ChainsResult;
 use pathspace::color::Rgb;
+use pathspace::integrators::manifold::ManifoldCounters;
 use std::time::Duration;
 
 impl<'a> Session<'a> {
@@ -202,6 +211,43 @@ impl<'a> Session<'a> {
             }
         }
         d
+    }
+
+    /// What specular manifold sampling did in this render so far: every part's counters added
+    /// (see the module documentation); zero when it is off or the scene has no caster.
+    pub fn manifold_counters(&self) -> ManifoldCounters {
+        let mut m = self.bootstrap_manifold_counters();
+        for g in self.chains.iter().flat_map(|c| &c.groups) {
+            for (_, s) in &g.result.stats {
+                m += s.manifold;
+            }
+        }
+        if let Some(e) = &self.erpt {
+            m += e.state.stats.manifold;
+        }
+        if let (Some(p), Some(b)) = (self.selective_pilot(), self.selective_base()) {
+            m += p.manifold;
+            m += b.manifold;
+        }
+        m += self.direct.manifold_counters();
+        m
+    }
+
+    /// The part of [`manifold_counters`](Self::manifold_counters) the bootstrap did (every shard
+    /// of a render repeats it).
+    pub fn bootstrap_manifold_counters(&self) -> ManifoldCounters {
+        self.bootstrap.as_ref().map_or(ManifoldCounters::default(), |b| b.manifold)
+    }
+
+    /// This process's share of a sharded render's manifold counters: all of them on shard 0 (and
+    /// without shards), all but the bootstrap's on the others, which repeat shard 0's bootstrap; so
+    /// the shares of every shard add up to what one process rendering them all counts.
+    pub fn manifold_counters_share(&self) -> ManifoldCounters {
+        let all = self.manifold_counters();
+        match self.config.shard {
+            Some(s) if s.index > 0 => all.since(&self.bootstrap_manifold_counters()),
+            _ => all,
+        }
     }
 
     /// The chains' counts so far, by target.

@@ -75,6 +75,7 @@ use crate::splat_sums::SplatSums;
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::{luminance, Rgb};
+use pathspace::integrators::manifold::ManifoldCounters;
 use pathspace::sampling::{derive_seed, mix64, Sampler, SeedDomain};
 use rayon::prelude::*;
 
@@ -143,7 +144,7 @@ pub fn excess(v: Rgb, tau: f32) -> Rgb {
 /// luminance of its sum). An invalid `e` stays invalid in the excess and keeps nothing in the base.
 pub fn split(e: Evaluation, thresholds: &Thresholds) -> (Vec<(Vec2, Rgb)>, Evaluation) {
     if !e.is_valid() {
-        return (Vec::new(), Evaluation { f: e.f, splats: Vec::new() });
+        return (Vec::new(), Evaluation { f: e.f, splats: Vec::new(), manifold: e.manifold });
     }
     let mut base = Vec::with_capacity(e.splats.len());
     let mut over = Vec::new();
@@ -159,7 +160,7 @@ pub fn split(e: Evaluation, thresholds: &Thresholds) -> (Vec<(Vec2, Rgb)>, Evalu
         }
     }
     let f = if over.is_empty() { 0.0 } else { luminance(total).max(0.0) };
-    (base, Evaluation { f, splats: over })
+    (base, Evaluation { f, splats: over, manifold: e.manifold })
 }
 
 /// A target seen whole, before any threshold: what the pilot and the base pass evaluate.
@@ -214,7 +215,7 @@ pub struct Excess<'t, T> {
 impl<T: WholeTarget> Target for Excess<'_, T> {
     fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let over = split(self.target.evaluate_whole(sampler), self.thresholds).1;
-        Evaluation { f: over.f, splats: self.target.film_splats(over.splats) }
+        Evaluation { f: over.f, splats: self.target.film_splats(over.splats), manifold: over.manifold }
     }
 }
 
@@ -234,6 +235,8 @@ pub struct Pilot {
     pub thresholds: Thresholds,
     /// Invalid samples (dropped).
     pub invalid: u64,
+    /// What specular manifold sampling did in its samples.
+    pub manifold: ManifoldCounters,
 }
 
 impl Pilot {
@@ -248,12 +251,13 @@ impl Pilot {
         let d = targets.len() as u64;
         let groups: Vec<SplatSums> = (0..PILOT_GROUPS).map(|_| SplatSums::new(w, h)).collect();
         let n = samples * d;
-        let invalid: u64 = (0..n.div_ceil(CHUNK))
+        let (invalid, manifold) = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                let mut bad = 0;
+                let (mut bad, mut m) = (0u64, ManifoldCounters::default());
                 for index in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    let e = evaluate(targets, settings.seed, index);
+                    let mut e = evaluate(targets, settings.seed, index);
+                    m += e.take_manifold();
                     if !e.is_valid() {
                         bad += 1;
                         continue;
@@ -263,11 +267,14 @@ impl Pilot {
                         g.add(p, v);
                     }
                 }
-                bad
+                (bad, m)
             })
-            .sum();
+            .reduce(Default::default, |(a, mut m), (b, n)| {
+                m += n;
+                (a + b, m)
+            });
         let thresholds = thresholds(&groups, samples, settings.selective_threshold);
-        Self { samples, thresholds, invalid }
+        Self { samples, thresholds, invalid, manifold }
     }
 }
 
@@ -331,6 +338,8 @@ pub struct BasePass {
     pub kind: SelectiveBase,
     /// Rays the pass traced (counted by the BDPT base; 0 for the chains').
     pub rays: u64,
+    /// What specular manifold sampling did in its samples.
+    pub manifold: ManifoldCounters,
 }
 
 impl BasePass {
@@ -351,30 +360,41 @@ impl BasePass {
     ) -> (Self, Vec<f32>) {
         let d = targets.len() as u64;
         let sums = SplatSums::new(w, h);
-        let values: Vec<f32> = (0..(n * d) as usize)
+        let chunks: Vec<(Vec<f32>, ManifoldCounters)> = (0..(n * d).div_ceil(CHUNK))
             .into_par_iter()
-            .with_min_len(CHUNK as usize)
-            .map(|index| {
-                let index = index as u64;
-                let mut ps = PrimarySample::new(derive_seed(seed, SeedDomain::Bootstrap, index), 0.0);
-                ps.start_iteration(true);
-                let target = &targets[(index % d) as usize];
-                let e = target.evaluate_whole(&mut ps);
-                let (base, over) = split(e, thresholds);
-                for (p, v) in target.film_splats(base) {
-                    sums.add(p, v);
-                }
-                over.f
+            .map(|c| {
+                let mut m = ManifoldCounters::default();
+                let values = (c * CHUNK..((c + 1) * CHUNK).min(n * d))
+                    .map(|index| {
+                        let mut ps = PrimarySample::new(derive_seed(seed, SeedDomain::Bootstrap, index), 0.0);
+                        ps.start_iteration(true);
+                        let target = &targets[(index % d) as usize];
+                        let mut e = target.evaluate_whole(&mut ps);
+                        m += e.take_manifold();
+                        let (base, over) = split(e, thresholds);
+                        for (p, v) in target.film_splats(base) {
+                            sums.add(p, v);
+                        }
+                        over.f
+                    })
+                    .collect();
+                (values, m)
             })
             .collect();
+        let (mut values, mut manifold) = (Vec::with_capacity((n * d) as usize), ManifoldCounters::default());
+        for (v, m) in chunks {
+            values.extend(v);
+            manifold += m;
+        }
         let invalid = values.iter().filter(|f| !(f.is_finite() && **f >= 0.0)).count() as u64;
-        (Self { sums, samples: n, invalid, kind: SelectiveBase::Chains, rays: 0 }, values)
+        (Self { sums, samples: n, invalid, kind: SelectiveBase::Chains, rays: 0, manifold }, values)
     }
 
-    /// A per-pixel base pass of `spp` samples per pixel summed in `sums` ([`SelectiveBase::Bdpt`]).
-    pub fn per_pixel(sums: SplatSums, spp: u32, rays: u64) -> Self {
+    /// A per-pixel base pass of `spp` samples per pixel summed in `sums` ([`SelectiveBase::Bdpt`]),
+    /// which traced `rays` rays and whose manifold sampling did `manifold`.
+    pub fn per_pixel(sums: SplatSums, spp: u32, rays: u64, manifold: ManifoldCounters) -> Self {
         let invalid = sums.dropped();
-        Self { sums, samples: spp as u64, invalid, kind: SelectiveBase::Bdpt, rays }
+        Self { sums, samples: spp as u64, invalid, kind: SelectiveBase::Bdpt, rays, manifold }
     }
 
     /// The base's image: pixels / samples per depth x its sums, or its sums / samples per pixel

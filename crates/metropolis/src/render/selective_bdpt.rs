@@ -232,7 +232,7 @@ pub fn run_base(scene: &Scene, config: &SessionConfig, thresholds: &Thresholds) 
         a += b;
         a
     });
-    BasePass::per_pixel(sums, spp, rays.extension + rays.shadow)
+    BasePass::per_pixel(sums, spp, rays.extension + rays.shadow, rays.manifold)
 }
 
 /// Refuses what the BDPT base cannot do: the unidirectional target, whose states are no BDPT

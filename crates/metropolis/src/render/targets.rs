@@ -137,7 +137,7 @@ impl RenderTarget<'_> {
             Kind::Unidirectional(settings) => pt::evaluate(self.scene, &settings, sampler),
             Kind::Class(class) => class.evaluate(self.scene, sampler),
         };
-        Evaluation { f: c.contribution, splats: c.splats }
+        Evaluation { f: c.contribution, splats: c.splats, manifold: c.rays.manifold }
     }
 }
 
@@ -193,7 +193,7 @@ impl Target for RenderTarget<'_> {
             None => whole,
             Some(t) => split(whole, t).1,
         };
-        Evaluation { f: e.f, splats: self.film_splats(e.splats) }
+        Evaluation { f: e.f, splats: self.film_splats(e.splats), manifold: e.manifold }
     }
 }
 

@@ -43,7 +43,7 @@ impl Target for Drifting {
     fn evaluate(&self, sampler: &mut dyn Sampler) -> Evaluation {
         let x = sampler.next_1d();
         let k = self.0.fetch_add(1, Ordering::Relaxed);
-        Evaluation { f: x + 1.0 + k as f32, splats: Vec::new() }
+        Evaluation { f: x + 1.0 + k as f32, ..Evaluation::default() }
     }
 }
 

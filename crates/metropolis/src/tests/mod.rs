@@ -11,6 +11,7 @@ mod errors;
 mod histogram;
 mod lazy;
 mod manifold;
+mod manifold_counters;
 mod normalisation;
 mod selective;
 mod selective_bdpt;

@@ -1,7 +1,8 @@
 //! The render session on a tiny scene: a render stopped between rounds and resumed from its
 //! (serialised) state, and a render split into shards and merged, give the image of one straight
 //! render bit for bit; with manifold sampling on too (its class in the direct pass), where the image
-//! is also the same at one and two threads.
+//! is also the same at one and two threads. The manifold counters survive the resume (the resumed
+//! render counts what the straight one does) and the shards' shares add up to the whole render's.
 
 use crate::render::{calibrate, Budget, Observer, Session, SessionConfig, SessionState, Shard, Unobserved};
 use crate::{MltSettings, TargetSums};
@@ -128,6 +129,7 @@ fn resumed_of(scene: &Scene, config: SessionConfig) {
     // The per-depth sums, mutations and large-step tallies, and so the refined b, are the same.
     assert_eq!(resumed.chains_result().sums, straight.chains_result().sums);
     assert_eq!(resumed.normalisation(), straight.normalisation());
+    assert_eq!(resumed.manifold_counters(), straight.manifold_counters());
 }
 
 #[test]
@@ -152,9 +154,11 @@ fn merged_shards_on(scene: &Scene, config: SessionConfig) {
     let mut sums = TargetSums::new(8, 6);
     let mut mutations = 0;
     let mut direct = None;
+    let mut counters = pathspace::integrators::manifold::ManifoldCounters::default();
     for index in 0..3 {
         let c = SessionConfig { shard: Some(Shard { index, count: 3 }), ..config() };
         let s = Session::render(scene, c, Budget::Mutations(TOTAL)).unwrap();
+        counters += s.manifold_counters_share();
         let r = s.chains_result();
         sums.merge(&r.sums);
         mutations += r.mutations;
@@ -164,6 +168,7 @@ fn merged_shards_on(scene: &Scene, config: SessionConfig) {
     }
     let prior = whole.prior().unwrap();
     assert_eq!(mutations, TOTAL);
+    assert_eq!(counters, whole.manifold_counters(), "the shards' manifold counters add up to the whole's");
     // Every depth's sums, mutations and large-step tally add up to the whole render's exactly, so
     // the merge pools the same large steps into b_d.
     let whole_sums = whole.chains_result().sums;

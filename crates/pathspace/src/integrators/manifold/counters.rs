@@ -1,9 +1,16 @@
 //! What specular manifold sampling did, counted per sample and summed over a render: Newton solves
 //! and their steps, solutions found, failures and rejections, and the Bernoulli trials spent on the
 //! reciprocal probabilities.
+//!
+//! They are plain sums, so per-worker counters added in any order give the same totals at any
+//! thread count, and serde data, so a render's checkpoint and its shard records carry them (a
+//! record written before they were recorded reads as zero counters).
+
+use serde::{Deserialize, Serialize};
 
 /// Counters of the manifold next-event estimates.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ManifoldCounters {
     /// Manifold next-event estimates started (one per chain length per shading point).
     pub estimates: u64,
@@ -64,6 +71,28 @@ impl std::ops::AddAssign for ManifoldCounters {
 }
 
 impl ManifoldCounters {
+    /// The counts added since `before` (an earlier copy of these counters).
+    pub fn since(&self, before: &ManifoldCounters) -> ManifoldCounters {
+        ManifoldCounters {
+            estimates: self.estimates - before.estimates,
+            other_light: self.other_light - before.other_light,
+            solves: self.solves - before.solves,
+            newton_iterations: self.newton_iterations - before.newton_iterations,
+            failed: self.failed - before.failed,
+            failed_iterations: self.failed_iterations - before.failed_iterations,
+            failed_diverged: self.failed_diverged - before.failed_diverged,
+            failed_step: self.failed_step - before.failed_step,
+            failed_undefined: self.failed_undefined - before.failed_undefined,
+            no_seed: self.no_seed - before.no_seed,
+            rejected: self.rejected - before.rejected,
+            solutions: self.solutions - before.solutions,
+            blocked: self.blocked - before.blocked,
+            trials: self.trials - before.trials,
+            capped: self.capped - before.capped,
+            nonfinite: self.nonfinite - before.nonfinite,
+        }
+    }
+
     /// Mean Bernoulli trials per solution that carried light (0 when none did).
     pub fn trials_per_solution(&self) -> f64 {
         let lit = self.solutions.saturating_sub(self.blocked);

@@ -13,6 +13,7 @@ pub mod limits;
 pub mod merge;
 pub mod message;
 pub mod mlt;
+pub mod pipe;
 pub mod precision;
 pub mod render;
 pub mod strategies;

@@ -1,6 +1,6 @@
 //! `caustic`: render caustic-heavy scenes described in RON, compare images, and benchmark.
 
-use caustic::{bench, compare, import, interrupt, merge, message, render};
+use caustic::{bench, compare, import, interrupt, merge, message, pipe, render};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -33,6 +33,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    pipe::install();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(a) => match render::run(&a) {

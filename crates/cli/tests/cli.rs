@@ -49,6 +49,40 @@ fn render_writes_exr_and_png_and_compare_reads_them() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("relative MSE     0.000000e0"));
 }
 
+/// A pipe whose reader is already gone: every write to it fails with EPIPE.
+fn closed_pipe() -> std::io::PipeWriter {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    writer
+}
+
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    let d = scratch("pipe");
+    let scene = d.join("tiny.ron");
+    std::fs::write(&scene, TINY).unwrap();
+    let (scene, out) = (scene.to_str().unwrap(), d.join("tiny.exr"));
+    let out = out.to_str().unwrap();
+    assert!(caustic(&["render", scene, "-o", out, "--spp", "1", "--quiet"]).status.success());
+    // `caustic compare a b | head -1` once head has gone: status 0 and not a word.
+    let run = |args: &[&str], stdout: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_caustic"));
+        c.args(args);
+        if stdout {
+            c.stdout(closed_pipe());
+        } else {
+            c.stderr(closed_pipe());
+        }
+        c.output().unwrap()
+    };
+    let o = run(&["compare", out, out], true);
+    assert!(o.status.success() && o.stderr.is_empty(), "{:?}: {}", o.status, stderr(&o));
+    // Standard error closed: the status of a process killed by SIGPIPE, and no panic on stdout.
+    let o = run(&["render", scene, "-o", out, "--spp", "1", "--quiet"], false);
+    assert_eq!(o.status.code(), Some(141), "{:?}", o.status);
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("panicked"));
+}
+
 #[test]
 fn time_budget_renders_at_least_one_pass() {
     let d = scratch("time");

@@ -38,8 +38,9 @@
 //! sampling, BDPT and pt, at light size over caster distance 0.40: 0.43, 0.14, 0.09; at 0.20: 0.41,
 //! 0.44, 0.32; at 0.10: 0.22, 2.05, 1.12; at 0.04: 0.31, 15.4, 3.5; at 0.004 pt and BDPT miss 12-15%
 //! of the light (luminance 0.85-0.88 of the reference), pt with manifold sampling gives 0.996-0.999.
-//! `pool` (0.126; 128x128, 16 samples, against scenes/refs/pool.exr): 0.36, 30, 18. Hence Auto
-//! below 0.15 ([`auto::MAX_SIZE_RATIO`]).
+//! `pool` (0.126; 128x128, 16 samples, against the Metropolis reference, now
+//! `scenes/refs/pool-mlt.exr`; `scenes/refs/pool.exr` is now pt with manifold sampling): 0.36, 30,
+//! 18. Hence Auto below 0.15 ([`auto::MAX_SIZE_RATIO`]).
 //!
 //! Known limit: the estimate is exact but, on a point light's caustic through a glass sphere,
 //! extremely heavy-tailed per pixel. The estimator itself has no measured

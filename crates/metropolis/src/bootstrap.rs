@@ -1,15 +1,18 @@
 //! The bootstrap: the normalisation b and the chains' start states.
 //!
-//! For every sample i < N and every target d, a fresh [`PrimarySample`] keyed by (seed, i * D + d)
-//! (D targets, pbrt-v4's indexing) is evaluated once with a large step. Then
+//! Target d gets N_d samples: `settings.bootstrap` (N) for every target, or per target as an
+//! independent pilot chose them ([`crate::bootstrap_sizes`]). Sample i < N_d of target d (D targets)
+//! is a fresh [`PrimarySample`] keyed by (seed, i * D + d) (pbrt-v4's indexing), evaluated once with
+//! a large step. Then
 //!
 //! - b_d = mean over i of f(i, d), with its standard error (invalid f counted and taken as 0);
-//! - b = sum over d of b_d: the integral of f over primary sample space summed over targets, whose
-//!   standard error comes from the per-i sums over d (independent across i);
+//! - b = sum over d of b_d: the integral of f over primary sample space summed over targets. With
+//!   equal sizes its standard error comes from the per-i sums over d (independent across i); with
+//!   unequal ones the targets' standard errors add in quadrature (their samples are independent);
 //! - per target, the sum, sum of squares and largest of the f ([`Spread`]): the effective sample
 //!   size and the largest sample's share of b_d, which say how far b_d rests on a few samples;
-//! - start states are taken from all (i, d) in proportion to f by systematic resampling
-//!   ([`crate::starts`]), and rebuilt exactly from their key:
+//! - start states are taken from all (i, d) in proportion to f(i, d) / N_d (each state's part of
+//!   b) by systematic resampling ([`crate::starts`]), and rebuilt exactly from their key:
 //!   [`Bootstrap::rebuild`] re-evaluates the state and fails with
 //!   [`MltError::BootstrapMismatch`] unless it reproduces f bit for bit.
 //!
@@ -17,6 +20,7 @@
 //! result does not depend on the thread count. If every f is zero the scene carries no light and
 //! [`Bootstrap::new`] returns [`MltError::NoLight`].
 
+use crate::bootstrap_sizes::{bootstrap_sizes, BootstrapSizes};
 use crate::error::MltError;
 use crate::primary_sample::PrimarySample;
 use crate::settings::MltSettings;
@@ -77,8 +81,12 @@ impl Spread {
 pub struct Bootstrap {
     /// Global seed it was run with.
     pub seed: u64,
-    /// Samples per target (N).
+    /// The settings' samples per target (N): every target's when no pilot chose sizes.
     pub samples: usize,
+    /// Samples of each target (N_d).
+    pub counts: Vec<usize>,
+    /// The pilot that chose the sizes, if one ran.
+    pub sizes: Option<BootstrapSizes>,
     /// Number of targets (D).
     pub targets: usize,
     /// The normalisation b = sum of the per-target means, with its standard error.
@@ -89,25 +97,38 @@ pub struct Bootstrap {
     pub spread: Vec<Spread>,
     /// Invalid states (f NaN, infinite or negative), counted as 0.
     pub invalid: u64,
-    /// f of state i * D + d (0 for invalid states).
+    /// f of the states target by target (state (i, d) at `offsets[d] + i`; 0 for invalid states).
     values: Vec<f32>,
-    /// Inclusive prefix sums of `values` taken target by target (state (i, d) at position d N + i),
-    /// for the systematic resampling of starts: each target's states are one interval, so a target
-    /// gets floor or ceil of its share of the chains as well as each state.
+    /// Where each target's states begin in `values`, and their total at the end.
+    offsets: Vec<usize>,
+    /// Inclusive prefix sums of the states' weights f N / N_d in the order of `values`, for the
+    /// systematic resampling of starts: each target's states are one interval, so a target gets
+    /// floor or ceil of its share of the chains as well as each state.
     cumulative: Vec<f64>,
 }
 
 impl Bootstrap {
-    /// Runs the bootstrap with `settings.bootstrap` samples per target.
+    /// Runs the bootstrap: `settings.bootstrap` samples per target, or per target as the pilot of
+    /// `settings.bootstrap_pilot` samples chooses ([`crate::bootstrap_sizes`]).
     pub fn new<T: Target>(targets: &[T], settings: &MltSettings) -> Result<Self, MltError> {
         settings.validate()?;
         if targets.is_empty() {
             return Err(MltError::TargetCount { expected: 1, found: 0 });
         }
-        let (n, d) = (settings.bootstrap, targets.len());
-        let raw: Vec<f32> =
-            (0..n * d).into_par_iter().map(|index| evaluate_state(targets, settings.seed, index).f).collect();
-        Self::from_values(raw, n, d, settings.seed)
+        let (counts, sizes) = bootstrap_sizes(targets, settings)?;
+        let offsets = offsets(&counts);
+        let d = targets.len();
+        let raw: Vec<f32> = (0..offsets[d])
+            .into_par_iter()
+            .map(|position| {
+                let t = offsets.partition_point(|&o| o <= position) - 1;
+                let index = (position - offsets[t]) * d + t;
+                evaluate_state(targets, settings.seed, index).f
+            })
+            .collect();
+        let mut boot = Self::from_parts(raw, counts, settings.bootstrap, settings.seed)?;
+        boot.sizes = sizes;
+        Ok(boot)
     }
 
     /// The bootstrap of `n` samples of `d` targets whose f (state i * D + d at i * D + d, as
@@ -124,40 +145,65 @@ impl Bootstrap {
                 raw.len()
             )));
         }
+        Self::from_parts(by_target(&raw, d), vec![n; d], n, seed)
+    }
+
+    /// The bootstrap whose f are `raw`, target by target (`counts[d]` states of target d, in
+    /// sample order), with `n` the settings' samples per target.
+    fn from_parts(raw: Vec<f32>, counts: Vec<usize>, n: usize, seed: u64) -> Result<Self, MltError> {
+        let d = counts.len();
+        let offsets = offsets(&counts);
         let invalid = raw.iter().filter(|&&f| !(f.is_finite() && f >= 0.0)).count() as u64;
         let values: Vec<f32> = raw.iter().map(|&f| if f.is_finite() && f >= 0.0 { f } else { 0.0 }).collect();
+        if values.iter().all(|&f| f == 0.0) {
+            return Err(MltError::NoLight { states: values.len() as u64, invalid });
+        }
         let mut per = vec![Running::default(); d];
         let mut spread = vec![Spread::default(); d];
-        let mut total = Running::default();
-        for row in values.chunks_exact(d) {
-            let mut sum = 0.0;
-            for ((acc, sp), &f) in per.iter_mut().zip(spread.iter_mut()).zip(row) {
-                acc.push(f as f64);
-                sp.push(f as f64);
-                sum += f as f64;
+        for t in 0..d {
+            for &f in &values[offsets[t]..offsets[t + 1]] {
+                per[t].push(f as f64);
+                spread[t].push(f as f64);
             }
-            total.push(sum);
         }
-        if values.iter().all(|&f| f == 0.0) {
-            return Err(MltError::NoLight { states: (n * d) as u64, invalid });
-        }
-        let per_target = per.iter().map(|r| Estimate { mean: r.mean(), std_error: r.std_error() }).collect();
+        let per_target: Vec<Estimate> =
+            per.iter().map(|r| Estimate { mean: r.mean(), std_error: r.std_error() }).collect();
+        let b = if counts.iter().all(|&c| c == counts[0]) {
+            // Equal sizes: per-i sums over the targets, in sample order.
+            let mut total = Running::default();
+            for i in 0..counts[0] {
+                total.push((0..d).map(|t| values[offsets[t] + i] as f64).sum());
+            }
+            Estimate { mean: total.mean(), std_error: total.std_error() }
+        } else {
+            let mean = per_target.iter().map(|e| e.mean).sum();
+            Estimate { mean, std_error: per_target.iter().map(|e| e.std_error.powi(2)).sum::<f64>().sqrt() }
+        };
+        let weights: Vec<f64> = (0..d)
+            .flat_map(|t| {
+                let w = n as f64 / counts[t] as f64;
+                values[offsets[t]..offsets[t + 1]].iter().map(move |&f| f as f64 * w)
+            })
+            .collect();
         Ok(Self {
             seed,
             samples: n,
+            counts,
+            sizes: None,
             targets: d,
-            b: Estimate { mean: total.mean(), std_error: total.std_error() },
+            b,
             per_target,
             spread,
             invalid,
-            cumulative: starts::cumulative(&by_target(&values, d)),
+            cumulative: starts::cumulative(&weights),
+            offsets,
             values,
         })
     }
 
     /// f of bootstrap state (i, d) as recorded (0 if it was invalid).
     pub fn value(&self, sample: usize, target: usize) -> f32 {
-        self.values[sample * self.targets + target]
+        self.values[self.offsets[target] + sample]
     }
 
     /// The start state (i, d) of chain `k` of `chains`: systematic resampling in proportion to f,
@@ -165,7 +211,8 @@ impl Bootstrap {
     pub fn start(&self, chains: usize, k: usize) -> (usize, usize) {
         // `new` guarantees a positive total, so the chosen state has positive f.
         let position = starts::systematic(&self.cumulative, chains, starts::offset(self.seed), k);
-        (position % self.samples, position / self.samples)
+        let target = self.offsets.partition_point(|&o| o <= position) - 1;
+        (position - self.offsets[target], target)
     }
 
     /// Rebuilds bootstrap state (i, d) from its key: the primary sample after its one accepted
@@ -180,19 +227,32 @@ impl Bootstrap {
         if targets.len() != self.targets {
             return Err(MltError::TargetCount { expected: self.targets, found: targets.len() });
         }
+        if sample >= self.counts[target] {
+            return Err(MltError::BootstrapMismatch { sample, target, expected: 0.0, found: f32::NAN });
+        }
         let index = sample * self.targets + target;
         let mut ps =
             PrimarySample::new(derive_seed(self.seed, SeedDomain::Bootstrap, index as u64), settings.sigma as f64);
         ps.start_iteration(true);
         let e = targets[target].evaluate(&mut ps);
         ps.accept();
-        let expected = self.values[index];
+        let expected = self.value(sample, target);
         let found = if e.is_valid() { e.f } else { 0.0 };
         if found.to_bits() != expected.to_bits() {
             return Err(MltError::BootstrapMismatch { sample, target, expected, found: e.f });
         }
         Ok((ps, e))
     }
+}
+
+/// Where each target's states begin, target by target, and their total at the end.
+fn offsets(counts: &[usize]) -> Vec<usize> {
+    std::iter::once(0)
+        .chain(counts.iter().scan(0, |acc, &c| {
+            *acc += c;
+            Some(*acc)
+        }))
+        .collect()
 }
 
 /// `values` (state (i, d) at i D + d) reordered target by target (state (i, d) at d N + i).

@@ -25,6 +25,7 @@
 
 pub mod analytic;
 mod bootstrap;
+pub mod bootstrap_sizes;
 mod chain;
 pub mod direct;
 pub mod erpt;

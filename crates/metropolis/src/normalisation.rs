@@ -70,10 +70,11 @@ impl Prior {
             .iter()
             .zip(&bootstrap.per_target)
             .zip(&counts)
-            .map(|((sp, e), &c)| {
+            .zip(&bootstrap.counts)
+            .map(|(((sp, e), &c), &samples)| {
                 let owed = if bootstrap.b.mean > 0.0 { n * e.mean / bootstrap.b.mean } else { 0.0 };
                 TargetPrior {
-                    samples: bootstrap.samples as u64,
+                    samples: samples as u64,
                     sum: sp.sum,
                     sum_sq: sp.sum_sq,
                     max: sp.max,

@@ -98,7 +98,7 @@ pub struct ChainSet {
 /// Each target's bootstrap b_d as the normalisation computes it (sum over samples), for Kelemen's
 /// weights.
 fn normalisers(bootstrap: &Bootstrap) -> Vec<f64> {
-    bootstrap.spread.iter().map(|sp| sp.sum / bootstrap.samples as f64).collect()
+    bootstrap.spread.iter().zip(&bootstrap.counts).map(|(sp, &n)| sp.sum / n as f64).collect()
 }
 
 /// How many of the render's chains start on each target.

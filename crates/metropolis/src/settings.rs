@@ -5,6 +5,9 @@
 //! | `mutations_per_pixel` | total mutations = pixels x this | 100 |
 //! | `chains` | independent Markov chains | 1000 |
 //! | `bootstrap` | bootstrap samples per target, for b and the start states | 100000 |
+//! | `bootstrap_pilot` | samples per target of the pilot that sizes each target's bootstrap ([`crate::bootstrap_sizes`]); 0: no pilot, every target takes `bootstrap` | 0 |
+//! | `bootstrap_max_share` | with a pilot: the share of b a state as bright as the pilot's brightest may carry | 0.005 |
+//! | `bootstrap_cap` | with a pilot: most bootstrap samples of one target, as a multiple of `bootstrap` | 8 |
 //! | `large_step_prob` | probability that a proposal redraws every coordinate | 0.3 |
 //! | `sigma` | standard deviation of a small step in primary sample space | 0.01 |
 //! | `seed` | global seed of every generator | 0 |
@@ -28,6 +31,9 @@
 //!     mutations_per_pixel: 100,
 //!     chains: 1000,
 //!     bootstrap: 100000,
+//!     bootstrap_pilot: 0,
+//!     bootstrap_max_share: 0.005,
+//!     bootstrap_cap: 8.0,
 //!     large_step_prob: 0.3,
 //!     sigma: 0.01,
 //!     seed: 0,
@@ -142,6 +148,15 @@ pub struct MltSettings {
     pub chains: usize,
     /// Bootstrap samples per target. Default 100,000.
     pub bootstrap: usize,
+    /// Samples per target of an independent pilot that chooses each target's bootstrap size N_d
+    /// ([`crate::bootstrap_sizes`]); 0 runs no pilot and every target takes `bootstrap`. Default 0.
+    pub bootstrap_pilot: usize,
+    /// With a pilot: N_d is chosen so that a state as bright as the pilot's brightest of target d
+    /// carries at most this share of b (about this times `chains` chains start on it). Default 0.005.
+    pub bootstrap_max_share: f64,
+    /// With a pilot: the most samples N_d one target may take, as a multiple of `bootstrap` (at
+    /// least 1). Default 8.
+    pub bootstrap_cap: f64,
     /// Probability of a large step. Default 0.3.
     pub large_step_prob: f32,
     /// Standard deviation of a small step. Default 0.01.
@@ -195,6 +210,9 @@ impl Default for MltSettings {
             mutations_per_pixel: 100,
             chains: 1000,
             bootstrap: 100_000,
+            bootstrap_pilot: 0,
+            bootstrap_max_share: 0.005,
+            bootstrap_cap: 8.0,
             large_step_prob: 0.3,
             sigma: 0.01,
             seed: 0,
@@ -223,6 +241,12 @@ impl MltSettings {
         }
         if self.bootstrap == 0 {
             return bad("bootstrap must be at least 1");
+        }
+        if !(self.bootstrap_max_share > 0.0 && self.bootstrap_max_share <= 1.0) {
+            return bad("bootstrap_max_share must lie in (0, 1]");
+        }
+        if !(self.bootstrap_cap >= 1.0 && self.bootstrap_cap.is_finite()) {
+            return bad("bootstrap_cap must be finite and at least 1");
         }
         if !(0.0..=1.0).contains(&self.large_step_prob) {
             return bad("large_step_prob must lie in [0, 1]");
@@ -291,6 +315,8 @@ mod tests {
         assert!(MltSettings { selective_bdpt_ratio: 0.0, ..Default::default() }.validate().is_err());
         assert_eq!("bdpt".parse::<SelectiveBase>(), Ok(SelectiveBase::Bdpt));
         assert!(MltSettings { selective_threshold: 0.0, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { bootstrap_max_share: 0.0, ..Default::default() }.validate().is_err());
+        assert!(MltSettings { bootstrap_cap: 0.5, ..Default::default() }.validate().is_err());
         assert!(MltSettings::default().validate().is_ok());
     }
 }

@@ -15,12 +15,12 @@ pub fn offset(seed: u64) -> f64 {
 }
 
 /// Inclusive prefix sums of `weights` (all finite and non-negative), in f64.
-pub fn cumulative(weights: &[f32]) -> Vec<f64> {
+pub fn cumulative(weights: &[f64]) -> Vec<f64> {
     let mut sum = 0.0;
     weights
         .iter()
         .map(|&w| {
-            sum += w as f64;
+            sum += w;
             sum
         })
         .collect()
@@ -81,11 +81,11 @@ mod tests {
 
     #[test]
     fn each_state_gets_floor_or_ceil_of_its_share_of_the_chains() {
-        let weights: Vec<f32> = (0..500u32)
+        let weights: Vec<f64> = (0..500u32)
             .map(|i| match i % 7 {
                 0 => 0.0,
                 1 => 1000.0,
-                _ => (mix(i) % 1000) as f32 / 37.0,
+                _ => (mix(i) % 1000) as f64 / 37.0,
             })
             .collect();
         let c = cumulative(&weights);
@@ -96,7 +96,7 @@ mod tests {
                 counts[systematic(&c, n, u, k)] += 1;
             }
             for (i, (&w, &got)) in weights.iter().zip(&counts).enumerate() {
-                let share = n as f64 * w as f64 / total;
+                let share = n as f64 * w / total;
                 assert!(
                     got == share.floor() as usize || got == share.ceil() as usize,
                     "state {i}: {got} chains for a share of {share} (n {n}, u {u})"

@@ -61,6 +61,18 @@ pub struct MltArgs {
     /// Bootstrap samples per path depth.
     #[arg(long, default_value_t = MltSettings::default().bootstrap)]
     pub bootstrap: usize,
+    /// Samples per path depth of an independent pilot that sizes each depth's bootstrap: depths
+    /// whose light rests on a few samples get up to `--bootstrap-cap` times `--bootstrap` samples
+    /// (0: no pilot, every depth takes `--bootstrap`).
+    #[arg(long, default_value_t = MltSettings::default().bootstrap_pilot)]
+    pub bootstrap_pilot: usize,
+    /// With `--bootstrap-pilot`: the share of b a state as bright as the pilot's brightest may
+    /// carry; each depth's bootstrap is sized to keep it below this.
+    #[arg(long, default_value_t = MltSettings::default().bootstrap_max_share)]
+    pub bootstrap_max_share: f64,
+    /// With `--bootstrap-pilot`: most bootstrap samples of one depth, as a multiple of `--bootstrap`.
+    #[arg(long, default_value_t = MltSettings::default().bootstrap_cap)]
+    pub bootstrap_cap: f64,
     /// Probability of a large step (fresh numbers).
     #[arg(long, default_value_t = MltSettings::default().large_step_prob)]
     pub large_step_prob: f32,
@@ -125,6 +137,9 @@ impl MltArgs {
             mutations_per_pixel: self.mutations_per_pixel,
             chains: self.chains,
             bootstrap: self.bootstrap,
+            bootstrap_pilot: self.bootstrap_pilot,
+            bootstrap_max_share: self.bootstrap_max_share,
+            bootstrap_cap: self.bootstrap_cap,
             large_step_prob: self.large_step_prob,
             sigma: self.sigma,
             seed,

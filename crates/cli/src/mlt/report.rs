@@ -127,6 +127,7 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
         "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
         bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
     );
+    sizes(text, bootstrap);
     normalisation(text, session);
     starts(text, session);
     let _ = writeln!(
@@ -149,6 +150,32 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
     let _ = writeln!(text, "rejected invalid {} proposals (non-finite or negative f)", st.invalid);
 }
 
+/// The pilot that sized the bootstrap, if one ran: per depth its effective samples and largest
+/// share, and the size N_d it chose.
+fn sizes(text: &mut String, bootstrap: &metropolis::Bootstrap) {
+    let Some(sz) = &bootstrap.sizes else { return };
+    let per: Vec<String> = sz
+        .targets
+        .iter()
+        .map(|c| {
+            format!(
+                "{} (effective {:.1}, largest {:.3})",
+                c.samples,
+                c.pilot.effective_samples(),
+                c.pilot.largest_share()
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        text,
+        "bootstrap sizes  pilot {} samples per target (b {:.4e}, own seed, not in b) chose N_d: {}; {} samples in all",
+        sz.pilot_samples,
+        sz.pilot_b,
+        per.join(", "),
+        bootstrap.counts.iter().sum::<usize>()
+    );
+}
+
 /// What b rests on: per depth, b_d from the bootstrap, from the chains' large steps and pooled (the
 /// image's), each with its standard error, and the pooled samples' effective size
 /// (sum f)^2 / sum f^2 and largest sample's share of their sum.
@@ -165,7 +192,7 @@ fn normalisation(text: &mut String, session: &Session) {
         rel(&b),
         norm.targets.iter().map(|t| t.large_samples).sum::<u64>()
     );
-    for (t, (n, sp)) in targets.iter().zip(norm.targets.iter().zip(&bootstrap.spread)) {
+    for (t_index, (t, (n, sp))) in targets.iter().zip(norm.targets.iter().zip(&bootstrap.spread)).enumerate() {
         let name = match (t.depth(), targets.len() > 1) {
             (Some(d), true) => format!("  b[depth {d:>2}]    "),
             _ if t.is_manifold_class() => "  b[manifold]    ".to_string(),
@@ -173,9 +200,10 @@ fn normalisation(text: &mut String, session: &Session) {
         };
         let _ = writeln!(
             text,
-            "{name}bootstrap {:.4e} +- {:.1}% (effective {:.1}, largest {:.4}); large steps {:.4e} +- {:.1}% ({} samples); pooled {:.4e} +- {:.1}%, effective samples {:.1}, largest sample {:.4} of the sum{}",
+            "{name}bootstrap {:.4e} +- {:.1}% (N_d {}, effective {:.1}, largest {:.4}); large steps {:.4e} +- {:.1}% ({} samples); pooled {:.4e} +- {:.1}%, effective samples {:.1}, largest sample {:.4} of the sum{}",
             n.bootstrap.mean,
             rel(&n.bootstrap),
+            bootstrap.counts[t_index],
             sp.effective_samples(),
             sp.largest_share(),
             n.large.mean,

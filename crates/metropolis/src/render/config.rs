@@ -148,12 +148,15 @@ impl SessionConfig {
     }
 }
 
-/// Bootstrap samples per target: the settings' own, or a selective render's base pass (its
+/// Bootstrap samples per target: the settings' own, at most the pilot's cap, or a selective render's base pass (its
 /// bootstrap, [`super::selective`]).
 fn bootstrap_samples(s: &MltSettings, pixels: u64, targets: u64) -> u64 {
     if s.estimator == crate::Estimator::Selective {
         let base = super::selective::BasePass::samples_for(s, s.total_mutations(pixels), targets as usize);
         base.max(s.bootstrap as u64)
+    } else if s.bootstrap_pilot > 0 {
+        // The largest sizes the pilot may choose, or the pilot itself.
+        ((s.bootstrap as f64 * s.bootstrap_cap) as u64).max(s.bootstrap_pilot as u64)
     } else {
         s.bootstrap as u64
     }

@@ -65,6 +65,9 @@ pub(super) fn prepare<'a>(
     if config.shard.is_some() {
         return Err(refuse("does not split into shards (its pilot and base pass are not sharded): render it whole"));
     }
+    if settings.bootstrap_pilot > 0 && settings.selective_base == SelectiveBase::Chains {
+        return Err(refuse("with its chains base pass takes that pass as its bootstrap, sized by its share: leave --bootstrap-pilot out"));
+    }
     let d = targets.len();
     let total = settings.total_mutations(size.0 as u64 * size.1 as u64);
     if settings.selective_base == SelectiveBase::Bdpt {

@@ -9,10 +9,10 @@
 use super::schedule::Schedule;
 use crate::bootstrap::Bootstrap;
 use crate::chain::{Chain, ChainState, ChainStats};
+use crate::direct::DirectState;
 use crate::error::MltError;
 use crate::run::{ChainSet, ChainsResult};
 use crate::settings::MltSettings;
-use crate::direct::DirectState;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -101,7 +101,7 @@ pub(crate) fn restore(
             let (i, d) = s.start;
             let ok = s.index < settings.chains
                 && d == s.target
-                && i < bootstrap.samples
+                && bootstrap.counts.get(d).is_some_and(|&n| i < n)
                 && Chain::start_target(bootstrap, settings, s.index) == s.target;
             match Chain::from_state(s.clone()).filter(|_| ok) {
                 Some(chain) => chains.push(chain),

@@ -5,6 +5,7 @@
 //! when one function runs several tests); thresholds come from the test statistics' distributions,
 //! never from observed values.
 
+mod bootstrap_sizes;
 mod determinism;
 mod erpt;
 mod errors;

@@ -101,6 +101,14 @@ fn mlt_shards_with_the_manifold_class_in_chains_merge_to_the_single_run_byte_for
     merged_equals_single_with("mlt", "-manifold-chains", &extra);
 }
 
+/// Bootstrap sizes per depth chosen by a pilot: every shard chooses the same ones.
+#[test]
+fn mlt_shards_with_a_bootstrap_pilot_merge_to_the_single_run_byte_for_byte() {
+    let extra =
+        ["--bootstrap", "3000", "--bootstrap-pilot", "3000", "--bootstrap-max-share", "0.002", "--chains", "64"];
+    merged_equals_single_with("mlt", "-pilot", &extra);
+}
+
 #[test]
 fn merge_refuses_sets_that_are_not_one_render() {
     let d = scratch("shards-refused");

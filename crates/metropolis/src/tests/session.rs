@@ -175,3 +175,23 @@ fn merged_shards_on(scene: &Scene, config: SessionConfig) {
     assert!(norm.targets.iter().any(|t| t.large_samples > 0 && t.combined != t.bootstrap));
     assert_eq!(calibrate(&sums, prior, direct.as_deref()), whole.image());
 }
+
+/// With bootstrap sizes chosen by a pilot (some depths grown past N): the session resumes, merges
+/// from shards and ignores the thread count, bit for bit.
+#[test]
+fn with_pilot_sized_bootstraps_the_session_resumes_merges_and_ignores_the_thread_count() {
+    let piloted = || {
+        let mut c = config();
+        (c.settings.bootstrap_pilot, c.settings.bootstrap_max_share) = (2000, 0.002);
+        c
+    };
+    let scene = scene();
+    let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let render = |n: usize| pool(n).install(|| Session::render(&scene, piloted(), Budget::Mutations(TOTAL)).unwrap());
+    let (one, two) = (render(1), render(2));
+    assert!(one.image() == two.image(), "1 and 2 threads differ");
+    let counts = &one.bootstrap().unwrap().counts;
+    assert!(counts.iter().any(|&n| n > 2000) && counts.iter().all(|&n| n >= 2000), "sizes {counts:?}");
+    resumed_of(&scene, piloted());
+    merged_shards_on(&scene, piloted());
+}

@@ -163,6 +163,14 @@ fn fingerprint(a: &RenderArgs, scene_bytes: &[u8], seed: u64, max_depth: u32, w:
         .with("sigma", m.sigma)
         .with("direct ratio", m.direct_ratio)
         .with("shard", m.shard.as_deref().unwrap_or("none").replace(' ', ""));
+    // A pilot that sizes the bootstrap (none keeps the fingerprint it always had).
+    let f = match m.bootstrap_pilot {
+        0 => f,
+        p => f
+            .with("bootstrap pilot", p)
+            .with("bootstrap max share", m.bootstrap_max_share)
+            .with("bootstrap cap", m.bootstrap_cap),
+    };
     // Multiplexed chains keep the fingerprint they always had (Kelemen's weights added when on).
     if m.mlt_estimator == metropolis::Estimator::Chains {
         return if m.kelemen_weights { f.with("kelemen weights", true) } else { f };

@@ -201,6 +201,14 @@ impl Bootstrap {
         })
     }
 
+    /// How many samples it drew: "N per target", or the total when a pilot chose the sizes.
+    pub fn samples_text(&self) -> String {
+        match &self.sizes {
+            None => format!("{} samples per target", self.samples),
+            Some(_) => format!("{} samples (N_d per target from a pilot)", self.counts.iter().sum::<usize>()),
+        }
+    }
+
     /// f of bootstrap state (i, d) as recorded (0 if it was invalid).
     pub fn value(&self, sample: usize, target: usize) -> f32 {
         self.values[self.offsets[target] + sample]

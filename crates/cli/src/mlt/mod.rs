@@ -314,10 +314,10 @@ pub fn run(job: &Job, a: &MltArgs, pool: &rayon::ThreadPool) -> Result<Outcome> 
     }
     let b = session.bootstrap().expect("light");
     eprintln!(
-        "bootstrap: b = {:.6e} +- {:.2e} from {} samples x {} targets in {:.2} s ({} invalid)",
+        "bootstrap: b = {:.6e} +- {:.2e} from {}, {} targets, in {:.2} s ({} invalid)",
         b.b.mean,
         b.b.std_error,
-        b.samples,
+        b.samples_text(),
         b.targets,
         session.bootstrap_time().as_secs_f64(),
         b.invalid

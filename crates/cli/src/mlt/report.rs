@@ -124,8 +124,11 @@ fn chains(text: &mut String, job: &Job, session: &Session) {
     );
     let _ = writeln!(
         text,
-        "b                {:.6e} +- {:.2e} ({} bootstrap samples per target, {} invalid)",
-        bootstrap.b.mean, bootstrap.b.std_error, bootstrap.samples, bootstrap.invalid
+        "b                {:.6e} +- {:.2e} (bootstrap of {}, {} invalid)",
+        bootstrap.b.mean,
+        bootstrap.b.std_error,
+        bootstrap.samples_text(),
+        bootstrap.invalid
     );
     sizes(text, bootstrap);
     normalisation(text, session);

@@ -17,17 +17,23 @@ fn bench_scaling_reports_each_size_and_writes_the_plot() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{out}\n{}", String::from_utf8_lossy(&o.stderr));
     // The sphere's 960 and 9,800 triangles plus the box's 12 walls and light.
-    let numeric = |l: &&str| l.split_whitespace().all(|f| f.parse::<f64>().is_ok());
-    let rows: Vec<&str> = out.lines().filter(|l| l.split_whitespace().count() == 11).filter(numeric).collect();
+    // Twelve numbers and the tree's hexadecimal fingerprint.
+    let row = |l: &&str| {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        f.len() == 13
+            && f[..12].iter().all(|x| x.parse::<f64>().is_ok())
+            && u64::from_str_radix(f[12], 16).is_ok()
+    };
+    let rows: Vec<&str> = out.lines().filter(row).collect();
     assert_eq!(rows.len(), 2, "{out}");
     assert!(rows[0].trim_start().starts_with("972 ") && rows[1].trim_start().starts_with("10212 "), "{out}");
     for row in &rows {
-        let fields: Vec<f64> = row.split_whitespace().map(|f| f.parse().unwrap()).collect();
-        assert!(fields[3] > 0.0 && fields[3].is_finite(), "ns/ray in {row}");
+        let fields: Vec<f64> = row.split_whitespace().take(12).map(|f| f.parse().unwrap()).collect();
+        assert!(fields[4] > 0.0 && fields[4].is_finite(), "ns/ray in {row}");
         // Rays per sample: a camera ray at least, and the same scene at both sizes.
-        assert!(fields[4] >= 1.0, "rays per sample in {row}");
+        assert!(fields[5] >= 1.0, "rays per sample in {row}");
         // The primitive records (108 bytes each) and the 64-byte leaf copies are counted.
-        assert!(fields[7] >= 100.0 && fields[8] == 64.0, "parts in {row}");
+        assert!(fields[8] >= 100.0 && fields[9] == 64.0, "parts in {row}");
     }
     assert!(out.contains("fit: ns/ray = "), "{out}");
     let svg = std::fs::read_to_string(&plot).unwrap();

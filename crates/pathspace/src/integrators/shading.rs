@@ -128,6 +128,25 @@ impl<'a> Scatter<'a> {
         (f, self.material.pdf(self.wo_local, wi_local, self.mode))
     }
 
+    /// f(wo, wi) · |cos(wi, ns)| alone (the first half of [`Self::eval`], the same value bit for bit),
+    /// for connections that read the density elsewhere.
+    #[inline]
+    pub fn f(&self, wi: Vec3) -> Rgb {
+        let wi_local = self.frame.to_local(wi);
+        self.f_local(wi, wi_local)
+    }
+
+    /// [`Self::f`] with `wi_local`, `wi` in the shading frame, already known.
+    #[inline]
+    pub fn f_local(&self, wi: Vec3, wi_local: Vec3) -> Rgb {
+        if !self.valid() || !sides_agree(wi, self.ng, wi_local) {
+            return Rgb::ZERO;
+        }
+        self.material.eval(self.wo_local, wi_local, self.mode)
+            * wi_local.z.abs()
+            * self.shading_correction(wi, wi_local)
+    }
+
     /// The density of sampling `wi` alone (the second half of [`Self::eval`]).
     #[inline]
     pub fn pdf(&self, wi: Vec3) -> PdfSolidAngle {

@@ -1,14 +1,15 @@
 //! Connecting a light subpath prefix of s vertices with a camera subpath prefix of t vertices.
 
+use super::mis::{weight_with, EndpointDensities, Strategy};
 use super::{mis_weight, Vertex};
 use crate::color::Rgb;
 use crate::geometry::spawn_ray_between;
 use crate::integrators::RayStats;
 use crate::materials::TransportMode;
-use crate::measure::PdfArea;
+use crate::measure::{PdfArea, PdfSolidAngle};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 /// The result of one strategy.
 #[derive(Clone, Copy, Debug)]
@@ -100,6 +101,10 @@ pub fn connect(
         if !(dist2 > 0.0) {
             return None;
         }
+        let (qm, pm) = (&light[s - 2], &camera[t - 2]);
+        if let Some(pair) = Pair::new(qs, qm, pt, pm) {
+            return pair.connect(scene, Strategy { light, camera, sampled: None, s, t }, dist2, rays);
+        }
         l = qs.beta * qs.f(pt, TransportMode::Importance) * pt.f(qs, TransportMode::Radiance) * pt.beta / dist2;
         if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
             return None;
@@ -110,4 +115,100 @@ pub fn connect(
     }
     let weight = mis_weight(scene, light, camera, sampled.as_ref(), s, t);
     Some(Connection { l, weight, raster })
+}
+
+/// One end of a connection between two surface vertices: the directions its value and its MIS
+/// densities read, each normalised and taken into the shading frame once (the per-vertex evaluations
+/// would repeat them: the same arithmetic, so the same bits).
+struct End<'a> {
+    v: &'a Vertex,
+    prev: &'a Vertex,
+    frame: &'a crate::geometry::Frame,
+    material: &'a crate::materials::Material,
+    /// Unit direction towards the other end, world and shading frame.
+    other: (Vec3, Vec3),
+    /// Unit direction towards the previous vertex of this end's subpath, world and shading frame.
+    back: (Vec3, Vec3),
+}
+
+/// `w` normalised, when its length has a finite positive reciprocal (then `normalize` and
+/// `normalize_or_zero` agree on it).
+#[inline]
+fn unit(w: Vec3) -> Option<Vec3> {
+    let rcp = w.length_recip();
+    (rcp.is_finite() && rcp > 0.0).then(|| w * rcp)
+}
+
+impl<'a> End<'a> {
+    fn new(v: &'a Vertex, prev: &'a Vertex, other: Vec3) -> Option<Self> {
+        let sh = v.shading.as_ref()?;
+        let back = unit(prev.p - v.p)?;
+        let frame = &sh.frame;
+        Some(Self {
+            v,
+            prev,
+            frame,
+            material: &sh.material,
+            other: (other, frame.to_local(other)),
+            back: (back, frame.to_local(back)),
+        })
+    }
+
+    /// f |cos| towards the other end, with the subpath's own outgoing direction ([`Vertex::f`]).
+    fn f(&self, mode: TransportMode) -> Rgb {
+        let scatter = crate::integrators::Scatter::new(self.v.ng, self.frame, self.material, self.v.wo, mode);
+        scatter.f_local(self.other.0, self.other.1)
+    }
+
+    /// Solid-angle density of scattering from direction `from` into `to` (radiance mode), zero when
+    /// either lies on an inconsistent side ([`crate::integrators::Scatter::pdf`]).
+    fn pdf(&self, from: (Vec3, Vec3), to: (Vec3, Vec3)) -> PdfSolidAngle {
+        let agree = |(w, l): (Vec3, Vec3)| w.dot(self.v.ng) * l.z > 0.0;
+        if !agree(from) || !agree(to) {
+            return PdfSolidAngle(0.0);
+        }
+        self.material.pdf(from.1, to.1, TransportMode::Radiance)
+    }
+
+    /// Densities, in area measure, of this end sampling the other one having come from its
+    /// predecessor, and of sampling its predecessor having come from the other end ([`Vertex::pdf`]).
+    fn reverse(&self, other: &Vertex) -> (f32, f32) {
+        let to_other = self.v.convert_density(self.pdf(self.back, self.other), other).0;
+        let to_prev = self.v.convert_density(self.pdf(self.other, self.back), self.prev).0;
+        (to_other, to_prev)
+    }
+}
+
+/// A connection between light vertex qs (after qm) and camera vertex pt (after pm), both on
+/// surfaces.
+struct Pair<'a> {
+    qs: End<'a>,
+    pt: End<'a>,
+}
+
+impl<'a> Pair<'a> {
+    /// None when a direction between the vertices cannot be normalised (the general evaluation
+    /// then handles the degenerate case).
+    fn new(qs: &'a Vertex, qm: &'a Vertex, pt: &'a Vertex, pm: &'a Vertex) -> Option<Self> {
+        let u = unit(qs.p - pt.p)?;
+        // pt.p - qs.p is exactly -(qs.p - pt.p), so its normalisation is exactly -u.
+        Some(Self { qs: End::new(qs, qm, -u)?, pt: End::new(pt, pm, u)? })
+    }
+
+    fn connect(&self, scene: &Scene, st: Strategy, dist2: f32, rays: &mut RayStats) -> Option<Connection> {
+        let (qs, pt) = (self.qs.v, self.pt.v);
+        let l = qs.beta * self.qs.f(TransportMode::Importance) * self.pt.f(TransportMode::Radiance) * pt.beta / dist2;
+        if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
+            return None;
+        }
+        let (pt_rev, qs_minus_rev) = self.qs.reverse(pt);
+        let (qs_rev, pt_minus_rev) = self.pt.reverse(qs);
+        let rev = EndpointDensities {
+            pt: Some(pt_rev),
+            pt_minus: Some(pt_minus_rev),
+            qs: Some(qs_rev),
+            qs_minus: Some(qs_minus_rev),
+        };
+        Some(Connection { l, weight: weight_with(scene, &st, rev), raster: None })
+    }
 }

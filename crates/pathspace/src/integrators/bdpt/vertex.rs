@@ -224,7 +224,7 @@ impl Vertex {
         if wi == Vec3::ZERO {
             return Rgb::ZERO;
         }
-        scatter.eval(wi).0
+        scatter.f(wi)
     }
 
     /// Radiance emitted from this vertex towards `to` (zero unless it lies on an area light or is a

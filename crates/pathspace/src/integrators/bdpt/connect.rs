@@ -41,85 +41,138 @@ pub fn connect(
     rays: &mut RayStats,
 ) -> Option<Connection> {
     debug_assert!(t >= 1 && s <= light.len() && t <= camera.len());
-    let mut sampled: Option<Vertex> = None;
-    let mut raster = None;
-    let l: Rgb;
     if s == 0 {
         // The camera path found an emitter by itself.
         let pt = &camera[t - 1];
         if t < 2 {
             return None;
         }
-        l = pt.beta * pt.le(scene, &camera[t - 2]);
-    } else if t == 1 {
-        // Light tracing: connect the light vertex to a point on the lens.
-        let qs = &light[s - 1];
-        if !qs.connectible() || qs.hit().is_none() {
+        let l = pt.beta * pt.le(scene, &camera[t - 2]);
+        if l == Rgb::ZERO {
             return None;
         }
-        let u = sampler.next_2d();
-        let cs = scene.camera.sample_wi(qs.p, u)?;
-        let lens = Vertex::camera(cs.p_lens, crate::color::Rgb::splat(cs.we / cs.pdf.0));
-        l = qs.beta * qs.f(&lens, TransportMode::Importance) * lens.beta;
-        if l == Rgb::ZERO || !visible(scene, qs, &lens, rays) {
-            return None;
-        }
-        raster = Some(cs.raster);
-        sampled = Some(lens);
-    } else if s == 1 {
-        // Next-event estimation: a fresh point on a light.
-        let pt = &camera[t - 1];
-        if !pt.connectible() {
-            return None;
-        }
-        let u_light = sampler.next_1d();
-        let u_prim = sampler.next_1d();
-        let u = sampler.next_2d();
-        let (li, pmf, _) = scene.light_distribution.sample(u_light)?;
-        let light_ref = &scene.lights[li];
-        let ls = light_ref.sample_li(&scene.geometry, pt.p, u_prim, u)?;
-        if ls.li == Rgb::ZERO || !(ls.pdf.0 > 0.0) {
-            return None;
-        }
-        let ng = if light_ref.is_delta() { glam::Vec3::ZERO } else { ls.n };
-        let mut v = Vertex::light(li as u32, ls.p, ls.p_error, ng, ls.li / (pmf * ls.pdf.0), PdfArea(0.0));
-        if light_ref.is_infinite() {
-            v = v.at_infinity(-ls.wi);
-        }
-        v.pdf_fwd = v.pdf_light_origin(scene);
-        l = pt.beta * pt.f(&v, TransportMode::Radiance) * v.beta;
-        if l == Rgb::ZERO || !visible(scene, pt, &v, rays) {
-            return None;
-        }
-        sampled = Some(v);
-    } else {
-        let (qs, pt) = (&light[s - 1], &camera[t - 1]);
-        if !qs.connectible() || !pt.connectible() || qs.hit().is_none() || pt.hit().is_none() {
-            return None;
-        }
-        let dist2 = (qs.p - pt.p).length_squared();
-        if !(dist2 > 0.0) {
-            return None;
-        }
-        let (qm, pm) = (&light[s - 2], &camera[t - 2]);
-        if let Some(pair) = Pair::new(qs, qm, pt, pm) {
-            return pair.connect(scene, Strategy { light, camera, sampled: None, s, t }, dist2, rays);
-        }
-        l = qs.beta * qs.f(pt, TransportMode::Importance) * pt.f(qs, TransportMode::Radiance) * pt.beta / dist2;
-        if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
-            return None;
-        }
+        let weight = mis_weight(scene, light, camera, None, s, t);
+        return Some(Connection { l, weight, raster: None });
     }
-    if l == Rgb::ZERO {
+    if t == 1 {
+        return light_tracing(scene, light, camera, s, sampler, rays);
+    }
+    if s == 1 {
+        return next_event(scene, light, camera, t, sampler, rays);
+    }
+    let (qs, pt) = (&light[s - 1], &camera[t - 1]);
+    if !qs.connectible() || !pt.connectible() || qs.hit().is_none() || pt.hit().is_none() {
         return None;
     }
-    let weight = mis_weight(scene, light, camera, sampled.as_ref(), s, t);
-    Some(Connection { l, weight, raster })
+    let dist2 = (qs.p - pt.p).length_squared();
+    if !(dist2 > 0.0) {
+        return None;
+    }
+    let (qm, pm) = (&light[s - 2], &camera[t - 2]);
+    if let Some(pair) = Pair::new(qs, qm, pt, pm) {
+        return pair.connect(scene, Strategy { light, camera, sampled: None, s, t }, dist2, rays);
+    }
+    let l = qs.beta * qs.f(pt, TransportMode::Importance) * pt.f(qs, TransportMode::Radiance) * pt.beta / dist2;
+    if l == Rgb::ZERO || !visible(scene, qs, pt, rays) {
+        return None;
+    }
+    let weight = mis_weight(scene, light, camera, None, s, t);
+    Some(Connection { l, weight, raster: None })
 }
 
-/// One end of a connection between two surface vertices: the directions its value and its MIS
-/// densities read, each normalised and taken into the shading frame once (the per-vertex evaluations
-/// would repeat them: the same arithmetic, so the same bits).
+/// Strategy (s, 1): light vertex s - 1 connected to a point sampled on the lens.
+fn light_tracing(
+    scene: &Scene,
+    light: &[Vertex],
+    camera: &[Vertex],
+    s: usize,
+    sampler: &mut dyn Sampler,
+    rays: &mut RayStats,
+) -> Option<Connection> {
+    let qs = &light[s - 1];
+    if !qs.connectible() || qs.hit().is_none() {
+        return None;
+    }
+    let u = sampler.next_2d();
+    let cs = scene.camera.sample_wi(qs.p, u)?;
+    let lens = Vertex::camera(cs.p_lens, crate::color::Rgb::splat(cs.we / cs.pdf.0));
+    // A surface vertex after another one: its directions are shared by the value and the weight.
+    let end = if s >= 2 { unit(lens.p - qs.p).and_then(|u| End::new(qs, &light[s - 2], u)) } else { None };
+    let f = match &end {
+        Some(e) => e.f(TransportMode::Importance),
+        None => qs.f(&lens, TransportMode::Importance),
+    };
+    let l = qs.beta * f * lens.beta;
+    if l == Rgb::ZERO || !visible(scene, qs, &lens, rays) {
+        return None;
+    }
+    let st = Strategy { light, camera, sampled: Some(&lens), s, t: 1 };
+    let weight = match &end {
+        Some(e) => {
+            let (pt_rev, qs_minus_rev) = e.reverse(&lens);
+            let qs_rev = lens.pdf(scene, None, qs).0;
+            let rev =
+                EndpointDensities { pt: Some(pt_rev), pt_minus: None, qs: Some(qs_rev), qs_minus: Some(qs_minus_rev) };
+            weight_with(scene, &st, rev)
+        }
+        None => mis_weight(scene, light, camera, Some(&lens), s, 1),
+    };
+    Some(Connection { l, weight, raster: Some(cs.raster) })
+}
+
+/// Strategy (1, t): camera vertex t - 1 connected to a point sampled on a light.
+fn next_event(
+    scene: &Scene,
+    light: &[Vertex],
+    camera: &[Vertex],
+    t: usize,
+    sampler: &mut dyn Sampler,
+    rays: &mut RayStats,
+) -> Option<Connection> {
+    let pt = &camera[t - 1];
+    if !pt.connectible() {
+        return None;
+    }
+    let u_light = sampler.next_1d();
+    let u_prim = sampler.next_1d();
+    let u = sampler.next_2d();
+    let (li, pmf, _) = scene.light_distribution.sample(u_light)?;
+    let light_ref = &scene.lights[li];
+    let ls = light_ref.sample_li(&scene.geometry, pt.p, u_prim, u)?;
+    if ls.li == Rgb::ZERO || !(ls.pdf.0 > 0.0) {
+        return None;
+    }
+    let ng = if light_ref.is_delta() { Vec3::ZERO } else { ls.n };
+    let mut v = Vertex::light(li as u32, ls.p, ls.p_error, ng, ls.li / (pmf * ls.pdf.0), PdfArea(0.0));
+    if light_ref.is_infinite() {
+        v = v.at_infinity(-ls.wi);
+    }
+    v.pdf_fwd = v.pdf_light_origin(scene);
+    let end = unit(v.p - pt.p).and_then(|u| End::new(pt, &camera[t - 2], u));
+    let f = match &end {
+        Some(e) => e.f(TransportMode::Radiance),
+        None => pt.f(&v, TransportMode::Radiance),
+    };
+    let l = pt.beta * f * v.beta;
+    if l == Rgb::ZERO || !visible(scene, pt, &v, rays) {
+        return None;
+    }
+    let weight = match &end {
+        Some(e) => {
+            let (qs_rev, pt_minus_rev) = e.reverse(&v);
+            let pt_rev = v.pdf(scene, None, pt).0;
+            let rev =
+                EndpointDensities { pt: Some(pt_rev), pt_minus: Some(pt_minus_rev), qs: Some(qs_rev), qs_minus: None };
+            weight_with(scene, &Strategy { light, camera, sampled: Some(&v), s: 1, t }, rev)
+        }
+        None => mis_weight(scene, light, camera, Some(&v), 1, t),
+    };
+    Some(Connection { l, weight, raster: None })
+}
+
+/// A surface end of a connection, after a vertex of its own subpath: the directions its value and
+/// its MIS densities read, each normalised and taken into the shading frame once (the per-vertex
+/// evaluations would repeat them: the same arithmetic, so the same bits).
 struct End<'a> {
     v: &'a Vertex,
     prev: &'a Vertex,

@@ -37,6 +37,9 @@ pub struct AreaLight {
     pub prim_dist: Distribution1d,
     /// Total area.
     pub area: f32,
+    /// Unit geometric normal of each triangle of `prims` (zero for spheres), computed once here
+    /// rather than for every sampled point.
+    normals: Vec<Vec3>,
 }
 
 impl AreaLight {
@@ -44,7 +47,14 @@ impl AreaLight {
     pub fn new(shape: u32, emission: Rgb, two_sided: bool, prims: Vec<u32>, geometry: &Geometry) -> Self {
         let areas: Vec<f32> = prims.iter().map(|&i| geometry.primitives()[i as usize].area()).collect();
         let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
-        Self { shape, emission, two_sided, prims, prim_dist: Distribution1d::new(&areas), area }
+        let normals = prims
+            .iter()
+            .map(|&i| match &geometry.primitives()[i as usize] {
+                Primitive::Triangle(t) => t.geometric_normal(),
+                Primitive::Sphere(_) => Vec3::ZERO,
+            })
+            .collect();
+        Self { shape, emission, two_sided, prims, prim_dist: Distribution1d::new(&areas), area, normals }
     }
 
     /// Radiance leaving the light at a point with geometric normal `n` in direction `w`.
@@ -78,7 +88,7 @@ impl AreaLight {
                 let p = b0 * t.p[0] + b.x * t.p[1] + b.y * t.p[2];
                 let err =
                     crate::geometry::gamma(6) * ((b0 * t.p[0]).abs() + (b.x * t.p[1]).abs() + (b.y * t.p[2]).abs());
-                Some((p, err, t.geometric_normal()))
+                Some((p, err, self.normals[k]))
             }
             Primitive::Sphere(s) => {
                 let n = warp::sample_uniform_sphere(u);

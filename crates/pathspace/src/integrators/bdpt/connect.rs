@@ -40,6 +40,47 @@ pub fn connect(
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Option<Connection> {
+    let paths = Subpaths { light, camera, light_back: &[], camera_back: &[] };
+    connect_in(scene, &paths, (s, t), sampler, rays)
+}
+
+/// Both subpaths of a sample, with what each connectible surface vertex's connections share about
+/// its predecessor ([`Back`], index for index; empty slices: computed per connection).
+pub(super) struct Subpaths<'a> {
+    pub light: &'a [Vertex],
+    pub camera: &'a [Vertex],
+    pub light_back: &'a [Option<Back>],
+    pub camera_back: &'a [Option<Back>],
+}
+
+/// The [`Back`] of vertex `i` of `path`, from `cache` when it holds one per vertex.
+#[inline]
+fn back_of(path: &[Vertex], cache: &[Option<Back>], i: usize) -> Option<Back> {
+    if cache.len() == path.len() {
+        cache[i]
+    } else {
+        Back::of(&path[i], &path[i - 1])
+    }
+}
+
+/// Fills `out` with the [`Back`] of every vertex of `path` (None for the first and for vertices
+/// no connection ends at).
+pub(super) fn backs(path: &[Vertex], out: &mut Vec<Option<Back>>) {
+    out.clear();
+    out.extend(
+        path.iter().enumerate().map(|(i, v)| if i > 0 && v.connectible() { Back::of(v, &path[i - 1]) } else { None }),
+    );
+}
+
+/// [`connect`] over `paths`.
+pub(super) fn connect_in(
+    scene: &Scene,
+    paths: &Subpaths,
+    (s, t): (usize, usize),
+    sampler: &mut dyn Sampler,
+    rays: &mut RayStats,
+) -> Option<Connection> {
+    let (light, camera) = (paths.light, paths.camera);
     debug_assert!(t >= 1 && s <= light.len() && t <= camera.len());
     if s == 0 {
         // The camera path found an emitter by itself.
@@ -55,10 +96,10 @@ pub fn connect(
         return Some(Connection { l, weight, raster: None });
     }
     if t == 1 {
-        return light_tracing(scene, light, camera, s, sampler, rays);
+        return light_tracing(scene, paths, s, sampler, rays);
     }
     if s == 1 {
-        return next_event(scene, light, camera, t, sampler, rays);
+        return next_event(scene, paths, t, sampler, rays);
     }
     let (qs, pt) = (&light[s - 1], &camera[t - 1]);
     if !qs.connectible() || !pt.connectible() || qs.hit().is_none() || pt.hit().is_none() {
@@ -68,8 +109,8 @@ pub fn connect(
     if !(dist2 > 0.0) {
         return None;
     }
-    let (qm, pm) = (&light[s - 2], &camera[t - 2]);
-    if let Some(pair) = Pair::new(qs, qm, pt, pm) {
+    let ends = back_of(light, paths.light_back, s - 1).zip(back_of(camera, paths.camera_back, t - 1));
+    if let Some(pair) = ends.and_then(|(qb, pb)| Pair::new(qs, qb, pt, pb)) {
         return pair.connect(scene, Strategy { light, camera, sampled: None, s, t }, dist2, rays);
     }
     let l = qs.beta * qs.f(pt, TransportMode::Importance) * pt.f(qs, TransportMode::Radiance) * pt.beta / dist2;
@@ -83,12 +124,12 @@ pub fn connect(
 /// Strategy (s, 1): light vertex s - 1 connected to a point sampled on the lens.
 fn light_tracing(
     scene: &Scene,
-    light: &[Vertex],
-    camera: &[Vertex],
+    paths: &Subpaths,
     s: usize,
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Option<Connection> {
+    let (light, camera) = (paths.light, paths.camera);
     let qs = &light[s - 1];
     if !qs.connectible() || qs.hit().is_none() {
         return None;
@@ -97,7 +138,8 @@ fn light_tracing(
     let cs = scene.camera.sample_wi(qs.p, u)?;
     let lens = Vertex::camera(cs.p_lens, crate::color::Rgb::splat(cs.we / cs.pdf.0));
     // A surface vertex after another one: its directions are shared by the value and the weight.
-    let end = if s >= 2 { unit(lens.p - qs.p).and_then(|u| End::new(qs, &light[s - 2], u)) } else { None };
+    let back = if s >= 2 { back_of(light, paths.light_back, s - 1) } else { None };
+    let end = back.zip(unit(lens.p - qs.p)).and_then(|(b, u)| End::new(qs, b, u));
     let f = match &end {
         Some(e) => e.f(TransportMode::Importance),
         None => qs.f(&lens, TransportMode::Importance),
@@ -123,12 +165,12 @@ fn light_tracing(
 /// Strategy (1, t): camera vertex t - 1 connected to a point sampled on a light.
 fn next_event(
     scene: &Scene,
-    light: &[Vertex],
-    camera: &[Vertex],
+    paths: &Subpaths,
     t: usize,
     sampler: &mut dyn Sampler,
     rays: &mut RayStats,
 ) -> Option<Connection> {
+    let (light, camera) = (paths.light, paths.camera);
     let pt = &camera[t - 1];
     if !pt.connectible() {
         return None;
@@ -148,7 +190,7 @@ fn next_event(
         v = v.at_infinity(-ls.wi);
     }
     v.pdf_fwd = v.pdf_light_origin(scene);
-    let end = unit(v.p - pt.p).and_then(|u| End::new(pt, &camera[t - 2], u));
+    let end = back_of(camera, paths.camera_back, t - 1).zip(unit(v.p - pt.p)).and_then(|(b, u)| End::new(pt, b, u));
     let f = match &end {
         Some(e) => e.f(TransportMode::Radiance),
         None => pt.f(&v, TransportMode::Radiance),
@@ -170,18 +212,69 @@ fn next_event(
     Some(Connection { l, weight, raster: None })
 }
 
+/// What every connection ending at a surface vertex reads about the vertex before it on its own
+/// subpath: the unit direction towards it (world and shading frame) and how a solid-angle density
+/// at the vertex becomes an area density there ([`Vertex::convert_density`], the same arithmetic).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Back {
+    dir: Vec3,
+    local: Vec3,
+    to_area: ToArea,
+}
+
+/// [`Vertex::convert_density`] towards one fixed vertex, the distance and cosine taken once.
+#[derive(Clone, Copy, Debug)]
+enum ToArea {
+    /// A vertex at infinity: densities stay per solid angle.
+    Infinite,
+    /// A point without a surface: 1 / dist².
+    Point { dist2: f32 },
+    /// A surface point: |cos| / dist².
+    Surface { cos: f32, dist2: f32 },
+}
+
+impl ToArea {
+    #[inline]
+    fn apply(self, pdf: PdfSolidAngle) -> f32 {
+        match self {
+            ToArea::Infinite => pdf.0,
+            ToArea::Point { dist2 } => pdf.0 / dist2,
+            ToArea::Surface { cos, dist2 } => pdf.to_area(dist2, cos).0,
+        }
+    }
+}
+
+impl Back {
+    /// The back of surface vertex `v` reached from `prev`; None when `v` has no shading or the
+    /// direction cannot be normalised (the general evaluation then handles it).
+    pub(super) fn of(v: &Vertex, prev: &Vertex) -> Option<Self> {
+        let sh = v.shading.as_ref()?;
+        let d = prev.p - v.p;
+        let dir = unit(d)?;
+        // unit() succeeded, so dist2 > 0: convert_density's first test passes.
+        let dist2 = d.length_squared();
+        let to_area = if prev.infinite {
+            ToArea::Infinite
+        } else if prev.on_surface() {
+            ToArea::Surface { cos: prev.ng.dot(d / dist2.sqrt()), dist2 }
+        } else {
+            ToArea::Point { dist2 }
+        };
+        Some(Self { dir, local: sh.frame.to_local(dir), to_area })
+    }
+}
+
 /// A surface end of a connection, after a vertex of its own subpath: the directions its value and
 /// its MIS densities read, each normalised and taken into the shading frame once (the per-vertex
 /// evaluations would repeat them: the same arithmetic, so the same bits).
 struct End<'a> {
     v: &'a Vertex,
-    prev: &'a Vertex,
     frame: &'a crate::geometry::Frame,
     material: &'a crate::materials::Material,
     /// Unit direction towards the other end, world and shading frame.
     other: (Vec3, Vec3),
-    /// Unit direction towards the previous vertex of this end's subpath, world and shading frame.
-    back: (Vec3, Vec3),
+    /// Towards the previous vertex of this end's subpath.
+    back: Back,
 }
 
 /// `w` normalised, when its length has a finite positive reciprocal (then `normalize` and
@@ -193,18 +286,10 @@ fn unit(w: Vec3) -> Option<Vec3> {
 }
 
 impl<'a> End<'a> {
-    fn new(v: &'a Vertex, prev: &'a Vertex, other: Vec3) -> Option<Self> {
+    fn new(v: &'a Vertex, back: Back, other: Vec3) -> Option<Self> {
         let sh = v.shading.as_ref()?;
-        let back = unit(prev.p - v.p)?;
         let frame = &sh.frame;
-        Some(Self {
-            v,
-            prev,
-            frame,
-            material: &sh.material,
-            other: (other, frame.to_local(other)),
-            back: (back, frame.to_local(back)),
-        })
+        Some(Self { v, frame, material: &sh.material, other: (other, frame.to_local(other)), back })
     }
 
     /// f |cos| towards the other end, with the subpath's own outgoing direction ([`Vertex::f`]).
@@ -226,14 +311,15 @@ impl<'a> End<'a> {
     /// Densities, in area measure, of this end sampling the other one having come from its
     /// predecessor, and of sampling its predecessor having come from the other end ([`Vertex::pdf`]).
     fn reverse(&self, other: &Vertex) -> (f32, f32) {
-        let to_other = self.v.convert_density(self.pdf(self.back, self.other), other).0;
-        let to_prev = self.v.convert_density(self.pdf(self.other, self.back), self.prev).0;
+        let back = (self.back.dir, self.back.local);
+        let to_other = self.v.convert_density(self.pdf(back, self.other), other).0;
+        let to_prev = self.back.to_area.apply(self.pdf(self.other, back));
         (to_other, to_prev)
     }
 }
 
-/// A connection between light vertex qs (after qm) and camera vertex pt (after pm), both on
-/// surfaces.
+/// A connection between light vertex qs and camera vertex pt, both on surfaces after a vertex of
+/// their own subpaths.
 struct Pair<'a> {
     qs: End<'a>,
     pt: End<'a>,
@@ -242,10 +328,10 @@ struct Pair<'a> {
 impl<'a> Pair<'a> {
     /// None when a direction between the vertices cannot be normalised (the general evaluation
     /// then handles the degenerate case).
-    fn new(qs: &'a Vertex, qm: &'a Vertex, pt: &'a Vertex, pm: &'a Vertex) -> Option<Self> {
+    fn new(qs: &'a Vertex, qs_back: Back, pt: &'a Vertex, pt_back: Back) -> Option<Self> {
         let u = unit(qs.p - pt.p)?;
         // pt.p - qs.p is exactly -(qs.p - pt.p), so its normalisation is exactly -u.
-        Some(Self { qs: End::new(qs, qm, -u)?, pt: End::new(pt, pm, u)? })
+        Some(Self { qs: End::new(qs, qs_back, -u)?, pt: End::new(pt, pt_back, u)? })
     }
 
     fn connect(&self, scene: &Scene, st: Strategy, dist2: f32, rays: &mut RayStats) -> Option<Connection> {

@@ -1,6 +1,7 @@
 //! One bidirectional sample: the pixel estimator, and the path evaluations that Metropolis chains run
 //! on.
 
+use super::connect::{backs, connect_in, Back, Subpaths};
 use super::manifold::{camera_estimates, in_class, longest_chain, Class};
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Cut, StrategyValue, Vertex};
 use crate::color::{luminance, Rgb};
@@ -68,6 +69,9 @@ pub fn strategy_count(depth: u32) -> u32 {
 struct Paths {
     camera: Vec<Vertex>,
     light: Vec<Vertex>,
+    /// What the connections at each vertex share about its predecessor (see [`super::connect`]).
+    camera_back: Vec<Option<Back>>,
+    light_back: Vec<Option<Back>>,
 }
 
 /// Manifold sampling off.
@@ -131,6 +135,10 @@ impl Bdpt {
             return;
         }
         sampler.start_stream(Stream::Connection);
+        backs(&p.camera, &mut p.camera_back);
+        backs(&p.light, &mut p.light_back);
+        let sub =
+            Subpaths { light: &p.light, camera: &p.camera, light_back: &p.light_back, camera_back: &p.camera_back };
         for t in 1..=p.camera.len() {
             for s in 0..=p.light.len() {
                 let depth = (s + t) as i64 - 2;
@@ -145,7 +153,7 @@ impl Bdpt {
                 {
                     continue;
                 }
-                let Some(c) = connect(scene, &p.light, &p.camera, s, t, sampler, rays) else {
+                let Some(c) = connect_in(scene, &sub, (s, t), sampler, rays) else {
                     continue;
                 };
                 if let Some(rec) = record.as_deref_mut() {
@@ -401,7 +409,7 @@ fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampl
         return out;
     }
     let (raster, window) = sample_raster(scene, sampler);
-    let Paths { camera, light } = p;
+    let Paths { camera, light, .. } = p;
     // A non-finite throughput makes the state's contribution NaN: invalid, counted, never splatted.
     if !camera_subpath(scene, raster, sampler, t, camera, &mut out.rays) {
         out.splats.push((raster, Rgb::splat(f32::NAN)));

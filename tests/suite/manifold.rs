@@ -4,7 +4,8 @@
 //! `point-caustic` the caustic the plain path tracer cannot render.
 
 use crate::common::{
-    assert_agree, batch_stats, cornell, mean_luminance, pixel_stats, shared_batch_stats, CornellExtras, PixelStats,
+    assert_agree, assert_same_mean, batch_stats, cornell, mean_luminance, pixel_stats, shared_batch_stats,
+    CornellExtras, PixelStats,
 };
 use crate::point_caustic::{masked, scene as point_caustic, shadow_mask};
 use crate::ALPHA;
@@ -14,7 +15,7 @@ use pathspace::integrators::bdpt::{Bdpt, BdptSettings};
 use pathspace::integrators::manifold::ManifoldSettings;
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::materials::{Glass, Material};
-use pathspace::scene::{load_scene, Scene};
+use pathspace::scene::{load_scene, load_scene_str, Scene};
 use std::path::Path;
 
 fn pt(max_depth: u32, manifold: ManifoldSettings) -> PathTracer {
@@ -51,6 +52,38 @@ fn manifold_sampling_agrees_with_bdpt_under_a_large_light() {
     let a = batch_stats(&scene, &bdpt(5), 16, 40, 43).blocks(2);
     let b = pixel_stats(&scene, &pt(5, ManifoldSettings::on()), 500, 44).blocks(2);
     assert_agree("pt + manifold vs bdpt, glass sphere, large light", &a, &b, ALPHA);
+}
+
+/// `water-tank` with its light made 400 mm across at the same power (the largest of
+/// scenes/tools/shrink_light.py's variants), large enough for BDPT to converge.
+fn water_tank_under_a_large_light(res: u32) -> Scene {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let text = std::fs::read_to_string(dir.join("water-tank.ron")).expect("the scene is shipped");
+    let large = text
+        .replace("Scale((0.02, 0.02, 1))", "Scale((0.2, 0.2, 1))")
+        .replace("emission: (4000, 3840, 3520)", "emission: (40, 38.4, 35.2)");
+    assert!(large.contains("Scale((0.2, 0.2, 1))") && large.contains("(40, 38.4, 35.2)"), "the light was not found");
+    let mut s = load_scene_str(&large, &dir, "water-tank.ron").expect("the scene loads");
+    s.camera.width = res;
+    s.camera.height = res;
+    s
+}
+
+/// With the light large enough for BDPT to converge, the path tracer with manifold sampling against
+/// BDPT without it: per 2x2 block and in mean luminance (which catches a small share of the light
+/// counted twice or lost everywhere, below the blocks' power). BDPT's samples here are heavy-tailed,
+/// so its variance comes from 160 batches (with 40, one seed's variance estimate was too small for a
+/// block test at 1e-4).
+#[test]
+fn manifold_sampling_agrees_with_bdpt_on_water_tank_under_a_large_light() {
+    // Depth 3 holds the class: the floor seen through the tank's front face, lit through the wavy
+    // surface (a chain of one refraction), and the floor seen directly, lit through the water (two).
+    let scene = water_tank_under_a_large_light(16);
+    let a = batch_stats(&scene, &bdpt(3), 16, 160, 45);
+    let b = batch_stats(&scene, &pt(3, ManifoldSettings::on()), 16, 40, 46);
+    let what = "pt + manifold vs bdpt, water-tank, 400 mm light";
+    assert_same_mean(what, mean_luminance(&a), mean_luminance(&b), ALPHA);
+    assert_agree(what, &a.blocks(2), &b.blocks(2), ALPHA);
 }
 
 /// `point-caustic` with its point light replaced by a square area light of half size `half` and

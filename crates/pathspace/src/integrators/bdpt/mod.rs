@@ -20,6 +20,7 @@
 //! which selective Metropolisation's BDPT base pass splits between itself and the chains.
 
 mod connect;
+mod contribution;
 mod cut;
 mod manifold;
 pub mod mis;
@@ -30,6 +31,7 @@ mod walk;
 mod worker;
 
 pub use connect::{connect, Connection};
+pub use contribution::{strategy_count, PathContribution, StrategyRecord};
 pub use cut::{Cut, StrategyValue};
 pub use manifold::{ManifoldBdpt, ManifoldClass};
 pub use mis::mis_weight;
@@ -38,6 +40,5 @@ pub use strategies::{render_strategy_images, strategy_list, StrategyImages};
 pub use vertex::{Vertex, VertexKind};
 pub use walk::{camera_subpath, light_subpath, random_walk};
 pub use worker::{
-    evaluate_full, evaluate_full_from, evaluate_full_outside, evaluate_strategy, evaluate_strategy_outside,
-    strategy_count, Bdpt, PathContribution, StrategyRecord,
+    evaluate_full, evaluate_full_from, evaluate_full_outside, evaluate_strategy, evaluate_strategy_outside, Bdpt,
 };

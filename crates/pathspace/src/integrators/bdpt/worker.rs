@@ -4,7 +4,8 @@
 use super::connect::{backs, connect_in, Back, Subpaths};
 use super::manifold::{camera_estimates, in_class, longest_chain, Class};
 use super::{camera_subpath, connect, light_subpath, BdptSettings, Cut, StrategyValue, Vertex};
-use crate::color::{luminance, Rgb};
+use super::{strategy_count, PathContribution, StrategyRecord};
+use crate::color::Rgb;
 use crate::integrators::manifold::ManifoldSettings;
 use crate::integrators::{has_specular_prefix, is_specular, PathClass, PixelEstimator, RayStats, SampleOutput};
 use crate::sampling::{Sampler, Stream};
@@ -16,52 +17,6 @@ use glam::Vec2;
 pub struct Bdpt {
     /// Settings.
     pub settings: BdptSettings,
-}
-
-/// One strategy's result on one sample, for the per-strategy debug images. With manifold sampling
-/// ([`ManifoldBdpt`](super::ManifoldBdpt)), s = t = 0 (no strategy of BDPT's) carries the manifold
-/// estimate, of weight 1.
-#[derive(Clone, Copy, Debug)]
-pub struct StrategyRecord {
-    /// Light vertices.
-    pub s: usize,
-    /// Camera vertices.
-    pub t: usize,
-    /// Where it lands.
-    pub raster: Vec2,
-    /// Unweighted contribution.
-    pub l: Rgb,
-    /// MIS weight.
-    pub weight: f32,
-}
-
-/// The value of a path evaluated from a sample stream: where its light lands and the scalar that a
-/// Metropolis chain targets.
-#[derive(Clone, Debug, Default)]
-pub struct PathContribution {
-    /// Contributions to raster positions.
-    pub splats: Vec<(Vec2, Rgb)>,
-    /// Luminance of the sum of the splats.
-    pub contribution: f32,
-    /// Rays traced.
-    pub rays: RayStats,
-}
-
-impl PathContribution {
-    fn finish(mut self) -> Self {
-        let sum = self.splats.iter().fold(Rgb::ZERO, |a, (_, v)| a + *v);
-        self.contribution = luminance(sum);
-        self
-    }
-}
-
-/// Number of strategies (s, t) with t >= 1 for paths of `depth` scattering events.
-pub fn strategy_count(depth: u32) -> u32 {
-    if depth == 0 {
-        1
-    } else {
-        depth + 2
-    }
 }
 
 /// Scratch space of one sample.

@@ -4,7 +4,7 @@
 //! option (`--mlt-target`).
 
 use pathspace::integrators::bdpt::{Bdpt, BdptSettings, ManifoldBdpt};
-use pathspace::integrators::manifold::ManifoldSettings;
+use pathspace::integrators::manifold::{ManifoldMode, ManifoldSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{render_passes, PassOutcome, PassPlan, PixelEstimator, Progress};
 use pathspace::scene::Scene;
@@ -47,6 +47,29 @@ impl Integrator {
             Integrator::Pt => (200, 60, 40),
             Integrator::Bdpt => (40, 100, 200),
             Integrator::Mlt => (30, 150, 60),
+        }
+    }
+
+    /// Manifold sampling for this integrator under `mode`, for every command (`render`, `trade`). The path tracer and BDPT resolve Auto for the
+    /// scene ([`ManifoldSettings::resolve`]). For `mlt` Auto takes the small area lights Auto picks but
+    /// leaves point and spot lights to the chains: measured at equal work (single thread, about 20-30 s
+    /// per render, seeds 0 and 1, relative MSE against `scenes/refs`), on point-caustic the chains
+    /// alone gave 0.0042/0.0008 against 0.014/0.015 with the class in chains of its own and 6.2/1.0
+    /// with it in the direct pass, while on pool the direct pass gave 0.023/0.022 against 0.077/0.047
+    /// without the class (and 0.10/0.12 in chains), and on water-tank it avoids the chains' rare
+    /// unconnectable paths (relative MSE 1.07 at one seed without it); see
+    /// `metropolis::render::manifold` for every figure.
+    pub fn manifold_settings(self, mode: ManifoldMode, scene: &Scene) -> ManifoldSettings {
+        match (self, mode) {
+            (Integrator::Mlt, ManifoldMode::Auto) => {
+                let s = ManifoldSettings { delta_lights: false, ..ManifoldSettings::auto() };
+                if (0..scene.lights.len()).any(|i| s.covers(scene, i)) {
+                    s
+                } else {
+                    ManifoldSettings::off()
+                }
+            }
+            _ => ManifoldSettings::resolve(mode, scene),
         }
     }
 

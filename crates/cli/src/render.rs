@@ -268,7 +268,7 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
         settings.seed = s;
     }
     settings.manifold = manifold_mode(a, settings.manifold);
-    let manifold = resolve_manifold(a.integrator, settings.manifold, &scene);
+    let manifold = a.integrator.manifold_settings(settings.manifold, &scene);
     let spp = if a.time.is_some() { None } else { Some(a.spp.unwrap_or(settings.spp)) };
     let time = a.time.map(Duration::from_secs_f64);
     let (w, h) = (scene.camera.width, scene.camera.height);
@@ -297,29 +297,6 @@ fn setup(a: &RenderArgs) -> Result<Setup> {
         None
     };
     Ok(Setup { scene, settings, manifold, spp, time, print, ckpt_path, resumed })
-}
-
-/// Manifold sampling for `integrator` under `mode`. The path tracer and BDPT resolve Auto for the
-/// scene ([`ManifoldSettings::resolve`]). For `mlt` Auto takes the small area lights Auto picks but
-/// leaves point and spot lights to the chains: measured at equal work (single thread, about 20-30 s
-/// per render, seeds 0 and 1, relative MSE against `scenes/refs`), on point-caustic the chains
-/// alone gave 0.0042/0.0008 against 0.014/0.015 with the class in chains of its own and 6.2/1.0
-/// with it in the direct pass, while on pool the direct pass gave 0.023/0.022 against 0.077/0.047
-/// without the class (and 0.10/0.12 in chains), and on water-tank it avoids the chains' rare
-/// unconnectable paths (relative MSE 1.07 at one seed without it); see
-/// `metropolis::render::manifold` for every figure.
-fn resolve_manifold(integrator: Integrator, mode: ManifoldMode, scene: &Scene) -> ManifoldSettings {
-    match (integrator, mode) {
-        (Integrator::Mlt, ManifoldMode::Auto) => {
-            let s = ManifoldSettings { delta_lights: false, ..ManifoldSettings::auto() };
-            if (0..scene.lights.len()).any(|i| s.covers(scene, i)) {
-                s
-            } else {
-                ManifoldSettings::off()
-            }
-        }
-        _ => ManifoldSettings::resolve(mode, scene),
-    }
 }
 
 /// The scene's `render.manifold` with the command line's override: `--manifold` On, `--no-manifold`
@@ -432,10 +409,10 @@ mod tests {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
         let load = |name: &str| load_scene_with(&root.join(name), &LoadOptions::default()).unwrap();
         let (point, pool) = (load("point-caustic.ron"), load("pool.ron"));
-        assert!(!resolve_manifold(Integrator::Mlt, ManifoldMode::Auto, &point).enabled);
-        assert!(resolve_manifold(Integrator::Pt, ManifoldMode::Auto, &point).covers(&point, 0));
-        assert!(resolve_manifold(Integrator::Mlt, ManifoldMode::On, &point).covers(&point, 0));
-        let m = resolve_manifold(Integrator::Mlt, ManifoldMode::Auto, &pool);
+        assert!(!Integrator::Mlt.manifold_settings(ManifoldMode::Auto, &point).enabled);
+        assert!(Integrator::Pt.manifold_settings(ManifoldMode::Auto, &point).covers(&point, 0));
+        assert!(Integrator::Mlt.manifold_settings(ManifoldMode::On, &point).covers(&point, 0));
+        let m = Integrator::Mlt.manifold_settings(ManifoldMode::Auto, &pool);
         assert!(m.enabled && (0..pool.lights.len()).any(|i| m.covers(&pool, i)));
         assert_eq!(m, ManifoldSettings { delta_lights: false, ..ManifoldSettings::auto() });
     }

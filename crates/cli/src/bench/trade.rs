@@ -58,7 +58,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 5)]
     pub seeds: u32,
     /// Integrators, comma-separated: pt, bdpt, mlt, each with specular manifold sampling as the
-    /// scene's render.manifold says (Auto by default, which is off for mlt, as in `caustic render`),
+    /// scene's render.manifold says (Auto by default, resolved as `caustic render` resolves it),
     /// or with `-manifold` (On) or `-nomanifold` (Off) appended, e.g. `pt,bdpt,bdpt-nomanifold`.
     #[arg(long, default_value = "pt,bdpt,mlt")]
     pub integrators: String,

@@ -1,7 +1,8 @@
 //! What `caustic trade run --integrators` compares: an integrator kind (pt, bdpt, mlt) with the
 //! specular manifold sampling switch it runs under. `pt`, `bdpt` and `mlt` run as the scene's
 //! `render.manifold` says, resolved as `caustic render` resolves it (Auto by default: on for the
-//! path tracer and BDPT where Auto picks a light, off for mlt); a suffix overrides the scene:
+//! path tracer and BDPT where Auto picks a light; for mlt only where it picks a small area light,
+//! point and spot lights being left to the chains); a suffix overrides the scene:
 //! `-manifold` is `render.manifold: On` (`caustic render --manifold`), `-nomanifold` is Off
 //! (`--no-manifold`). So `--integrators pt,bdpt,bdpt-nomanifold` measures the path tracer and BDPT
 //! with manifold sampling beside BDPT without it. The name is the one in the CSVs, file names,
@@ -90,13 +91,10 @@ impl Variant {
         }
     }
 
-    /// The manifold settings this variant renders `scene` with, as `caustic render` resolves them:
-    /// [`ManifoldSettings::resolve`], except that Auto is off for mlt.
+    /// The manifold settings this variant renders `scene` with, resolved as `caustic render`
+    /// resolves them ([`Integrator::manifold_settings`]).
     pub fn settings(self, scene: &Scene) -> ManifoldSettings {
-        match (self.integrator, self.mode(scene)) {
-            (Integrator::Mlt, ManifoldMode::Auto) => ManifoldSettings::off(),
-            (_, mode) => ManifoldSettings::resolve(mode, scene),
-        }
+        self.integrator.manifold_settings(self.mode(scene), scene)
     }
 
     /// Renders `scene` with the pixel estimator of `pt` or `bdpt` (paths as long as the scene's
@@ -173,5 +171,12 @@ mod tests {
         let on = |name: &str| name.parse::<Variant>().unwrap().settings(&scene).enabled;
         assert!(on("pt") && on("bdpt") && on("pt-manifold") && on("mlt-manifold"));
         assert!(!on("mlt") && !on("pt-nomanifold") && !on("bdpt-nomanifold") && !on("mlt-nomanifold"));
+        // pool's light is a small area light: Auto takes it for mlt too, as `caustic render` does.
+        let pool = pathspace::scene::load_scene(&root.join("scenes/pool.ron")).unwrap();
+        for name in ["pt", "bdpt", "mlt"] {
+            let v: Variant = name.parse().unwrap();
+            assert_eq!(v.settings(&pool), v.integrator.manifold_settings(ManifoldMode::Auto, &pool), "{name}");
+            assert!(v.settings(&pool).enabled, "{name}");
+        }
     }
 }

@@ -34,6 +34,7 @@
 //! stream drives a camera subpath with the manifold estimate at its non-specular vertices, and the
 //! sample is the sum of both.
 
+use crate::profile::{RegionLog, Work};
 use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
@@ -42,6 +43,7 @@ use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
 use pathspace::sampling::{pixel_seed, IndependentSampler, SeedDomain};
 use pathspace::scene::Scene;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Shortest path, in scattering events, that the chains carry: every shorter path has a specular
@@ -142,44 +144,46 @@ impl DirectPass {
         }
         let est = direct_estimator(self.max_depth);
         let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
-        let (first, count) = (self.spp, target - self.spp);
-        let (w, h, seed) = (self.sums.width(), self.sums.height(), self.seed);
-        let (step, step_squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
-        let rays = run_bands(w, h, count, progress, |y0, y1| {
-            let mut rays = RayStats::default();
-            let mut out = SampleOutput::default();
-            for y in y0..y1 {
-                for x in 0..w {
-                    let pixel = y as u64 * w as u64 + x as u64;
-                    let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                    for k in first..target {
-                        let mut sampler = IndependentSampler::new(pixel_seed(seed, SeedDomain::DirectPass, pixel, k));
-                        out.value = Rgb::ZERO;
-                        out.rays = RayStats::default();
-                        out.splats.clear();
-                        est.estimate(scene, x, y, &mut sampler, &mut out);
-                        if let Some(class) = &class {
-                            let direct = out.value;
-                            class.estimate(scene, x, y, &mut sampler, &mut out);
-                            out.value += direct;
-                        }
-                        rays += out.rays;
-                        step.add(centre, out.value);
-                        step_squares.add(centre, out.value * out.value * SQUARE_SCALE);
-                    }
-                }
-            }
-            rays
+        let (w, h) = (self.sums.width(), self.sums.height());
+        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target };
+        let (sums, squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
+        let rays = run_bands(w, h, target - self.spp, progress, |y0, y1| {
+            step.rows(&est, class.as_ref(), y0..y1, [&sums, &squares])
         })?;
-        self.sums.merge(&step);
-        self.squares.merge(&step_squares);
+        self.sums.merge(&sums);
+        self.squares.merge(&squares);
+        Some(self.finish(target, rays))
+    }
+
+    /// [`advance_to`](Self::advance_to) without cancelling, each row a task of `log`, the samples
+    /// added straight into the pass's exact sums (so no step buffers to make and merge). Meant to
+    /// run beside other parallel work: the rows are tasks of the current rayon pool.
+    pub fn advance_logged(&mut self, scene: &Scene, target: u32, log: &RegionLog) -> RayStats {
+        if target <= self.spp {
+            return RayStats::default();
+        }
+        let est = direct_estimator(self.max_depth);
+        let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
+        let (w, h) = (self.sums.width(), self.sums.height());
+        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target };
+        let sums = [&self.sums, &self.squares];
+        let rays = (0..h)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|y| log.task(Work::Direct, || step.rows(&est, class.as_ref(), y..y + 1, sums)))
+            .collect();
+        self.finish(target, rays)
+    }
+
+    /// Ends a step to `target` samples per pixel whose rows traced `rays`.
+    fn finish(&mut self, target: u32, rays: Vec<RayStats>) -> RayStats {
         self.spp = target;
         let rays = rays.into_iter().fold(RayStats::default(), |mut a, b| {
             a += b;
             a
         });
         self.counters += rays.manifold;
-        Some(rays)
+        rays
     }
 
     /// The calibrated image (black before the first sample).
@@ -211,6 +215,52 @@ impl DirectPass {
     /// Non-finite samples dropped so far.
     pub fn dropped(&self) -> u64 {
         self.sums.dropped()
+    }
+}
+
+/// One step of the direct pass: samples `samples` of every pixel of a `width`-pixel-wide image.
+struct Samples<'a> {
+    scene: &'a Scene,
+    seed: u64,
+    width: u32,
+    samples: std::ops::Range<u32>,
+}
+
+impl Samples<'_> {
+    /// The step's samples of rows `rows`, added to `[sums, squares]` (the squares times
+    /// [`SQUARE_SCALE`]); the rays traced.
+    fn rows(
+        &self,
+        est: &PathTracer,
+        class: Option<&impl PixelEstimator>,
+        rows: std::ops::Range<u32>,
+        [sums, squares]: [&SplatSums; 2],
+    ) -> RayStats {
+        let (scene, w) = (self.scene, self.width);
+        let mut rays = RayStats::default();
+        let mut out = SampleOutput::default();
+        for y in rows {
+            for x in 0..w {
+                let pixel = y as u64 * w as u64 + x as u64;
+                let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                for k in self.samples.clone() {
+                    let mut sampler = IndependentSampler::new(pixel_seed(self.seed, SeedDomain::DirectPass, pixel, k));
+                    out.value = Rgb::ZERO;
+                    out.rays = RayStats::default();
+                    out.splats.clear();
+                    est.estimate(scene, x, y, &mut sampler, &mut out);
+                    if let Some(class) = class {
+                        let direct = out.value;
+                        class.estimate(scene, x, y, &mut sampler, &mut out);
+                        out.value += direct;
+                    }
+                    rays += out.rays;
+                    sums.add(centre, out.value);
+                    squares.add(centre, out.value * out.value * SQUARE_SCALE);
+                }
+            }
+        }
+        rays
     }
 }
 
@@ -305,6 +355,13 @@ mod tests {
         }
         assert_eq!(one.sums(), steps.sums());
         assert_eq!(one.image(), steps.image());
+        let mut logged = DirectPass::new(&scene, 5, 4);
+        let log = RegionLog::new();
+        for t in [3, 12] {
+            logged.advance_logged(&scene, t, &log);
+        }
+        assert_eq!((logged.sums(), logged.spp()), (one.sums(), 12));
+        assert_eq!(logged.std_error(), one.std_error());
         assert!(one.image().iter().any(|p| *p != Rgb::ZERO));
     }
 }

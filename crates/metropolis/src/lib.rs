@@ -33,6 +33,7 @@ mod error;
 mod mutation;
 pub mod normalisation;
 mod primary_sample;
+pub mod profile;
 pub mod render;
 mod run;
 mod seeds;
@@ -52,7 +53,7 @@ pub use primary_sample::{Coordinate, PrimarySample, SampleSnapshot, SampleState,
 pub use render::{render_targets, MltTarget, RenderTarget};
 pub use run::{
     calibration_scale, chains_per_target, lost_share, mutations_for_chain, run_chains, start_sharing, ChainSet,
-    ChainsResult,
+    ChainsResult, RoundCounts,
 };
 pub use settings::{Estimator, ManifoldPass, MltSettings};
 pub use splat_sums::{FixedSums, SplatSums, FRAC_BITS};

@@ -210,12 +210,23 @@ impl Normalisation {
     /// `whole_mutations(t)`, times the whole's mutations `whole_total` over the part's (how the chain
     /// groups' images are compared).
     pub fn part_image(&self, part: &TargetSums, whole_mutations: impl Fn(usize) -> u64, whole_total: u64) -> Vec<Rgb> {
+        part.image(self.part_scales(part, whole_mutations, whole_total))
+    }
+
+    /// The factors of each target's chain and large-step sums in [`part_image`](Self::part_image),
+    /// for [`TargetSums::image`] or [`TargetSums::for_each_pixel`].
+    pub fn part_scales<'s>(
+        &'s self,
+        part: &TargetSums,
+        whole_mutations: impl Fn(usize) -> u64 + 's,
+        whole_total: u64,
+    ) -> impl Fn(usize) -> (f64, f64) + 's {
         let pixels = part.width() as u64 * part.height() as u64;
         let mp = part.mutations();
         let extra = if mp > 0 { whole_total as f64 / mp as f64 } else { 0.0 };
-        part.image(|t| {
+        move |t| {
             let (k, kl) = self.scales(t, pixels, whole_mutations(t));
             (extra * k, extra * kl)
-        })
+        }
     }
 }

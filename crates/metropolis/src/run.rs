@@ -16,6 +16,7 @@ use crate::bootstrap::Bootstrap;
 use crate::chain::{Chain, ChainStats};
 use crate::error::MltError;
 use crate::normalisation::{Normalisation, Prior};
+use crate::profile::{RegionLog, Work};
 use crate::settings::MltSettings;
 use crate::target::Target;
 use crate::target_sums::{LargeSteps, TargetSums};
@@ -93,6 +94,19 @@ pub struct ChainSet {
     chains: Vec<Chain>,
     /// Each target's bootstrap b_d: the fixed normalisation of Kelemen's weights.
     normalisers: Vec<f64>,
+    /// The splat sums of the last [`run_round`](ChainSet::run_round), kept for the next round once
+    /// drained.
+    round: Option<TargetSums>,
+}
+
+/// What one [`ChainSet::run_round`] did besides its splat sums: each chain's counts (in chain
+/// order) and the mutations run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RoundCounts {
+    /// (chain index, counts of this round).
+    pub stats: Vec<(usize, ChainStats)>,
+    /// Mutations run.
+    pub mutations: u64,
 }
 
 /// Each target's bootstrap b_d as the normalisation computes it (sum over samples), for Kelemen's
@@ -135,6 +149,17 @@ impl ChainSet {
         settings: &MltSettings,
         range: Range<usize>,
     ) -> Result<Self, MltError> {
+        Self::start_logged(targets, bootstrap, settings, range, &RegionLog::new())
+    }
+
+    /// [`start`](Self::start), each chain's start a task of `log`.
+    pub fn start_logged<T: Target>(
+        targets: &[T],
+        bootstrap: &Bootstrap,
+        settings: &MltSettings,
+        range: Range<usize>,
+        log: &RegionLog,
+    ) -> Result<Self, MltError> {
         settings.validate()?;
         if range.start > range.end || range.end > settings.chains {
             return Err(MltError::ChainRange { start: range.start, end: range.end, chains: settings.chains });
@@ -142,9 +167,9 @@ impl ChainSet {
         let chains = range
             .clone()
             .into_par_iter()
-            .map(|i| Chain::start(targets, bootstrap, settings, i))
+            .map(|i| log.task(Work::Start, || Chain::start(targets, bootstrap, settings, i)))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { range, chains, normalisers: normalisers(bootstrap) })
+        Ok(Self { range, chains, normalisers: normalisers(bootstrap), round: None })
     }
 
     /// Chains `range` restored from their states (e.g. from a checkpoint), which must be those
@@ -160,7 +185,7 @@ impl ChainSet {
         if range.end > settings.chains || !in_order || chains.iter().any(|c| c.target() >= bootstrap.targets) {
             return Err(MltError::ChainRange { start: range.start, end: range.end, chains: settings.chains });
         }
-        Ok(Self { range, chains, normalisers: normalisers(bootstrap) })
+        Ok(Self { range, chains, normalisers: normalisers(bootstrap), round: None })
     }
 
     /// The chain indices held.
@@ -196,30 +221,38 @@ impl ChainSet {
         width: u32,
         height: u32,
     ) -> ChainsResult {
+        let counts = self.run_round(targets, settings, mutations, (width, height), &RegionLog::new());
+        let sums = self.round.take().expect("a round ran");
+        ChainsResult { sums, stats: counts.stats, mutations: counts.mutations }
+    }
+
+    /// One round as [`run_counts`](Self::run_counts), each chain's part a task of `log`, with its
+    /// splat sums added to those the set holds ([`round_sums`](Self::round_sums)) until
+    /// [`drain_round`](Self::drain_round) moves them elsewhere: the buffers are kept from round to
+    /// round rather than made anew.
+    pub fn run_round<T: Target>(
+        &mut self,
+        targets: &[T],
+        settings: &MltSettings,
+        mutations: impl Fn(usize) -> u64 + Sync,
+        (width, height): (u32, u32),
+        log: &RegionLog,
+    ) -> RoundCounts {
         let kelemen = settings.kelemen_weights;
-        let sums = TargetSums::with_targets(width, height, self.chains.iter().map(|c| c.target()), kelemen);
+        let fits = |s: &TargetSums| (s.width(), s.height()) == (width, height);
+        let sums = match self.round.take().filter(fits) {
+            Some(s) => s,
+            None => TargetSums::with_targets(width, height, self.chains.iter().map(|c| c.target()), kelemen),
+        };
+        let normalisers = &self.normalisers;
         let per_chain = self
             .chains
             .par_iter_mut()
             .with_max_len(1)
             .map(|chain| {
-                let n = mutations(chain.index());
-                let before = chain.stats;
-                let (t, mut large) = (chain.target(), LargeSteps::default());
-                let b = kelemen.then(|| self.normalisers[t]);
-                let mut splat = |p, v, is_large: bool| {
-                    if is_large {
-                        sums.add_large(t, p, v)
-                    } else {
-                        sums.add(t, p, v)
-                    }
-                };
-                for _ in 0..n {
-                    if let Some(f) = chain.step_weighted(&targets[t], settings, b, &mut splat) {
-                        large.push(f);
-                    }
-                }
-                (chain.index(), chain.stats.since(&before), n, (t, large))
+                log.task(Work::Chains, || {
+                    run_chain(chain, targets, settings, &sums, mutations(chain.index()), normalisers)
+                })
             })
             .collect::<Vec<_>>();
         let mut sums = sums;
@@ -228,9 +261,50 @@ impl ChainSet {
             layer.mutations += n;
             layer.large.merge(large);
         }
+        self.round = Some(sums);
         let mutations = per_chain.iter().map(|s| s.2).sum();
-        ChainsResult { sums, stats: per_chain.into_iter().map(|(i, s, _, _)| (i, s)).collect(), mutations }
+        RoundCounts { stats: per_chain.into_iter().map(|(i, s, _, _)| (i, s)).collect(), mutations }
     }
+
+    /// The splat sums of the [`run_round`](Self::run_round)s since the last drain.
+    pub fn round_sums(&self) -> Option<&TargetSums> {
+        self.round.as_ref()
+    }
+
+    /// Adds the held splat sums into `total` and zeroes them for the next round.
+    pub fn drain_round(&mut self, total: &mut TargetSums) {
+        if let Some(r) = &mut self.round {
+            r.drain_into(total);
+        }
+    }
+}
+
+/// Chain `chain`'s `n` mutations of a round, splatting into `sums`: its index, counts of the
+/// round, mutations, and its target with the round's large steps.
+fn run_chain<T: Target>(
+    chain: &mut Chain,
+    targets: &[T],
+    settings: &MltSettings,
+    sums: &TargetSums,
+    n: u64,
+    normalisers: &[f64],
+) -> (usize, ChainStats, u64, (usize, LargeSteps)) {
+    let before = chain.stats;
+    let (t, mut large) = (chain.target(), LargeSteps::default());
+    let b = settings.kelemen_weights.then(|| normalisers[t]);
+    let mut splat = |p, v, is_large: bool| {
+        if is_large {
+            sums.add_large(t, p, v)
+        } else {
+            sums.add(t, p, v)
+        }
+    };
+    for _ in 0..n {
+        if let Some(f) = chain.step_weighted(&targets[t], settings, b, &mut splat) {
+            large.push(f);
+        }
+    }
+    (chain.index(), chain.stats.since(&before), n, (t, large))
 }
 
 /// Starts chains `range` and runs one round of `total_mutations` (the whole render's total, split

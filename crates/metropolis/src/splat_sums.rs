@@ -169,15 +169,32 @@ impl SplatSums {
         self.dropped.fetch_add(other.dropped(), Ordering::Relaxed);
     }
 
+    /// Adds `other` into these and leaves it zero (exact, as [`merge`](Self::merge), without the
+    /// atomic adds: both are held exclusively).
+    pub fn absorb(&mut self, other: &mut SplatSums) {
+        assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
+        for (a, b) in self.words.chunks_exact_mut(2).zip(other.words.chunks_exact_mut(2)) {
+            let v = (*b[0].get_mut() as u128 | (*b[1].get_mut() as u128) << 64) as i128;
+            if v != 0 {
+                let sum = (*a[0].get_mut() as u128 | (*a[1].get_mut() as u128) << 64) as i128;
+                let bits = sum.wrapping_add(v) as u128;
+                (*a[0].get_mut(), *a[1].get_mut()) = (bits as u64, (bits >> 64) as u64);
+                (*b[0].get_mut(), *b[1].get_mut()) = (0, 0);
+            }
+        }
+        *self.dropped.get_mut() += std::mem::take(other.dropped.get_mut());
+    }
+
+    /// Pixel `p`'s sums (row-major index) in f64, each rounded once from the exact value.
+    pub fn pixel_sum(&self, p: usize) -> DVec3 {
+        let scale = 2f64.powi(-FRAC_BITS);
+        let c = |k: usize| self.word(p * 6 + 2 * k) as f64 * scale;
+        DVec3::new(c(0), c(1), c(2))
+    }
+
     /// Per-pixel sums in f64 (each rounded once from the exact value), row-major.
     pub fn sums(&self) -> Vec<DVec3> {
-        let scale = 2f64.powi(-FRAC_BITS);
-        (0..self.words.len() / 6)
-            .map(|p| {
-                let c = |k: usize| self.word(p * 6 + 2 * k) as f64 * scale;
-                DVec3::new(c(0), c(1), c(2))
-            })
-            .collect()
+        (0..self.words.len() / 6).map(|p| self.pixel_sum(p)).collect()
     }
 
     /// The sums times `scale`, as an image (row-major).
@@ -237,5 +254,13 @@ mod tests {
         assert_eq!(forward.sums()[0], s);
         forward.merge(&backward);
         assert_eq!(forward.fixed(0, 0, 0), 2 * exact);
+        // Absorbing adds exactly as merging does and empties the other sums.
+        let (mut merged, mut absorbed, mut other) = (forward.clone(), forward.clone(), backward.clone());
+        other.add(Vec2::new(1.5, 0.5), Rgb::new(-1e-9, 2.0, 3.0));
+        other.add(Vec2::new(1.5, 0.5), Rgb::new(f32::NAN, 0.0, 0.0));
+        merged.merge(&other);
+        absorbed.absorb(&mut other);
+        assert!(absorbed == merged && other == SplatSums::new(2, 1));
+        assert_eq!(absorbed.pixel_sum(1), absorbed.sums()[1]);
     }
 }

@@ -247,18 +247,45 @@ impl TargetSums {
     /// times its large-step sums (row-major), formed in f64 target by target in index order, so
     /// equal layers give equal images bit for bit.
     pub fn image(&self, scale: impl Fn(usize) -> (f64, f64)) -> Vec<Rgb> {
-        let mut acc = vec![DVec3::ZERO; self.width as usize * self.height as usize];
+        let mut image = Vec::with_capacity(self.width as usize * self.height as usize);
+        self.for_each_pixel(scale, |p| image.push(p));
+        image
+    }
+
+    /// Calls `f` with each pixel of [`image`](Self::image)`(scale)` in row-major order, bit for bit
+    /// the same values, without forming the image or per-layer buffers.
+    pub fn for_each_pixel(&self, scale: impl Fn(usize) -> (f64, f64), mut f: impl FnMut(Rgb)) {
+        let mut parts: Vec<(&SplatSums, f64)> = Vec::new();
         for (&t, l) in &self.layers {
             let (k, kl) = scale(t);
             for (sums, k) in [(Some(&l.sums), k), (l.large_sums.as_ref(), kl)] {
                 if let (Some(sums), true) = (sums, k != 0.0) {
-                    for (a, s) in acc.iter_mut().zip(sums.sums()) {
-                        *a += s * k;
-                    }
+                    parts.push((sums, k));
                 }
             }
         }
-        acc.into_iter().map(|v| v.as_vec3()).collect()
+        for p in 0..self.width as usize * self.height as usize {
+            let mut a = DVec3::ZERO;
+            for (sums, k) in &parts {
+                a += sums.pixel_sum(p) * *k;
+            }
+            f(a.as_vec3());
+        }
+    }
+
+    /// Adds these layers into `total` (as [`merge`](Self::merge) would) and leaves them zero, with
+    /// no mutations and no large steps, ready for the next round of the same chains.
+    pub fn drain_into(&mut self, total: &mut TargetSums) {
+        assert_eq!((self.width, self.height), (total.width, total.height), "sums of different sizes");
+        for (&t, l) in &mut self.layers {
+            let into = total.layer_mut(t);
+            into.sums.absorb(&mut l.sums);
+            into.mutations += std::mem::take(&mut l.mutations);
+            into.large.merge(&std::mem::take(&mut l.large));
+            if let Some(ls) = &mut l.large_sums {
+                into.large_sums.get_or_insert_with(|| SplatSums::new(ls.width(), ls.height())).absorb(ls);
+            }
+        }
     }
 }
 
@@ -307,5 +334,11 @@ mod tests {
         let img = a.image(|t| if t == 1 { (10.0, 7.0) } else { (0.5, 0.25) });
         assert_eq!(img, vec![Rgb::splat(11.0), Rgb::splat(1.5)]);
         assert_eq!(a.sums()[1], DVec3::splat(3.0));
+        // Draining adds as merging does and leaves zero layers of the same targets.
+        let (mut merged, mut drained, mut round) = (a.clone(), a.clone(), b.clone());
+        merged.merge(&b);
+        round.drain_into(&mut drained);
+        assert_eq!(drained, merged);
+        assert_eq!(round, TargetSums::with_targets(2, 1, [3], true));
     }
 }

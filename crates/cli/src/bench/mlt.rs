@@ -8,7 +8,8 @@ use pathspace::scene::Scene;
 use std::time::Instant;
 
 /// What [`mlt_for`] gives: the calibrated image, the mutations run, the acceptance counts, the
-/// bootstrap time and the dropped splats and samples.
+/// times of the bootstrap, the chains' start and the rounds, the dropped splats and samples, and
+/// the session's time profile.
 pub struct MltRun {
     /// Calibrated image (chains plus direct pass).
     pub image: Vec<pathspace::color::Rgb>,
@@ -18,8 +19,16 @@ pub struct MltRun {
     pub stats: ChainStats,
     /// Seconds of the bootstrap.
     pub bootstrap_seconds: f64,
+    /// Seconds of the chains' start from the bootstrap.
+    pub start_seconds: f64,
+    /// Seconds of the rounds: the chains' mutations with the direct pass running beside them.
+    pub rounds_seconds: f64,
+    /// The process's CPU seconds in the rounds (every thread's, idle spinning included).
+    pub rounds_cpu_seconds: f64,
     /// Non-finite splats and direct samples dropped.
     pub dropped: u64,
+    /// Where the session's time went across threads.
+    pub profile: metropolis::profile::RunProfile,
 }
 
 /// Metropolis on `scene` (its max depth) with `target` and `settings`, unsharded, to `budget`: a
@@ -47,14 +56,22 @@ pub fn mlt_with_manifold(
         Budget::Time(d) => Budget::Time(d.saturating_sub(boot)),
         b => b,
     };
+    let t = Instant::now();
     session.start(budget, None)?;
+    let start = t.elapsed();
+    let (t, cpu) = (Instant::now(), super::cpu_time::CpuClock::start());
     let Ok(()) = session.run(&mut Unobserved);
+    let (rounds, rounds_cpu) = (t.elapsed(), cpu.seconds());
     let total = session.chains_result();
     Ok(MltRun {
         image: session.image(),
         mutations: total.mutations,
         stats: total.total_stats(),
         bootstrap_seconds: boot.as_secs_f64(),
+        start_seconds: start.as_secs_f64(),
+        rounds_seconds: rounds.as_secs_f64(),
+        rounds_cpu_seconds: rounds_cpu,
         dropped: total.sums.dropped() + session.direct().dropped(),
+        profile: session.profile().clone(),
     })
 }

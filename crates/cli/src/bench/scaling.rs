@@ -34,7 +34,6 @@ use pathspace::materials::{Diffuse, Material};
 use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// Options of `caustic bench scaling`.
 #[derive(clap::Args, Debug, Clone)]
@@ -337,26 +336,35 @@ fn plot(path: &Path, rows: &[Row], fit: Option<(f64, f64)>, args: &ScalingArgs) 
 }
 
 /// The Metropolis chains on one and two threads: `mutations_per_pixel` mutations per pixel of
-/// `scene` with the default settings, the rate after the bootstrap and the two-thread ratio.
+/// `scene` with the default settings. The rate is the mutations over the wall time of the rounds,
+/// which hold the chains' mutations and the direct pass (it runs beside them); the bootstrap and
+/// the chains' start are timed apart and left out. Each run's time profile says how much of the
+/// CPU work was serial and how well the tasks filled the threads, in CPU time (independent of
+/// other load on the machine); the two-thread figure from the task costs is what two uncontended
+/// cores would give.
 pub fn mlt_threads(scene: &Scene, mutations_per_pixel: u64) -> anyhow::Result<()> {
     let pixels = scene.camera.width as u64 * scene.camera.height as u64;
-    println!("\nmlt: {mutations_per_pixel} mutations per pixel, default settings");
+    println!("\nmlt: {mutations_per_pixel} mutations per pixel, default settings (direct pass included)");
     let mut rates = [0.0f64; 2];
     for (i, threads) in [1, 2].into_iter().enumerate() {
         let settings = metropolis::MltSettings { seed: scene.settings.seed, mutations_per_pixel, ..Default::default() };
         let total = settings.total_mutations(pixels);
-        let t = Instant::now();
         let run = pool(threads)?.install(|| {
             super::mlt_for(scene, Budget::Mutations(total), metropolis::MltTarget::Multiplexed, settings)
         })?;
-        let chains = (t.elapsed().as_secs_f64() - run.bootstrap_seconds).max(1e-9);
-        rates[i] = run.mutations as f64 / chains;
+        rates[i] = run.mutations as f64 / run.rounds_seconds.max(1e-9);
+        let p = &run.profile;
         println!(
-            "  {threads} thread{}: {:>8.3} M mutations/s after {:.2} s of bootstrap",
+            "  {threads} thread{}: {:>8.3} M mutations/s over {:.2} s of rounds (bootstrap {:.2} s and chain start {:.3} s apart); process CPU in the rounds {:.2} s, {:.2} s of it in the profile's work",
             if threads == 1 { " " } else { "s" },
             rates[i] / 1e6,
-            run.bootstrap_seconds
+            run.rounds_seconds,
+            run.bootstrap_seconds,
+            run.start_seconds,
+            run.rounds_cpu_seconds,
+            p.work() as f64 * 1e-9
         );
+        println!("    profile: {}", p.summary());
     }
     println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
     Ok(())

@@ -45,23 +45,48 @@ impl Diagnostics {
 /// of the whole image and of its four quadrants.
 pub fn statistics(image: &[Rgb], w: usize) -> [f64; 5] {
     let w = w.max(1);
-    let h = image.len() / w;
-    let lum = pathspace::color::LUMINANCE_WEIGHTS;
-    let mut out = [0.0; 5];
-    let mut counts = [0usize; 5];
-    for (i, s) in image.iter().enumerate() {
-        let (x, y) = (i % w, i / w);
-        let v = s.as_dvec3().dot(lum);
-        let q = 1 + (x * 2 / w.max(1)) + 2 * (y * 2 / h.max(1));
-        out[0] += v;
-        counts[0] += 1;
-        out[q] += v;
-        counts[q] += 1;
+    let mut s = Statistics::new(w, image.len() / w);
+    image.iter().for_each(|&p| s.push(p));
+    s.finish()
+}
+
+/// [`statistics`] of an image handed over pixel by pixel in row-major order (the same values bit
+/// for bit), so that the image need not be formed.
+#[derive(Clone, Debug)]
+pub struct Statistics {
+    w: usize,
+    h: usize,
+    next: usize,
+    out: [f64; 5],
+    counts: [usize; 5],
+}
+
+impl Statistics {
+    /// No pixels yet of a `w` x `h` image.
+    pub fn new(w: usize, h: usize) -> Self {
+        Self { w: w.max(1), h, next: 0, out: [0.0; 5], counts: [0; 5] }
     }
-    for k in 0..5 {
-        out[k] /= counts[k].max(1) as f64;
+
+    /// The next pixel.
+    pub fn push(&mut self, s: Rgb) {
+        let (x, y) = (self.next % self.w, self.next / self.w);
+        self.next += 1;
+        let v = s.as_dvec3().dot(pathspace::color::LUMINANCE_WEIGHTS);
+        let q = 1 + (x * 2 / self.w) + 2 * (y * 2 / self.h.max(1));
+        self.out[0] += v;
+        self.counts[0] += 1;
+        self.out[q] += v;
+        self.counts[q] += 1;
     }
-    out
+
+    /// The statistics of the pixels pushed.
+    pub fn finish(self) -> [f64; 5] {
+        let mut out = self.out;
+        for (o, &n) in out.iter_mut().zip(&self.counts) {
+            *o /= n.max(1) as f64;
+        }
+        out
+    }
 }
 
 /// Gelman–Rubin R-hat of one statistic: `series[g][r]` is group g's value in round r. None with fewer

@@ -13,7 +13,7 @@
 //! budget (counted from [`Session::new`]) is spent.
 
 use super::config::SessionConfig;
-use super::diagnostics::statistics;
+use super::diagnostics::Statistics;
 use super::schedule::{Budget, Plan, PlanInput};
 use super::state::{restore, Group, SessionState};
 use super::targets::{manifold_class_target, render_targets_outside, RenderTarget};
@@ -21,10 +21,12 @@ use crate::bootstrap::Bootstrap;
 use crate::direct::{direct_spp_for, DirectPass};
 use crate::error::MltError;
 use crate::normalisation::{Normalisation, Prior};
+use crate::profile::{RegionLog, RunProfile, Work};
 use crate::run::{ChainSet, ChainsResult};
 use crate::settings::Estimator;
 use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// What a session tells its caller while it runs.
@@ -81,6 +83,7 @@ pub struct Session<'a> {
     pub(super) erpt: Option<super::erpt_run::ErptRun>,
     pub(super) selective: Option<super::selective_run::SelectiveRun>,
     pub(super) interrupted: bool,
+    pub(super) profile: RunProfile,
 }
 
 impl<'a> Session<'a> {
@@ -118,6 +121,7 @@ impl<'a> Session<'a> {
             erpt: None,
             selective,
             interrupted: false,
+            profile: RunProfile::new(),
         })
     }
 
@@ -152,14 +156,17 @@ impl<'a> Session<'a> {
         };
         let (groups, plan, round, all_mutations) = match resume {
             None => {
-                let groups = ranges
-                    .iter()
+                // Every group's chains start in one parallel region.
+                let log = RegionLog::new();
+                let groups: Vec<Result<Group, MltError>> = ranges
+                    .par_iter()
                     .map(|r| {
-                        let set = ChainSet::start(&self.targets, bootstrap, settings, r.clone())?;
+                        let set = ChainSet::start_logged(&self.targets, bootstrap, settings, r.clone(), &log)?;
                         Ok(Group { set, result: ChainsResult::new(w, h), series: Vec::new() })
                     })
-                    .collect::<Result<Vec<_>, MltError>>()?;
-                (groups, Plan::fresh(&input, 0), 0, 0)
+                    .collect();
+                self.profile.add_region(log);
+                (groups.into_iter().collect::<Result<Vec<_>, _>>()?, Plan::fresh(&input, 0), 0, 0)
             }
             Some(m) => {
                 let groups = restore(m, bootstrap, settings, &ranges)?;
@@ -212,37 +219,59 @@ impl<'a> Session<'a> {
         Ok(())
     }
 
-    /// Runs the next round of every group, then advances the direct pass to the mutations run.
+    /// Runs the next round of every group and advances the direct pass to the mutations run after
+    /// it, all in one parallel region: every chain's part of the round, each group's bookkeeping
+    /// once its chains are done (its round statistics and the merge of its sums) and the direct
+    /// pass's rows are tasks of the current rayon pool, so the one barrier is the round's end.
     pub fn run_round(&mut self) {
+        let selective_work = self.selective_work();
         let Some(c) = &mut self.chains else { return };
-        let (settings, scene) = (&self.config.settings, self.scene);
-        let (w, h) = (scene.camera.width, scene.camera.height);
-        let pixels = w as u64 * h as u64;
+        let (settings, scene, profile) = (&self.config.settings, self.scene, &mut self.profile);
+        let size = (scene.camera.width, scene.camera.height);
+        let pixels = size.0 as u64 * size.1 as u64;
         let (r, plan) = (c.round, &c.plan);
         // The round's mutations per target over this process's chains: each group's round image
         // in the convergence series is calibrated as an estimate of the whole, under the bootstrap's
         // normalisation (fixed, so the series depends on the group's own chains alone).
-        let mut per_target = vec![0u64; self.targets.len()];
-        for ch in c.groups.iter().flat_map(|g| g.set.chains()) {
-            per_target[ch.target()] += plan.chain_mutations(r, ch.index());
-        }
-        let round_total = per_target.iter().sum();
+        let per_target = profile.serial(|| {
+            let mut per_target = vec![0u64; self.targets.len()];
+            for ch in c.groups.iter().flat_map(|g| g.set.chains()) {
+                per_target[ch.target()] += plan.chain_mutations(r, ch.index());
+            }
+            per_target
+        });
+        let work = c.all_mutations + plan.round_mutations(r) + selective_work;
+        let direct_spp = self.config.runs_direct().then(|| direct_spp_for(settings.direct_ratio, work, pixels));
+        let log = RegionLog::new();
         let norm = Normalisation::bootstrap_only(&c.prior);
-        for g in &mut c.groups {
-            let res = g.set.run_counts(&self.targets, settings, |i| plan.chain_mutations(r, i), w, h);
-            let image = norm.part_image(&res.sums, |t| per_target[t], round_total);
-            g.series.push(statistics(&image, w as usize));
-            g.result.merge(&res);
-        }
+        let round = RoundContext {
+            targets: &self.targets,
+            settings,
+            plan,
+            round: r,
+            round_total: per_target.iter().sum(),
+            per_target: &per_target,
+            norm: &norm,
+            size,
+            log: &log,
+        };
+        let direct = &mut self.direct;
+        let ((), rays) = rayon::join(
+            || c.groups.par_iter_mut().for_each(|g| round.run_group(g)),
+            || direct_spp.map(|spp| direct.advance_logged(scene, spp, &log)),
+        );
+        profile.add_region(log);
+        profile.rounds += 1;
         c.all_mutations += plan.round_mutations(r);
         c.round += 1;
-        let work = self.chains.as_ref().map_or(0, |c| c.all_mutations) + self.selective_work();
-        if self.config.runs_direct() {
-            let spp = direct_spp_for(self.config.settings.direct_ratio, work, pixels);
-            if let Some(rays) = self.direct.advance_to(scene, spp, &Progress::default()) {
-                self.direct_rays += rays.extension + rays.shadow;
-            }
+        if let Some(rays) = rays {
+            self.direct_rays += rays.extension + rays.shadow;
         }
+    }
+
+    /// Where the session's time went across threads so far (the bootstrap left out).
+    pub fn profile(&self) -> &RunProfile {
+        &self.profile
     }
 
     /// Restores the direct pass from a checkpoint.
@@ -290,4 +319,39 @@ fn restore_direct(
             .with_manifold(super::manifold::direct_settings(config));
     }
     Ok(())
+}
+
+/// What every group's part of a round reads.
+struct RoundContext<'r, 'a> {
+    targets: &'r [RenderTarget<'a>],
+    settings: &'r crate::settings::MltSettings,
+    plan: &'r Plan,
+    round: u64,
+    /// The round's mutations per target, and in all, over this process's chains.
+    per_target: &'r [u64],
+    round_total: u64,
+    norm: &'r Normalisation,
+    size: (u32, u32),
+    log: &'r RegionLog,
+}
+
+impl RoundContext<'_, '_> {
+    /// Group `g`'s round: its chains' mutations (tasks of the region), then its bookkeeping (one
+    /// task): the round image's statistics for the convergence series, formed pixel by pixel, and
+    /// the round's sums moved into the group's.
+    fn run_group(&self, g: &mut Group) {
+        let (plan, r) = (self.plan, self.round);
+        let counts = g.set.run_round(self.targets, self.settings, |i| plan.chain_mutations(r, i), self.size, self.log);
+        self.log.task(Work::Bookkeeping, || {
+            if let Some(sums) = g.set.round_sums() {
+                let mut stats = Statistics::new(self.size.0 as usize, self.size.1 as usize);
+                let scales = self.norm.part_scales(sums, |t| self.per_target[t], self.round_total);
+                sums.for_each_pixel(scales, |p| stats.push(p));
+                g.series.push(stats.finish());
+            }
+            g.set.drain_round(&mut g.result.sums);
+            g.result.stats.extend(counts.stats);
+            g.result.mutations += counts.mutations;
+        });
+    }
 }

@@ -277,6 +277,15 @@ impl ChainSet {
             r.drain_into(total);
         }
     }
+
+    /// The first part of [`drain_round`](Self::drain_round) ([`TargetSums::drain_counts_into`]):
+    /// the pixels are then moved by [`TargetSums::drain_pixels_into`] on
+    /// [`round_sums`](Self::round_sums), in parallel over disjoint ranges.
+    pub fn drain_round_counts(&mut self, total: &mut TargetSums) {
+        if let Some(r) = &mut self.round {
+            r.drain_counts_into(total);
+        }
+    }
 }
 
 /// Chain `chain`'s `n` mutations of a round, splatting into `sums`: its index, counts of the

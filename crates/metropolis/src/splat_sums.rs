@@ -169,26 +169,42 @@ impl SplatSums {
         self.dropped.fetch_add(other.dropped(), Ordering::Relaxed);
     }
 
-    /// Adds `other` into these and leaves it zero (exact, as [`merge`](Self::merge), without the
-    /// atomic adds: both are held exclusively).
+    /// Adds `other` into these and leaves it zero (exact, as [`merge`](Self::merge) would).
     pub fn absorb(&mut self, other: &mut SplatSums) {
+        self.absorb_pixels(other, 0..self.words.len() / 6);
+        self.absorb_dropped(other);
+    }
+
+    /// Moves `other`'s dropped count into these sums'.
+    pub fn absorb_dropped(&mut self, other: &mut SplatSums) {
+        *self.dropped.get_mut() += std::mem::take(other.dropped.get_mut());
+    }
+
+    /// Adds pixels `pixels` (row-major indices) of `other` into these and zeroes them there; exact
+    /// as long as nothing else adds to those pixels of either meanwhile, so disjoint ranges can be
+    /// absorbed at once from many threads. The dropped count is [`absorb_dropped`](Self::absorb_dropped)'s.
+    pub fn absorb_pixels(&self, other: &SplatSums, pixels: std::ops::Range<usize>) {
         assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
-        for (a, b) in self.words.chunks_exact_mut(2).zip(other.words.chunks_exact_mut(2)) {
-            let v = (*b[0].get_mut() as u128 | (*b[1].get_mut() as u128) << 64) as i128;
+        for at in (pixels.start * 6..pixels.end * 6).step_by(2) {
+            let v = other.word(at);
             if v != 0 {
-                let sum = (*a[0].get_mut() as u128 | (*a[1].get_mut() as u128) << 64) as i128;
-                let bits = sum.wrapping_add(v) as u128;
-                (*a[0].get_mut(), *a[1].get_mut()) = (bits as u64, (bits >> 64) as u64);
-                (*b[0].get_mut(), *b[1].get_mut()) = (0, 0);
+                let bits = self.word(at).wrapping_add(v) as u128;
+                self.words[at].store(bits as u64, Ordering::Relaxed);
+                self.words[at + 1].store((bits >> 64) as u64, Ordering::Relaxed);
+                other.words[at].store(0, Ordering::Relaxed);
+                other.words[at + 1].store(0, Ordering::Relaxed);
             }
         }
-        *self.dropped.get_mut() += std::mem::take(other.dropped.get_mut());
     }
 
     /// Pixel `p`'s sums (row-major index) in f64, each rounded once from the exact value.
     pub fn pixel_sum(&self, p: usize) -> DVec3 {
         let scale = 2f64.powi(-FRAC_BITS);
-        let c = |k: usize| self.word(p * 6 + 2 * k) as f64 * scale;
+        // Zero converts to zero: skip the 128-bit conversion for the many empty pixels.
+        let c = |k: usize| match self.word(p * 6 + 2 * k) {
+            0 => 0.0,
+            v => v as f64 * scale,
+        };
         DVec3::new(c(0), c(1), c(2))
     }
 

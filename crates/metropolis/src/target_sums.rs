@@ -20,6 +20,7 @@ use glam::{DVec3, Vec2};
 use pathspace::color::Rgb;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// Fractional bits of the fixed-point sum of f.
 pub const SUM_FRAC_BITS: i32 = 64;
@@ -254,7 +255,12 @@ impl TargetSums {
 
     /// Calls `f` with each pixel of [`image`](Self::image)`(scale)` in row-major order, bit for bit
     /// the same values, without forming the image or per-layer buffers.
-    pub fn for_each_pixel(&self, scale: impl Fn(usize) -> (f64, f64), mut f: impl FnMut(Rgb)) {
+    pub fn for_each_pixel(&self, scale: impl Fn(usize) -> (f64, f64), f: impl FnMut(Rgb)) {
+        self.for_each_pixel_of(scale, 0..self.width as usize * self.height as usize, f)
+    }
+
+    /// [`for_each_pixel`](Self::for_each_pixel) over pixels `pixels` (row-major indices) alone.
+    pub fn for_each_pixel_of(&self, scale: impl Fn(usize) -> (f64, f64), pixels: Range<usize>, mut f: impl FnMut(Rgb)) {
         let mut parts: Vec<(&SplatSums, f64)> = Vec::new();
         for (&t, l) in &self.layers {
             let (k, kl) = scale(t);
@@ -264,7 +270,7 @@ impl TargetSums {
                 }
             }
         }
-        for p in 0..self.width as usize * self.height as usize {
+        for p in pixels {
             let mut a = DVec3::ZERO;
             for (sums, k) in &parts {
                 a += sums.pixel_sum(p) * *k;
@@ -276,14 +282,35 @@ impl TargetSums {
     /// Adds these layers into `total` (as [`merge`](Self::merge) would) and leaves them zero, with
     /// no mutations and no large steps, ready for the next round of the same chains.
     pub fn drain_into(&mut self, total: &mut TargetSums) {
+        self.drain_counts_into(total);
+        self.drain_pixels_into(total, 0..self.width as usize * self.height as usize);
+    }
+
+    /// The first part of [`drain_into`](Self::drain_into): gives `total` every layer of these,
+    /// and moves the mutations, large steps and dropped counts; the sums stay to be moved by
+    /// [`drain_pixels_into`](Self::drain_pixels_into).
+    pub fn drain_counts_into(&mut self, total: &mut TargetSums) {
         assert_eq!((self.width, self.height), (total.width, total.height), "sums of different sizes");
         for (&t, l) in &mut self.layers {
             let into = total.layer_mut(t);
-            into.sums.absorb(&mut l.sums);
+            into.sums.absorb_dropped(&mut l.sums);
             into.mutations += std::mem::take(&mut l.mutations);
             into.large.merge(&std::mem::take(&mut l.large));
             if let Some(ls) = &mut l.large_sums {
-                into.large_sums.get_or_insert_with(|| SplatSums::new(ls.width(), ls.height())).absorb(ls);
+                into.large_sums.get_or_insert_with(|| SplatSums::new(ls.width(), ls.height())).absorb_dropped(ls);
+            }
+        }
+    }
+
+    /// The second part of [`drain_into`](Self::drain_into), after
+    /// [`drain_counts_into`](Self::drain_counts_into): moves the sums of pixels `pixels` into
+    /// `total`. Disjoint ranges can be moved at once from many threads.
+    pub fn drain_pixels_into(&self, total: &TargetSums, pixels: Range<usize>) {
+        for (t, l) in &self.layers {
+            let into = total.layers.get(t).expect("drain_counts_into gave every layer");
+            into.sums.absorb_pixels(&l.sums, pixels.clone());
+            if let (Some(ls), Some(to)) = (&l.large_sums, &into.large_sums) {
+                to.absorb_pixels(ls, pixels.clone());
             }
         }
     }

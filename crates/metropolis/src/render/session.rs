@@ -24,6 +24,7 @@ use crate::normalisation::{Normalisation, Prior};
 use crate::profile::{RegionLog, RunProfile, Work};
 use crate::run::{ChainSet, ChainsResult};
 use crate::settings::Estimator;
+use pathspace::color::Rgb;
 use pathspace::integrators::Progress;
 use pathspace::scene::Scene;
 use rayon::prelude::*;
@@ -321,6 +322,9 @@ fn restore_direct(
     Ok(())
 }
 
+/// Rows of the image per bookkeeping task of a group's round.
+const BOOKKEEPING_ROWS: usize = 16;
+
 /// What every group's part of a round reads.
 struct RoundContext<'r, 'a> {
     targets: &'r [RenderTarget<'a>],
@@ -336,20 +340,34 @@ struct RoundContext<'r, 'a> {
 }
 
 impl RoundContext<'_, '_> {
-    /// Group `g`'s round: its chains' mutations (tasks of the region), then its bookkeeping (one
-    /// task): the round image's statistics for the convergence series, formed pixel by pixel, and
-    /// the round's sums moved into the group's.
+    /// Group `g`'s round: its chains' mutations (tasks of the region), then its bookkeeping in
+    /// tasks of [`BOOKKEEPING_ROWS`] rows each (that part of the round image, formed pixel by pixel,
+    /// and the move of those pixels' sums into the group's), and last the round image's statistics
+    /// for the convergence series, summed in pixel order (one task).
     fn run_group(&self, g: &mut Group) {
         let (plan, r) = (self.plan, self.round);
         let counts = g.set.run_round(self.targets, self.settings, |i| plan.chain_mutations(r, i), self.size, self.log);
+        let (w, h) = (self.size.0 as usize, self.size.1 as usize);
+        let mut image = vec![Rgb::ZERO; w * h];
+        let scales = match g.set.round_sums() {
+            Some(sums) => self.norm.part_scales(sums, |t| self.per_target[t], self.round_total),
+            None => return,
+        };
+        self.log.task(Work::Bookkeeping, || g.set.drain_round_counts(&mut g.result.sums));
+        let (sums, total) = (g.set.round_sums().expect("a round ran"), &g.result.sums);
+        let chunk = BOOKKEEPING_ROWS * w;
+        image.par_chunks_mut(chunk.max(1)).enumerate().for_each(|(c, out)| {
+            self.log.task(Work::Bookkeeping, || {
+                let pixels = c * chunk..c * chunk + out.len();
+                let mut at = out.iter_mut();
+                sums.for_each_pixel_of(&scales, pixels.clone(), |p| *at.next().expect("one per pixel") = p);
+                sums.drain_pixels_into(total, pixels);
+            })
+        });
         self.log.task(Work::Bookkeeping, || {
-            if let Some(sums) = g.set.round_sums() {
-                let mut stats = Statistics::new(self.size.0 as usize, self.size.1 as usize);
-                let scales = self.norm.part_scales(sums, |t| self.per_target[t], self.round_total);
-                sums.for_each_pixel(scales, |p| stats.push(p));
-                g.series.push(stats.finish());
-            }
-            g.set.drain_round(&mut g.result.sums);
+            let mut stats = Statistics::new(w, h);
+            image.iter().for_each(|&p| stats.push(p));
+            g.series.push(stats.finish());
             g.result.stats.extend(counts.stats);
             g.result.mutations += counts.mutations;
         });

@@ -199,13 +199,22 @@ impl SplatSums {
 
     /// Pixel `p`'s sums (row-major index) in f64, each rounded once from the exact value.
     pub fn pixel_sum(&self, p: usize) -> DVec3 {
-        let scale = 2f64.powi(-FRAC_BITS);
-        // Zero converts to zero: skip the 128-bit conversion for the many empty pixels.
-        let c = |k: usize| match self.word(p * 6 + 2 * k) {
-            0 => 0.0,
-            v => v as f64 * scale,
-        };
-        DVec3::new(c(0), c(1), c(2))
+        to_f64([0, 1, 2].map(|c| self.word(p * 6 + 2 * c)))
+    }
+
+    /// Moves pixel `p`'s exact sums into `into` (as [`absorb_pixels`](Self::absorb_pixels) does
+    /// for one pixel) and returns them in f64 as [`pixel_sum`](Self::pixel_sum) would have.
+    pub fn move_pixel(&self, p: usize, into: &SplatSums) -> DVec3 {
+        let v = [0, 1, 2].map(|c| self.word(p * 6 + 2 * c));
+        for (c, &x) in v.iter().enumerate().filter(|(_, &x)| x != 0) {
+            let at = p * 6 + 2 * c;
+            let bits = into.word(at).wrapping_add(x) as u128;
+            into.words[at].store(bits as u64, Ordering::Relaxed);
+            into.words[at + 1].store((bits >> 64) as u64, Ordering::Relaxed);
+            self.words[at].store(0, Ordering::Relaxed);
+            self.words[at + 1].store(0, Ordering::Relaxed);
+        }
+        to_f64(v)
     }
 
     /// Per-pixel sums in f64 (each rounded once from the exact value), row-major.
@@ -237,6 +246,14 @@ impl SplatSums {
         film.add_dropped(self.dropped());
         film
     }
+}
+
+/// Exact fixed-point channel sums in f64, each rounded once (zero skips the 128-bit conversion,
+/// for the many empty pixels).
+fn to_f64(v: [i128; 3]) -> DVec3 {
+    let scale = 2f64.powi(-FRAC_BITS);
+    let c = |x: i128| if x == 0 { 0.0 } else { x as f64 * scale };
+    DVec3::new(c(v[0]), c(v[1]), c(v[2]))
 }
 
 #[cfg(test)]

@@ -279,6 +279,38 @@ impl TargetSums {
         }
     }
 
+    /// [`drain_pixels_into`](Self::drain_pixels_into) and
+    /// [`for_each_pixel_of`](Self::for_each_pixel_of) in one pass over the sums: `f` gets each
+    /// pixel of the image of these sums under `scale` (the values they held, bit for bit as
+    /// [`image`](Self::image) gives them) while they move into `total`.
+    pub fn drain_pixels_with_image(
+        &self,
+        total: &TargetSums,
+        scale: impl Fn(usize) -> (f64, f64),
+        pixels: Range<usize>,
+        mut f: impl FnMut(Rgb),
+    ) {
+        let mut parts: Vec<(&SplatSums, &SplatSums, f64)> = Vec::new();
+        for (t, l) in &self.layers {
+            let (k, kl) = scale(*t);
+            let into = total.layers.get(t).expect("drain_counts_into gave every layer");
+            parts.push((&l.sums, &into.sums, k));
+            if let (Some(ls), Some(to)) = (&l.large_sums, &into.large_sums) {
+                parts.push((ls, to, kl));
+            }
+        }
+        for p in pixels {
+            let mut a = DVec3::ZERO;
+            for &(sums, into, k) in &parts {
+                let s = sums.move_pixel(p, into);
+                if k != 0.0 {
+                    a += s * k;
+                }
+            }
+            f(a.as_vec3());
+        }
+    }
+
     /// Adds these layers into `total` (as [`merge`](Self::merge) would) and leaves them zero, with
     /// no mutations and no large steps, ready for the next round of the same chains.
     pub fn drain_into(&mut self, total: &mut TargetSums) {
@@ -364,8 +396,16 @@ mod tests {
         // Draining adds as merging does and leaves zero layers of the same targets.
         let (mut merged, mut drained, mut round) = (a.clone(), a.clone(), b.clone());
         merged.merge(&b);
+        let image = round.image(|t| (t as f64, 0.5));
         round.drain_into(&mut drained);
         assert_eq!(drained, merged);
+        assert_eq!(round, TargetSums::with_targets(2, 1, [3], true));
+        // In one pass with the image, the same.
+        let (mut fused, mut round) = (a.clone(), b.clone());
+        round.drain_counts_into(&mut fused);
+        let mut pixels = Vec::new();
+        round.drain_pixels_with_image(&fused, |t| (t as f64, 0.5), 0..2, |p| pixels.push(p));
+        assert_eq!((fused, pixels), (merged, image));
         assert_eq!(round, TargetSums::with_targets(2, 1, [3], true));
     }
 }

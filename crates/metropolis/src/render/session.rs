@@ -360,8 +360,7 @@ impl RoundContext<'_, '_> {
             self.log.task(Work::Bookkeeping, || {
                 let pixels = c * chunk..c * chunk + out.len();
                 let mut at = out.iter_mut();
-                sums.for_each_pixel_of(&scales, pixels.clone(), |p| *at.next().expect("one per pixel") = p);
-                sums.drain_pixels_into(total, pixels);
+                sums.drain_pixels_with_image(total, &scales, pixels, |p| *at.next().expect("one per pixel") = p);
             })
         });
         self.log.task(Work::Bookkeeping, || {

@@ -340,12 +340,13 @@ fn plot(path: &Path, rows: &[Row], fit: Option<(f64, f64)>, args: &ScalingArgs) 
 /// which hold the chains' mutations and the direct pass (it runs beside them); the bootstrap and
 /// the chains' start are timed apart and left out. Each run's time profile says how much of the
 /// CPU work was serial and how well the tasks filled the threads, in CPU time (independent of
-/// other load on the machine); the two-thread figure from the task costs is what two uncontended
-/// cores would give.
+/// other load on the machine). The last line puts them together: the two-thread run's task costs
+/// scheduled greedily on two threads, over the growth of its CPU work from the one-thread run's, is
+/// the ratio two uncontended cores would give.
 pub fn mlt_threads(scene: &Scene, mutations_per_pixel: u64) -> anyhow::Result<()> {
     let pixels = scene.camera.width as u64 * scene.camera.height as u64;
     println!("\nmlt: {mutations_per_pixel} mutations per pixel, default settings (direct pass included)");
-    let mut rates = [0.0f64; 2];
+    let (mut rates, mut work, mut last) = ([0.0f64; 2], [0u64; 2], None);
     for (i, threads) in [1, 2].into_iter().enumerate() {
         let settings = metropolis::MltSettings { seed: scene.settings.seed, mutations_per_pixel, ..Default::default() };
         let total = settings.total_mutations(pixels);
@@ -353,7 +354,9 @@ pub fn mlt_threads(scene: &Scene, mutations_per_pixel: u64) -> anyhow::Result<()
             super::mlt_for(scene, Budget::Mutations(total), metropolis::MltTarget::Multiplexed, settings)
         })?;
         rates[i] = run.mutations as f64 / run.rounds_seconds.max(1e-9);
+        work[i] = run.profile.work();
         let p = &run.profile;
+        last = Some(p.clone());
         println!(
             "  {threads} thread{}: {:>8.3} M mutations/s over {:.2} s of rounds (bootstrap {:.2} s and chain start {:.3} s apart); process CPU in the rounds {:.2} s, {:.2} s of it in the profile's work",
             if threads == 1 { " " } else { "s" },
@@ -367,6 +370,14 @@ pub fn mlt_threads(scene: &Scene, mutations_per_pixel: u64) -> anyhow::Result<()
         println!("    profile: {}", p.summary());
     }
     println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
+    if let (true, Some(p)) = (work[0] > 0, &last) {
+        let growth = work[1] as f64 / work[0] as f64;
+        println!(
+            "  from CPU time: x{:.2} on two uncontended cores (the two-thread run's schedule x{:.3}, its work x{growth:.3} the one-thread run's CPU)",
+            p.predicted_speedup() / growth,
+            p.predicted_speedup()
+        );
+    }
     Ok(())
 }
 

@@ -169,15 +169,57 @@ impl SplatSums {
         self.dropped.fetch_add(other.dropped(), Ordering::Relaxed);
     }
 
+    /// Adds `other` into these and leaves it zero (exact, as [`merge`](Self::merge) would).
+    pub fn absorb(&mut self, other: &mut SplatSums) {
+        self.absorb_pixels(other, 0..self.words.len() / 6);
+        self.absorb_dropped(other);
+    }
+
+    /// Moves `other`'s dropped count into these sums'.
+    pub fn absorb_dropped(&mut self, other: &mut SplatSums) {
+        *self.dropped.get_mut() += std::mem::take(other.dropped.get_mut());
+    }
+
+    /// Adds pixels `pixels` (row-major indices) of `other` into these and zeroes them there; exact
+    /// as long as nothing else adds to those pixels of either meanwhile, so disjoint ranges can be
+    /// absorbed at once from many threads. The dropped count is [`absorb_dropped`](Self::absorb_dropped)'s.
+    pub fn absorb_pixels(&self, other: &SplatSums, pixels: std::ops::Range<usize>) {
+        assert_eq!((self.width, self.height), (other.width, other.height), "sums of different sizes");
+        for at in (pixels.start * 6..pixels.end * 6).step_by(2) {
+            let v = other.word(at);
+            if v != 0 {
+                let bits = self.word(at).wrapping_add(v) as u128;
+                self.words[at].store(bits as u64, Ordering::Relaxed);
+                self.words[at + 1].store((bits >> 64) as u64, Ordering::Relaxed);
+                other.words[at].store(0, Ordering::Relaxed);
+                other.words[at + 1].store(0, Ordering::Relaxed);
+            }
+        }
+    }
+
+    /// Pixel `p`'s sums (row-major index) in f64, each rounded once from the exact value.
+    pub fn pixel_sum(&self, p: usize) -> DVec3 {
+        to_f64([0, 1, 2].map(|c| self.word(p * 6 + 2 * c)))
+    }
+
+    /// Moves pixel `p`'s exact sums into `into` (as [`absorb_pixels`](Self::absorb_pixels) does
+    /// for one pixel) and returns them in f64 as [`pixel_sum`](Self::pixel_sum) would have.
+    pub fn move_pixel(&self, p: usize, into: &SplatSums) -> DVec3 {
+        let v = [0, 1, 2].map(|c| self.word(p * 6 + 2 * c));
+        for (c, &x) in v.iter().enumerate().filter(|(_, &x)| x != 0) {
+            let at = p * 6 + 2 * c;
+            let bits = into.word(at).wrapping_add(x) as u128;
+            into.words[at].store(bits as u64, Ordering::Relaxed);
+            into.words[at + 1].store((bits >> 64) as u64, Ordering::Relaxed);
+            self.words[at].store(0, Ordering::Relaxed);
+            self.words[at + 1].store(0, Ordering::Relaxed);
+        }
+        to_f64(v)
+    }
+
     /// Per-pixel sums in f64 (each rounded once from the exact value), row-major.
     pub fn sums(&self) -> Vec<DVec3> {
-        let scale = 2f64.powi(-FRAC_BITS);
-        (0..self.words.len() / 6)
-            .map(|p| {
-                let c = |k: usize| self.word(p * 6 + 2 * k) as f64 * scale;
-                DVec3::new(c(0), c(1), c(2))
-            })
-            .collect()
+        (0..self.words.len() / 6).map(|p| self.pixel_sum(p)).collect()
     }
 
     /// The sums times `scale`, as an image (row-major).
@@ -204,6 +246,14 @@ impl SplatSums {
         film.add_dropped(self.dropped());
         film
     }
+}
+
+/// Exact fixed-point channel sums in f64, each rounded once (zero skips the 128-bit conversion,
+/// for the many empty pixels).
+fn to_f64(v: [i128; 3]) -> DVec3 {
+    let scale = 2f64.powi(-FRAC_BITS);
+    let c = |x: i128| if x == 0 { 0.0 } else { x as f64 * scale };
+    DVec3::new(c(v[0]), c(v[1]), c(v[2]))
 }
 
 #[cfg(test)]
@@ -237,5 +287,13 @@ mod tests {
         assert_eq!(forward.sums()[0], s);
         forward.merge(&backward);
         assert_eq!(forward.fixed(0, 0, 0), 2 * exact);
+        // Absorbing adds exactly as merging does and empties the other sums.
+        let (mut merged, mut absorbed, mut other) = (forward.clone(), forward.clone(), backward.clone());
+        other.add(Vec2::new(1.5, 0.5), Rgb::new(-1e-9, 2.0, 3.0));
+        other.add(Vec2::new(1.5, 0.5), Rgb::new(f32::NAN, 0.0, 0.0));
+        merged.merge(&other);
+        absorbed.absorb(&mut other);
+        assert!(absorbed == merged && other == SplatSums::new(2, 1));
+        assert_eq!(absorbed.pixel_sum(1), absorbed.sums()[1]);
     }
 }

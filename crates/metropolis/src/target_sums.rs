@@ -20,6 +20,7 @@ use glam::{DVec3, Vec2};
 use pathspace::color::Rgb;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// Fractional bits of the fixed-point sum of f.
 pub const SUM_FRAC_BITS: i32 = 64;
@@ -247,18 +248,103 @@ impl TargetSums {
     /// times its large-step sums (row-major), formed in f64 target by target in index order, so
     /// equal layers give equal images bit for bit.
     pub fn image(&self, scale: impl Fn(usize) -> (f64, f64)) -> Vec<Rgb> {
-        let mut acc = vec![DVec3::ZERO; self.width as usize * self.height as usize];
+        let mut image = Vec::with_capacity(self.width as usize * self.height as usize);
+        self.for_each_pixel(scale, |p| image.push(p));
+        image
+    }
+
+    /// Calls `f` with each pixel of [`image`](Self::image)`(scale)` in row-major order, bit for bit
+    /// the same values, without forming the image or per-layer buffers.
+    pub fn for_each_pixel(&self, scale: impl Fn(usize) -> (f64, f64), f: impl FnMut(Rgb)) {
+        self.for_each_pixel_of(scale, 0..self.width as usize * self.height as usize, f)
+    }
+
+    /// [`for_each_pixel`](Self::for_each_pixel) over pixels `pixels` (row-major indices) alone.
+    pub fn for_each_pixel_of(&self, scale: impl Fn(usize) -> (f64, f64), pixels: Range<usize>, mut f: impl FnMut(Rgb)) {
+        let mut parts: Vec<(&SplatSums, f64)> = Vec::new();
         for (&t, l) in &self.layers {
             let (k, kl) = scale(t);
             for (sums, k) in [(Some(&l.sums), k), (l.large_sums.as_ref(), kl)] {
                 if let (Some(sums), true) = (sums, k != 0.0) {
-                    for (a, s) in acc.iter_mut().zip(sums.sums()) {
-                        *a += s * k;
-                    }
+                    parts.push((sums, k));
                 }
             }
         }
-        acc.into_iter().map(|v| v.as_vec3()).collect()
+        for p in pixels {
+            let mut a = DVec3::ZERO;
+            for (sums, k) in &parts {
+                a += sums.pixel_sum(p) * *k;
+            }
+            f(a.as_vec3());
+        }
+    }
+
+    /// [`drain_pixels_into`](Self::drain_pixels_into) and
+    /// [`for_each_pixel_of`](Self::for_each_pixel_of) in one pass over the sums: `f` gets each
+    /// pixel of the image of these sums under `scale` (the values they held, bit for bit as
+    /// [`image`](Self::image) gives them) while they move into `total`.
+    pub fn drain_pixels_with_image(
+        &self,
+        total: &TargetSums,
+        scale: impl Fn(usize) -> (f64, f64),
+        pixels: Range<usize>,
+        mut f: impl FnMut(Rgb),
+    ) {
+        let mut parts: Vec<(&SplatSums, &SplatSums, f64)> = Vec::new();
+        for (t, l) in &self.layers {
+            let (k, kl) = scale(*t);
+            let into = total.layers.get(t).expect("drain_counts_into gave every layer");
+            parts.push((&l.sums, &into.sums, k));
+            if let (Some(ls), Some(to)) = (&l.large_sums, &into.large_sums) {
+                parts.push((ls, to, kl));
+            }
+        }
+        for p in pixels {
+            let mut a = DVec3::ZERO;
+            for &(sums, into, k) in &parts {
+                let s = sums.move_pixel(p, into);
+                if k != 0.0 {
+                    a += s * k;
+                }
+            }
+            f(a.as_vec3());
+        }
+    }
+
+    /// Adds these layers into `total` (as [`merge`](Self::merge) would) and leaves them zero, with
+    /// no mutations and no large steps, ready for the next round of the same chains.
+    pub fn drain_into(&mut self, total: &mut TargetSums) {
+        self.drain_counts_into(total);
+        self.drain_pixels_into(total, 0..self.width as usize * self.height as usize);
+    }
+
+    /// The first part of [`drain_into`](Self::drain_into): gives `total` every layer of these,
+    /// and moves the mutations, large steps and dropped counts; the sums stay to be moved by
+    /// [`drain_pixels_into`](Self::drain_pixels_into).
+    pub fn drain_counts_into(&mut self, total: &mut TargetSums) {
+        assert_eq!((self.width, self.height), (total.width, total.height), "sums of different sizes");
+        for (&t, l) in &mut self.layers {
+            let into = total.layer_mut(t);
+            into.sums.absorb_dropped(&mut l.sums);
+            into.mutations += std::mem::take(&mut l.mutations);
+            into.large.merge(&std::mem::take(&mut l.large));
+            if let Some(ls) = &mut l.large_sums {
+                into.large_sums.get_or_insert_with(|| SplatSums::new(ls.width(), ls.height())).absorb_dropped(ls);
+            }
+        }
+    }
+
+    /// The second part of [`drain_into`](Self::drain_into), after
+    /// [`drain_counts_into`](Self::drain_counts_into): moves the sums of pixels `pixels` into
+    /// `total`. Disjoint ranges can be moved at once from many threads.
+    pub fn drain_pixels_into(&self, total: &TargetSums, pixels: Range<usize>) {
+        for (t, l) in &self.layers {
+            let into = total.layers.get(t).expect("drain_counts_into gave every layer");
+            into.sums.absorb_pixels(&l.sums, pixels.clone());
+            if let (Some(ls), Some(to)) = (&l.large_sums, &into.large_sums) {
+                to.absorb_pixels(ls, pixels.clone());
+            }
+        }
     }
 }
 
@@ -307,5 +393,19 @@ mod tests {
         let img = a.image(|t| if t == 1 { (10.0, 7.0) } else { (0.5, 0.25) });
         assert_eq!(img, vec![Rgb::splat(11.0), Rgb::splat(1.5)]);
         assert_eq!(a.sums()[1], DVec3::splat(3.0));
+        // Draining adds as merging does and leaves zero layers of the same targets.
+        let (mut merged, mut drained, mut round) = (a.clone(), a.clone(), b.clone());
+        merged.merge(&b);
+        let image = round.image(|t| (t as f64, 0.5));
+        round.drain_into(&mut drained);
+        assert_eq!(drained, merged);
+        assert_eq!(round, TargetSums::with_targets(2, 1, [3], true));
+        // In one pass with the image, the same.
+        let (mut fused, mut round) = (a.clone(), b.clone());
+        round.drain_counts_into(&mut fused);
+        let mut pixels = Vec::new();
+        round.drain_pixels_with_image(&fused, |t| (t as f64, 0.5), 0..2, |p| pixels.push(p));
+        assert_eq!((fused, pixels), (merged, image));
+        assert_eq!(round, TargetSums::with_targets(2, 1, [3], true));
     }
 }

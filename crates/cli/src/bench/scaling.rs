@@ -34,7 +34,6 @@ use pathspace::materials::{Diffuse, Material};
 use pathspace::scene::{RenderSettings, Scene, SceneBuilder};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// Options of `caustic bench scaling`.
 #[derive(clap::Args, Debug, Clone)]
@@ -337,28 +336,48 @@ fn plot(path: &Path, rows: &[Row], fit: Option<(f64, f64)>, args: &ScalingArgs) 
 }
 
 /// The Metropolis chains on one and two threads: `mutations_per_pixel` mutations per pixel of
-/// `scene` with the default settings, the rate after the bootstrap and the two-thread ratio.
+/// `scene` with the default settings. The rate is the mutations over the wall time of the rounds,
+/// which hold the chains' mutations and the direct pass (it runs beside them); the bootstrap and
+/// the chains' start are timed apart and left out. Each run's time profile says how much of the
+/// CPU work was serial and how well the tasks filled the threads, in CPU time (independent of
+/// other load on the machine). The last line puts them together: the two-thread run's task costs
+/// scheduled greedily on two threads, over the growth of its CPU work from the one-thread run's, is
+/// the ratio two uncontended cores would give.
 pub fn mlt_threads(scene: &Scene, mutations_per_pixel: u64) -> anyhow::Result<()> {
     let pixels = scene.camera.width as u64 * scene.camera.height as u64;
-    println!("\nmlt: {mutations_per_pixel} mutations per pixel, default settings");
-    let mut rates = [0.0f64; 2];
+    println!("\nmlt: {mutations_per_pixel} mutations per pixel, default settings (direct pass included)");
+    let (mut rates, mut work, mut last) = ([0.0f64; 2], [0u64; 2], None);
     for (i, threads) in [1, 2].into_iter().enumerate() {
         let settings = metropolis::MltSettings { seed: scene.settings.seed, mutations_per_pixel, ..Default::default() };
         let total = settings.total_mutations(pixels);
-        let t = Instant::now();
         let run = pool(threads)?.install(|| {
             super::mlt_for(scene, Budget::Mutations(total), metropolis::MltTarget::Multiplexed, settings)
         })?;
-        let chains = (t.elapsed().as_secs_f64() - run.bootstrap_seconds).max(1e-9);
-        rates[i] = run.mutations as f64 / chains;
+        rates[i] = run.mutations as f64 / run.rounds_seconds.max(1e-9);
+        work[i] = run.profile.work();
+        let p = &run.profile;
+        last = Some(p.clone());
         println!(
-            "  {threads} thread{}: {:>8.3} M mutations/s after {:.2} s of bootstrap",
+            "  {threads} thread{}: {:>8.3} M mutations/s over {:.2} s of rounds (bootstrap {:.2} s and chain start {:.3} s apart); process CPU in the rounds {:.2} s, {:.2} s of it in the profile's work",
             if threads == 1 { " " } else { "s" },
             rates[i] / 1e6,
-            run.bootstrap_seconds
+            run.rounds_seconds,
+            run.bootstrap_seconds,
+            run.start_seconds,
+            run.rounds_cpu_seconds,
+            p.work() as f64 * 1e-9
         );
+        println!("    profile: {}", p.summary());
     }
     println!("  2-thread / 1-thread: x{:.2}", rates[1] / rates[0]);
+    if let (true, Some(p)) = (work[0] > 0, &last) {
+        let growth = work[1] as f64 / work[0] as f64;
+        println!(
+            "  from CPU time: x{:.2} on two uncontended cores (the two-thread run's schedule x{:.3}, its work x{growth:.3} the one-thread run's CPU)",
+            p.predicted_speedup() / growth,
+            p.predicted_speedup()
+        );
+    }
     Ok(())
 }
 

@@ -208,7 +208,7 @@ fn report_rates(what: &str, rays: usize, repeats: u32, run: impl Fn() -> usize +
 }
 
 fn bench_triangles(name: &str, tris: &[[Vec3; 3]], args: &BenchArgs) -> anyhow::Result<()> {
-    let prims: Vec<Primitive> = tris.iter().map(|&p| Primitive::Triangle(Triangle { p, n: None, shape: 0, uv: None })).collect();
+    let prims: Vec<Primitive> = tris.iter().map(|&p| Primitive::Triangle(Triangle::new(p, 0))).collect();
     println!("\n{name}: {} triangles", prims.len());
     let mut geometry: Option<Geometry> = None;
     for threads in [1, 2] {

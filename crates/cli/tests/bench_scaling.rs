@@ -32,8 +32,9 @@ fn bench_scaling_reports_each_size_and_writes_the_plot() {
         assert!(fields[4] > 0.0 && fields[4].is_finite(), "ns/ray in {row}");
         // Rays per sample: a camera ray at least, and the same scene at both sizes.
         assert!(fields[5] >= 1.0, "rays per sample in {row}");
-        // The primitive records (108 bytes each) and the 64-byte leaf copies are counted.
-        assert!(fields[8] >= 100.0 && fields[9] == 64.0, "parts in {row}");
+        // The primitive records (52 bytes each: no shading data in this scene) and the 64-byte leaf
+        // copies are counted.
+        assert!(fields[8] == 52.0 && fields[9] == 64.0, "parts in {row}");
     }
     assert!(out.contains("fit: ns/ray = "), "{out}");
     let svg = std::fs::read_to_string(&plot).unwrap();

@@ -85,8 +85,8 @@ pub struct Row {
     pub resident_per_tri: f64,
     /// Growth of VmHWM over the same baseline (build and render), per triangle.
     pub peak_per_tri: f64,
-    /// The geometry's parts in bytes per triangle: primitive records, leaf triangles, ids and
-    /// obvhs's indices, nodes.
+    /// The geometry's parts in bytes per triangle: primitive records (with any out-of-line shading
+    /// data), leaf triangles, leaf-slot ids, nodes.
     pub parts_per_tri: [f64; 4],
     /// [`Geometry::bvh_fingerprint`](pathspace::geometry::Geometry::bvh_fingerprint) of the BVH: equal
     /// at every thread count when the build is deterministic.
@@ -117,7 +117,7 @@ pub fn run(args: &ScalingArgs) -> anyhow::Result<Vec<Row>> {
         println!("  (VmHWM could not be reset: the peak is the process's, not each size's)");
     }
     println!(
-        "  {:>10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}   parts B/tri: prims leaf ids+idx nodes   tree hash",
+        "  {:>10} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}   parts B/tri: prims leaf ids nodes   tree hash",
         "triangles", "bvh ms", "bvh cpu", "cpu ms", "ns/ray", "rays/spl", "RSS B/tri", "peak B/tri"
     );
     let pool = pool(args.threads.max(1))?;
@@ -201,7 +201,7 @@ fn measure(n: u64, args: &ScalingArgs) -> anyhow::Result<Row> {
         rays_per_sample: rays as f64 / samples,
         resident_per_tri: mib(rss1 - rss0),
         peak_per_tri: mib(peak - rss0),
-        parts_per_tri: [per(m.primitives), per(m.leaf_triangles), per(m.ids + m.primitive_indices), per(m.nodes)],
+        parts_per_tri: [per(m.primitives + m.attributes), per(m.leaf_triangles), per(m.ids), per(m.nodes)],
         bvh_fingerprint,
     })
 }

@@ -42,12 +42,13 @@ pub struct BvhStats {
 pub struct MemoryUse {
     /// The scene's primitive records ([`Primitive`]).
     pub primitives: usize,
+    /// The triangles' out-of-line shading normals and texture coordinates.
+    pub attributes: usize,
     /// The triangles copied into leaf order (64 bytes per leaf slot).
     pub leaf_triangles: usize,
-    /// The primitive index of each leaf slot.
+    /// The primitive index of each leaf slot (obvhs's own leaf-slot indices, which hold the same
+    /// order, are freed once these are made).
     pub ids: usize,
-    /// obvhs's own leaf-slot indices, kept with its nodes.
-    pub primitive_indices: usize,
     /// The eight-wide nodes.
     pub nodes: usize,
 }
@@ -55,7 +56,7 @@ pub struct MemoryUse {
 impl MemoryUse {
     /// All parts together.
     pub fn total(&self) -> usize {
-        self.primitives + self.leaf_triangles + self.ids + self.primitive_indices + self.nodes
+        self.primitives + self.attributes + self.leaf_triangles + self.ids + self.nodes
     }
 }
 
@@ -138,7 +139,7 @@ impl Bvh {
             None => (bvh2(prims, &params), None),
             Some((aabbs, indices)) => (bvh2(&aabbs, &params), Some(indices)),
         };
-        let cwbvh = match bvh2 {
+        let mut cwbvh = match bvh2 {
             None => CwBvh::default(),
             Some(bvh2) => wide::convert(&bvh2, params.max_prims_per_leaf),
         };
@@ -148,11 +149,13 @@ impl Bvh {
             .map(|&pos| {
                 let i = indices.as_ref().map_or(pos, |ix| ix[pos as usize]);
                 match &prims[i as usize] {
-                    Primitive::Triangle(t) => (LeafTriangle::new(&t.p), i),
+                    Primitive::Triangle(t) => (LeafTriangle::new(t.positions()), i),
                     Primitive::Sphere(_) => (LeafTriangle::default(), i | SPHERE),
                 }
             })
             .unzip();
+        // The ids hold the leaf order from here on; traversal reads only the nodes.
+        cwbvh.primitive_indices = Vec::new();
         let stats = BvhStats {
             build_time: Duration::ZERO,
             primitives: ids.len(),
@@ -169,21 +172,21 @@ impl Bvh {
         self.stats
     }
 
-    /// Bytes of the BVH's parts ([`MemoryUse::primitives`] left at zero).
+    /// Bytes of the BVH's parts ([`MemoryUse::primitives`] and [`MemoryUse::attributes`] left at zero).
     pub fn memory(&self) -> MemoryUse {
         fn bytes<T>(v: &[T]) -> usize {
             std::mem::size_of_val(v)
         }
         MemoryUse {
             primitives: 0,
+            attributes: 0,
             leaf_triangles: bytes(&self.tris),
             ids: bytes(&self.ids),
-            primitive_indices: bytes(&self.cwbvh.primitive_indices),
             nodes: bytes(&self.cwbvh.nodes),
         }
     }
 
-    /// A hash of the tree: every node's bytes, the leaf order and the primitive of each slot. Equal
+    /// A hash of the tree: every node's bytes and the primitive of each leaf slot. Equal
     /// trees give equal fingerprints, so builds can be checked for determinism.
     pub fn fingerprint(&self) -> u64 {
         use std::hash::{Hash, Hasher};
@@ -193,7 +196,6 @@ impl Bvh {
             (n.e, n.imask, n.child_base_idx, n.primitive_base_idx, n.child_meta).hash(&mut h);
             (n.child_min_x, n.child_max_x, n.child_min_y, n.child_max_y, n.child_min_z, n.child_max_z).hash(&mut h);
         }
-        self.cwbvh.primitive_indices.hash(&mut h);
         self.ids.hash(&mut h);
         h.finish()
     }

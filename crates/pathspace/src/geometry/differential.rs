@@ -8,7 +8,7 @@
 //! a step (du, dv) moves the point by `du dp_du + dv dp_dv` to first order.
 
 use super::{Sphere, Triangle};
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
 /// A surface point with first derivatives along the coordinates (u, v).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,7 +49,7 @@ fn normalized_derivative(n: DVec3, len: f64, d: DVec3) -> DVec3 {
 impl Triangle {
     /// Barycentrics (b1, b2) of the point of the triangle's plane nearest `p`.
     pub fn barycentrics_of(&self, p: DVec3) -> (f64, f64) {
-        let [p0, p1, p2] = self.p.map(|v| v.as_dvec3());
+        let [p0, p1, p2] = self.positions().map(|v| v.as_dvec3());
         let (e1, e2, d) = (p1 - p0, p2 - p0, p - p0);
         let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
         let (d1, d2) = (d.dot(e1), d.dot(e2));
@@ -60,7 +60,7 @@ impl Triangle {
     /// Point where the line `o + t d` crosses the triangle's plane, as (t, b1, b2), or None when the
     /// line is parallel to it.
     pub fn plane_crossing(&self, o: DVec3, d: DVec3) -> Option<(f64, f64, f64)> {
-        let [p0, p1, p2] = self.p.map(|v| v.as_dvec3());
+        let [p0, p1, p2] = self.positions().map(|v| v.as_dvec3());
         let ng = (p1 - p0).cross(p2 - p0);
         let den = ng.dot(d);
         if den == 0.0 || !den.is_finite() {
@@ -71,15 +71,16 @@ impl Triangle {
         Some((t, b1, b2))
     }
 
-    /// The differential geometry at barycentrics (b1, b2), coordinates (u, v) = (b1, b2).
-    pub fn differential(&self, b1: f64, b2: f64) -> SurfaceDiff {
-        let [p0, p1, p2] = self.p.map(|v| v.as_dvec3());
+    /// The differential geometry at barycentrics (b1, b2), coordinates (u, v) = (b1, b2), with the
+    /// triangle's per-vertex shading `normals` when it has them.
+    pub fn differential(&self, b1: f64, b2: f64, normals: Option<&[Vec3; 3]>) -> SurfaceDiff {
+        let [p0, p1, p2] = self.positions().map(|v| v.as_dvec3());
         let b0 = 1.0 - b1 - b2;
         let p = b0 * p0 + b1 * p1 + b2 * p2;
         let (dp_du, dp_dv) = (p1 - p0, p2 - p0);
         let ng = dp_du.cross(dp_dv).normalize();
         let flat = SurfaceDiff { p, dp_du, dp_dv, n: ng, dn_du: DVec3::ZERO, dn_dv: DVec3::ZERO, ng };
-        let Some(vn) = self.n else { return flat };
+        let Some(vn) = normals else { return flat };
         let [n0, n1, n2] = vn.map(|v| v.as_dvec3());
         let big = b0 * n0 + b1 * n1 + b2 * n2;
         let len = big.length();
@@ -120,19 +121,16 @@ impl Sphere {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec3;
+    use crate::geometry::VertexAttributes;
 
-    fn tri() -> Triangle {
-        Triangle {
-            p: [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.1, 0.0), Vec3::new(0.2, 1.0, 0.3)],
-            n: Some([
-                Vec3::new(0.1, 0.0, 1.0).normalize(),
-                Vec3::new(-0.3, 0.2, 1.0).normalize(),
-                Vec3::new(0.2, -0.4, 1.0).normalize(),
-            ]),
-            shape: 0,
-            uv: None,
-        }
+    fn tri(attrs: &mut VertexAttributes) -> Triangle {
+        let p = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.1, 0.0), Vec3::new(0.2, 1.0, 0.3)];
+        let n = [
+            Vec3::new(0.1, 0.0, 1.0).normalize(),
+            Vec3::new(-0.3, 0.2, 1.0).normalize(),
+            Vec3::new(0.2, -0.4, 1.0).normalize(),
+        ];
+        attrs.triangle(p, 0, Some(n), None)
     }
 
     /// Central differences of the position and shading normal against the analytic derivatives.
@@ -152,19 +150,20 @@ mod tests {
 
     #[test]
     fn triangle_derivatives_match_finite_differences() {
-        let t = tri();
+        let mut attrs = VertexAttributes::default();
+        let t = tri(&mut attrs);
         let (b1, b2) = (0.3, 0.25);
-        let d = t.differential(b1, b2);
+        let d = t.differential(b1, b2, attrs.normals(&t));
         check(
             |du, dv| {
-                let e = t.differential(b1 + du, b2 + dv);
+                let e = t.differential(b1 + du, b2 + dv, attrs.normals(&t));
                 (e.p, e.n)
             },
             &d,
             "triangle",
         );
         // The shading normal is the one the surface record uses.
-        let hit = t.surface_hit_at(1.0, b1 as f32, b2 as f32, 0);
+        let hit = t.surface_hit_at(1.0, b1 as f32, b2 as f32, 0, &attrs);
         assert!((hit.ns.as_dvec3() - d.n).length() < 1e-6);
         let (c1, c2) = t.barycentrics_of(d.p);
         assert!((c1 - b1).abs() < 1e-12 && (c2 - b2).abs() < 1e-12);

@@ -28,7 +28,7 @@ pub use hit::{spawn_ray_between, SurfaceHit, SHADOW_EPSILON};
 pub use offset::{gamma, next_float_down, next_float_up, offset_ray_origin};
 pub use ray::Ray;
 pub use sphere::Sphere;
-pub use triangle::Triangle;
+pub use triangle::{Triangle, VertexAttributes};
 
 use glam::Vec3;
 
@@ -97,10 +97,11 @@ impl Primitive {
         }
     }
 
-    /// The full surface record of a hit at ray parameter `t` (found by [`Primitive::intersect_t`]).
-    pub fn surface_hit(&self, ray: &Ray, t: f32, prim: u32) -> SurfaceHit {
+    /// The full surface record of a hit at ray parameter `t` (found by [`Primitive::intersect_t`]);
+    /// a triangle's shading data comes from `attrs`.
+    pub fn surface_hit(&self, ray: &Ray, t: f32, prim: u32, attrs: &VertexAttributes) -> SurfaceHit {
         match self {
-            Primitive::Triangle(tri) => tri.surface_hit(ray, t, prim),
+            Primitive::Triangle(tri) => tri.surface_hit(ray, t, prim, attrs),
             Primitive::Sphere(s) => s.surface_hit(ray, t, prim),
         }
     }
@@ -116,7 +117,7 @@ impl Primitive {
     /// Index of the scene shape this primitive belongs to.
     pub fn shape(&self) -> u32 {
         match self {
-            Primitive::Triangle(t) => t.shape,
+            Primitive::Triangle(t) => t.shape(),
             Primitive::Sphere(s) => s.shape,
         }
     }
@@ -126,21 +127,39 @@ impl Primitive {
 #[derive(Debug)]
 pub struct Geometry {
     prims: Vec<Primitive>,
+    attrs: VertexAttributes,
     bvh: Bvh,
     bounds: Bounds,
 }
 
 impl Geometry {
-    /// Builds the BVH over `prims`.
+    /// Builds the BVH over `prims`, none of whose triangles has shading normals or texture
+    /// coordinates.
     pub fn new(prims: Vec<Primitive>) -> Self {
+        Self::with_attributes(prims, VertexAttributes::default())
+    }
+
+    /// Builds the BVH over `prims`, whose triangles' shading data is stored in `attrs`.
+    pub fn with_attributes(prims: Vec<Primitive>, attrs: VertexAttributes) -> Self {
         let bounds = prims.iter().fold(Bounds::EMPTY, |b, p| b.union(p.bounds()));
         let bvh = Bvh::build(&prims);
-        Self { prims, bvh, bounds }
+        Self { prims, attrs, bvh, bounds }
     }
 
     /// The primitives, indexed by the `prim` field of a [`SurfaceHit`].
     pub fn primitives(&self) -> &[Primitive] {
         &self.prims
+    }
+
+    /// The triangles' per-vertex shading normals and texture coordinates.
+    pub fn attributes(&self) -> &VertexAttributes {
+        &self.attrs
+    }
+
+    /// The per-vertex shading normals of `t` (a triangle of this geometry), when it has them.
+    #[inline]
+    pub fn normals(&self, t: &Triangle) -> Option<&[Vec3; 3]> {
+        self.attrs.normals(t)
     }
 
     /// Bounds of the whole scene.
@@ -160,15 +179,19 @@ impl Geometry {
 
     /// Bytes held by the primitive records and the BVH, by part.
     pub fn memory(&self) -> MemoryUse {
-        MemoryUse { primitives: std::mem::size_of_val(self.prims.as_slice()), ..self.bvh.memory() }
+        MemoryUse {
+            primitives: std::mem::size_of_val(self.prims.as_slice()),
+            attributes: self.attrs.bytes(),
+            ..self.bvh.memory()
+        }
     }
 
     /// Closest intersection along the ray within (0, t_max).
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
         let (prim, t, bary) = self.bvh.closest_with_barycentrics(ray, &self.prims)?;
         Some(match (&self.prims[prim as usize], bary) {
-            (Primitive::Triangle(tri), Some((b1, b2))) => tri.surface_hit_at(t, b1, b2, prim),
-            (p, _) => p.surface_hit(ray, t, prim),
+            (Primitive::Triangle(tri), Some((b1, b2))) => tri.surface_hit_at(t, b1, b2, prim, &self.attrs),
+            (p, _) => p.surface_hit(ray, t, prim, &self.attrs),
         })
     }
 

@@ -15,7 +15,7 @@ pub fn direction(s: &mut IndependentSampler) -> Vec3 {
 }
 
 pub fn tri(a: Vec3, b: Vec3, c: Vec3, shape: u32) -> Primitive {
-    Primitive::Triangle(Triangle { p: [a, b, c], n: None, shape, uv: None })
+    Primitive::Triangle(Triangle::new([a, b, c], shape))
 }
 
 /// Two triangles spanning the parallelogram o, o + u, o + u + v, o + v (front side along u × v).

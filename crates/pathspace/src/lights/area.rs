@@ -85,9 +85,9 @@ impl AreaLight {
             Primitive::Triangle(t) => {
                 let b = warp::sample_uniform_triangle(u);
                 let b0 = 1.0 - b.x - b.y;
-                let p = b0 * t.p[0] + b.x * t.p[1] + b.y * t.p[2];
-                let err =
-                    crate::geometry::gamma(6) * ((b0 * t.p[0]).abs() + (b.x * t.p[1]).abs() + (b.y * t.p[2]).abs());
+                let [p0, p1, p2] = *t.positions();
+                let p = b0 * p0 + b.x * p1 + b.y * p2;
+                let err = crate::geometry::gamma(6) * ((b0 * p0).abs() + (b.x * p1).abs() + (b.y * p2).abs());
                 Some((p, err, self.normals[k]))
             }
             Primitive::Sphere(s) => {

@@ -9,8 +9,8 @@ use crate::sampling::{IndependentSampler, Sampler};
 fn quad_geometry() -> Geometry {
     let p = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 2.0, 0.0), Vec3::new(0.0, 2.0, 0.0)];
     Geometry::new(vec![
-        Primitive::Triangle(Triangle { p: [p[0], p[1], p[2]], n: None, shape: 0, uv: None }),
-        Primitive::Triangle(Triangle { p: [p[0], p[2], p[3]], n: None, shape: 0, uv: None }),
+        Primitive::Triangle(Triangle::new([p[0], p[1], p[2]], 0)),
+        Primitive::Triangle(Triangle::new([p[0], p[2], p[3]], 0)),
         Primitive::Sphere(Sphere { center: Vec3::new(0.0, 0.0, 5.0), radius: 0.5, shape: 1 }),
     ])
 }

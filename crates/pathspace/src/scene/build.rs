@@ -3,7 +3,7 @@
 use super::{RenderSettings, Scene, SceneInput, ShapeInfo};
 use crate::camera::Camera;
 use crate::color::{is_black, Rgb};
-use crate::geometry::{Geometry, Primitive, Sphere, Triangle};
+use crate::geometry::{Geometry, Primitive, Sphere, Triangle, VertexAttributes};
 use crate::lights::{AreaLight, Light};
 use crate::materials::Material;
 use crate::sampling::Distribution1d;
@@ -20,6 +20,8 @@ struct PendingArea {
 #[derive(Default)]
 pub struct SceneBuilder {
     prims: Vec<Primitive>,
+    /// The triangles' shading normals and texture coordinates, out of line.
+    attrs: VertexAttributes,
     materials: Vec<Material>,
     textures: Vec<Option<MaterialTextures>>,
     warnings: Vec<String>,
@@ -110,10 +112,10 @@ impl SceneBuilder {
         for (p, n, uv) in triangles {
             let n = n.filter(|n| n.iter().all(|v| v.is_finite() && v.length_squared() > 0.0));
             let uv = uv.filter(|uv| uv.iter().all(|v| v.is_finite()));
-            let tri = Triangle { p, n, shape, uv };
-            if tri.is_degenerate() {
+            if Triangle::new(p, shape).is_degenerate() {
                 self.dropped_triangles += 1;
             } else {
+                let tri = self.attrs.triangle(p, shape, n, uv);
                 self.push_prim(shape, Primitive::Triangle(tri));
             }
         }
@@ -148,7 +150,7 @@ impl SceneBuilder {
     pub fn build(mut self, camera: Camera, settings: RenderSettings) -> Scene {
         self.inputs.sort();
         self.inputs.dedup();
-        let geometry = Geometry::new(std::mem::take(&mut self.prims));
+        let geometry = Geometry::with_attributes(std::mem::take(&mut self.prims), std::mem::take(&mut self.attrs));
         let mut lights = Vec::new();
         for a in &self.areas {
             let prims = self.shape_prims[a.shape as usize].take().unwrap_or_default();

@@ -66,7 +66,7 @@ pub fn caster_distance(geometry: &Geometry, casters: &Casters, p: Vec3) -> f32 {
 
 /// The point of triangle `t` nearest `p` (by the Voronoi regions of its vertices, edges and face).
 fn closest_on_triangle(t: &Triangle, p: Vec3) -> Vec3 {
-    let [a, b, c] = t.p;
+    let [a, b, c] = *t.positions();
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
     if d1 <= 0.0 && d2 <= 0.0 {
@@ -103,7 +103,7 @@ mod tests {
     use super::*;
 
     fn tri(a: Vec3, b: Vec3, c: Vec3) -> Triangle {
-        Triangle { p: [a, b, c], n: None, shape: 0, uv: None }
+        Triangle::new([a, b, c], 0)
     }
 
     #[test]

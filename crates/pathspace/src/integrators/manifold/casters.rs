@@ -129,7 +129,8 @@ impl Casters {
             match geometry.primitives()[prim as usize] {
                 Primitive::Triangle(t) => {
                     let b = warp::sample_uniform_triangle(u);
-                    (1.0 - b.x - b.y) * t.p[0] + b.x * t.p[1] + b.y * t.p[2]
+                    let p = t.positions();
+                    (1.0 - b.x - b.y) * p[0] + b.x * p[1] + b.y * p[2]
                 }
                 Primitive::Sphere(s) => s.center + s.radius * warp::sample_uniform_sphere(u),
             },
@@ -142,7 +143,7 @@ pub fn differential_at(geometry: &Geometry, prim: u32, p: DVec3) -> SurfaceDiff 
     match &geometry.primitives()[prim as usize] {
         Primitive::Triangle(t) => {
             let (b1, b2) = t.barycentrics_of(p);
-            t.differential(b1, b2)
+            t.differential(b1, b2, geometry.normals(t))
         }
         Primitive::Sphere(s) => s.differential(p),
     }
@@ -158,7 +159,7 @@ pub fn project(s: &Surfaces, v: &ChainVertex, target: DVec3) -> Option<ChainVert
         Primitive::Triangle(_) => {
             let (prim, b1, b2) = walk(s, v.prim, v.diff.p, target - v.diff.p)?;
             let Primitive::Triangle(t) = &s.geometry.primitives()[prim as usize] else { return None };
-            moved(prim, t.differential(b1, b2))
+            moved(prim, t.differential(b1, b2, s.geometry.normals(t)))
         }
     }
 }
@@ -202,7 +203,8 @@ pub fn differential_error(geometry: &Geometry, v: &ChainVertex) -> Vec3 {
     let p = v.diff.p.as_vec3();
     match &geometry.primitives()[v.prim as usize] {
         Primitive::Triangle(t) => {
-            let m = t.p[0].abs().max(t.p[1].abs()).max(t.p[2].abs());
+            let [a, b, c] = t.positions();
+            let m = a.abs().max(b.abs()).max(c.abs());
             gamma(8) * (m + p.abs())
         }
         Primitive::Sphere(s) => gamma(5) * (p - s.center).abs() + gamma(3) * (s.center.abs() + p.abs()),

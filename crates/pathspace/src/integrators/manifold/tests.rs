@@ -6,7 +6,7 @@ use super::casters::differential_at;
 use super::constraint::{linearize, ChainVertex, Event};
 use super::solver::{generalized_geometry, is_physical, light_tangents, NewtonSettings, SolveOutcome};
 use super::walk::{Adjacency, Surfaces};
-use crate::geometry::{tangent_frame, Geometry, Primitive, Sphere, Triangle};
+use crate::geometry::{tangent_frame, Geometry, Primitive, Sphere, Triangle, VertexAttributes};
 use crate::materials::refract;
 use glam::{DVec3, Vec3};
 
@@ -21,7 +21,7 @@ fn newton(g: &Geometry, x0: DVec3, y: DVec3, chain: &mut [ChainVertex], s: &Newt
 
 fn plane(h: f32) -> Geometry {
     let p = [Vec3::new(-h, 0.0, -h), Vec3::new(h, 0.0, -h), Vec3::new(h, 0.0, h), Vec3::new(-h, 0.0, h)];
-    let tri = |a: usize, b: usize, c: usize| Primitive::Triangle(Triangle { p: [p[a], p[b], p[c]], n: None, shape: 0, uv: None });
+    let tri = |a: usize, b: usize, c: usize| Primitive::Triangle(Triangle::new([p[a], p[b], p[c]], 0));
     // Counter-clockwise seen from +y.
     Geometry::new(vec![tri(0, 2, 1), tri(0, 3, 2)])
 }
@@ -182,13 +182,10 @@ fn the_jacobian_matches_finite_differences_at_a_solution() {
 #[test]
 fn a_curved_triangle_mirror_reflects_about_its_interpolated_normal() {
     let n = [Vec3::new(0.3, 1.0, 0.0).normalize(), Vec3::new(-0.2, 1.0, 0.1).normalize(), Vec3::new(0.0, 1.0, -0.3)];
-    let t = Triangle {
-        p: [Vec3::new(-2.0, 0.0, -2.0), Vec3::new(0.0, 0.0, 2.5), Vec3::new(2.0, 0.0, -2.0)],
-        n: Some([n[0], n[1], n[2].normalize()]),
-        shape: 0,
-        uv: None,
-    };
-    let g = Geometry::new(vec![Primitive::Triangle(t)]);
+    let mut attrs = VertexAttributes::default();
+    let p = [Vec3::new(-2.0, 0.0, -2.0), Vec3::new(0.0, 0.0, 2.5), Vec3::new(2.0, 0.0, -2.0)];
+    let t = attrs.triangle(p, 0, Some([n[0], n[1], n[2].normalize()]), None);
+    let g = Geometry::with_attributes(vec![Primitive::Triangle(t)], attrs);
     let x0 = DVec3::new(-0.4, 1.2, 0.1);
     let y = DVec3::new(0.5, 1.5, -0.2);
     let mut chain = [vertex(&g, 0, DVec3::new(0.0, 0.0, 0.0), Event::Reflect, 1.0)];

@@ -35,9 +35,9 @@ pub struct Surfaces<'a> {
 
 type Corner = [u32; 6];
 
-fn corner(t: &Triangle, i: usize) -> Corner {
-    let p = t.p[i].to_array().map(f32::to_bits);
-    let n = t.n.map_or([0; 3], |n| n[i].to_array().map(f32::to_bits));
+fn corner(geometry: &Geometry, t: &Triangle, i: usize) -> Corner {
+    let p = t.positions()[i].to_array().map(f32::to_bits);
+    let n = geometry.normals(t).map_or([0; 3], |n| n[i].to_array().map(f32::to_bits));
     [p[0], p[1], p[2], n[0], n[1], n[2]]
 }
 
@@ -49,12 +49,12 @@ impl Adjacency {
         let mut open: HashMap<(u32, Corner, Corner), (u32, usize)> = HashMap::new();
         for (i, p) in prims.iter().enumerate() {
             let Primitive::Triangle(t) = p else { continue };
-            if !keep(t.shape) {
+            if !keep(t.shape()) {
                 continue;
             }
             for opp in 0..3 {
-                let (a, b) = (corner(t, (opp + 1) % 3), corner(t, (opp + 2) % 3));
-                let key = (t.shape, a.min(b), a.max(b));
+                let (a, b) = (corner(geometry, t, (opp + 1) % 3), corner(geometry, t, (opp + 2) % 3));
+                let key = (t.shape(), a.min(b), a.max(b));
                 match open.remove(&key) {
                     Some((j, e)) => {
                         across[i][opp] = j;
@@ -107,17 +107,18 @@ pub fn walk(s: &Surfaces, mut prim: u32, mut p: DVec3, mut d: DVec3) -> Option<(
         let (t_exit, opp) = exit?;
         let next = s.adjacency.neighbour(prim, opp)?;
         let Primitive::Triangle(nt) = &prims[next as usize] else { return None };
-        let (pa, pb) = (t.p[(opp + 1) % 3].as_dvec3(), t.p[(opp + 2) % 3].as_dvec3());
+        let (tp, np) = (t.positions(), nt.positions());
+        let (pa, pb) = (tp[(opp + 1) % 3].as_dvec3(), tp[(opp + 2) % 3].as_dvec3());
         let q = p + t_exit * d;
         let r = (1.0 - t_exit) * d;
         let u = (pb - pa).normalize();
         let along = u * u.dot(r);
         let m = (r - along).length();
         // Across the edge, in the neighbour's plane, towards its vertex off the edge.
-        let [n0, n1, n2] = nt.p.map(|v| v.as_dvec3());
+        let [n0, n1, n2] = np.map(|v| v.as_dvec3());
         let mut across = (n1 - n0).cross(n2 - n0).cross(u).normalize();
-        let k = (0..3).find(|&j| nt.p[j] != t.p[(opp + 1) % 3] && nt.p[j] != t.p[(opp + 2) % 3])?;
-        if across.dot(nt.p[k].as_dvec3() - pa) < 0.0 {
+        let k = (0..3).find(|&j| np[j] != tp[(opp + 1) % 3] && np[j] != tp[(opp + 2) % 3])?;
+        if across.dot(np[k].as_dvec3() - pa) < 0.0 {
             across = -across;
         }
         if !across.is_finite() {
@@ -136,8 +137,10 @@ mod tests {
     use super::*;
     use glam::Vec3;
 
-    fn tri(p: [Vec3; 3], n: Option<[Vec3; 3]>) -> Primitive {
-        Primitive::Triangle(Triangle { p, n, uv: None, shape: 0 })
+    use crate::geometry::VertexAttributes;
+
+    fn tri(attrs: &mut VertexAttributes, p: [Vec3; 3], n: Option<[Vec3; 3]>) -> Primitive {
+        Primitive::Triangle(attrs.triangle(p, 0, n, None))
     }
 
     /// A unit square in the plane z = 0 as two triangles, and a third triangle folded up along x = 1
@@ -146,11 +149,13 @@ mod tests {
         let v = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
         let up = Vec3::Z;
         let fold = if crease { Vec3::new(-1.0, 0.0, 1.0).normalize() } else { up };
-        Geometry::new(vec![
-            tri([v[0], v[1], v[2]], Some([up; 3])),
-            tri([v[0], v[2], v[3]], Some([up; 3])),
-            tri([v[1], Vec3::new(2.0, 0.0, 1.0), v[2]], Some([fold, fold, fold])),
-        ])
+        let mut attrs = VertexAttributes::default();
+        let prims = vec![
+            tri(&mut attrs, [v[0], v[1], v[2]], Some([up; 3])),
+            tri(&mut attrs, [v[0], v[2], v[3]], Some([up; 3])),
+            tri(&mut attrs, [v[1], Vec3::new(2.0, 0.0, 1.0), v[2]], Some([fold, fold, fold])),
+        ];
+        Geometry::with_attributes(prims, attrs)
     }
 
     #[test]
@@ -162,13 +167,13 @@ mod tests {
         let (prim, b1, b2) = walk(&s, 0, DVec3::new(0.8, 0.1, 0.0), DVec3::new(-0.6, 0.6, 0.0)).unwrap();
         assert_eq!(prim, 1);
         let Primitive::Triangle(t) = &g.primitives()[1] else { unreachable!() };
-        assert!((t.differential(b1, b2).p - DVec3::new(0.2, 0.7, 0.0)).length() < 1e-12);
+        assert!((t.differential(b1, b2, g.normals(t)).p - DVec3::new(0.2, 0.7, 0.0)).length() < 1e-12);
         // Over the fold at x = 1 (45 degrees up): 0.2 to the edge, 0.3 on along the folded face.
         let (prim, b1, b2) = walk(&s, 0, DVec3::new(0.8, 0.3, 0.0), DVec3::new(0.5, 0.0, 0.0)).unwrap();
         assert_eq!(prim, 2);
         let Primitive::Triangle(t) = &g.primitives()[2] else { unreachable!() };
         let r = 0.3 / 2f64.sqrt();
-        assert!((t.differential(b1, b2).p - DVec3::new(1.0 + r, 0.3, r)).length() < 1e-12);
+        assert!((t.differential(b1, b2, g.normals(t)).p - DVec3::new(1.0 + r, 0.3, r)).length() < 1e-12);
         // Out of the mesh: a boundary.
         assert!(walk(&s, 0, DVec3::new(0.8, 0.1, 0.0), DVec3::new(0.0, -0.5, 0.0)).is_none());
     }

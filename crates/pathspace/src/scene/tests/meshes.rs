@@ -4,6 +4,7 @@ use super::minimal;
 use crate::geometry::{Primitive, Triangle};
 use crate::scene::ply::parse_ply;
 use crate::scene::{load_scene_str, Scene, SceneError};
+use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
 fn dir(name: &str) -> PathBuf {
@@ -19,11 +20,26 @@ fn load(dir: &Path, shape: &str) -> Result<Scene, SceneError> {
     load_scene_str(&text, dir, "t.ron")
 }
 
-fn triangles(s: &Scene) -> Vec<Triangle> {
-    s.geometry
-        .primitives()
+/// A triangle of a loaded scene with its shading data looked up.
+struct Tri {
+    p: [Vec3; 3],
+    n: Option<[Vec3; 3]>,
+    uv: Option<[Vec2; 3]>,
+    t: Triangle,
+}
+
+impl Tri {
+    fn geometric_normal(&self) -> Vec3 {
+        self.t.geometric_normal()
+    }
+}
+
+fn triangles(s: &Scene) -> Vec<Tri> {
+    let g = &s.geometry;
+    g.primitives()
         .iter()
         .filter_map(|p| if let Primitive::Triangle(t) = p { Some(*t) } else { None })
+        .map(|t| Tri { p: *t.positions(), n: g.normals(&t).copied(), uv: g.attributes().uvs(&t).copied(), t })
         .collect()
 }
 

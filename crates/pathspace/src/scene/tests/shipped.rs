@@ -21,7 +21,8 @@ fn assert_ceiling_light(scene: &Scene) {
         let Primitive::Triangle(t) = scene.geometry.primitives()[p as usize] else { panic!("light is not a mesh") };
         let n = t.geometric_normal();
         assert!(n.y < -0.999, "light must face down, normal {n}");
-        assert!(t.p.iter().all(|v| v.y > 1.95 && v.y < 1.99), "light just below the ceiling: {:?}", t.p);
+        let p = t.positions();
+        assert!(p.iter().all(|v| v.y > 1.95 && v.y < 1.99), "light just below the ceiling: {p:?}");
     }
     assert!(areas[0].area < 0.2, "small light, area {}", areas[0].area);
 }

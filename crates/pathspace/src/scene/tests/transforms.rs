@@ -65,7 +65,7 @@ fn scene_rect_and_cuboid() {
     let area: f32 = rect.iter().map(|t| t.area()).sum();
     assert!((area - 4.0).abs() < 1e-6, "area {area}");
     assert!(rect.iter().all(|t| t.geometric_normal() == Vec3::Z));
-    assert!(rect.iter().flat_map(|t| t.p).all(|p| p.z == 0.0 && p.x.abs() == 1.0 && p.y.abs() == 1.0));
+    assert!(rect.iter().flat_map(|t| *t.positions()).all(|p| p.z == 0.0 && p.x.abs() == 1.0 && p.y.abs() == 1.0));
     // A mirroring transform keeps the front side on the transformed normal's side.
     let flipped = triangles(&mesh_scene("Rect(material: \"m\", transform: [Scale((1, 1, -1))])"));
     assert!(flipped.iter().all(|t| t.geometric_normal() == -Vec3::Z));
@@ -74,7 +74,8 @@ fn scene_rect_and_cuboid() {
     let area: f32 = cube.iter().map(|t| t.area()).sum();
     assert!((area - 6.0).abs() < 1e-5, "area {area}");
     for t in &cube {
-        let c = (t.p[0] + t.p[1] + t.p[2]) / 3.0 - Vec3::new(3.0, 0.0, 0.0);
+        let [p0, p1, p2] = *t.positions();
+        let c = (p0 + p1 + p2) / 3.0 - Vec3::new(3.0, 0.0, 0.0);
         assert!(c.dot(t.geometric_normal()) > 0.0, "cuboid face must face outward");
     }
 }
@@ -102,7 +103,8 @@ fn scene_world_transform_scales_everything() {
                 }
                 (Primitive::Triangle(a), Primitive::Triangle(b)) => {
                     for k in 0..3 {
-                        assert!((b.p[k] - (a.p[k] * scale + shift)).abs().max_element() <= tol(b.p[k].length()));
+                        let (pa, pb) = (a.positions()[k], b.positions()[k]);
+                        assert!((pb - (pa * scale + shift)).abs().max_element() <= tol(pb.length()));
                     }
                 }
                 _ => panic!("primitive kinds differ"),
@@ -181,7 +183,7 @@ fn scene_smooth_normals() {
     let text = minimal("materials: { \"m\": Diffuse(albedo: (0.5, 0.5, 0.5)) }, shapes: [Mesh(path: \"fold.obj\", material: \"m\", smooth_normals: true)]");
     let s = load_scene_str(&text, &dir, "t.ron").unwrap();
     let tris = triangles(&s);
-    let n = tris[0].n.expect("smooth normals");
+    let n = *s.geometry.normals(&tris[0]).expect("smooth normals");
     let shared = Vec3::new(1.0, 0.0, 1.0).normalize();
     assert!((n[0] - shared).length() < 1e-6 && (n[2] - shared).length() < 1e-6, "{n:?}");
     assert!((n[1] - Vec3::Z).length() < 1e-6, "unshared vertex keeps its face normal: {n:?}");

@@ -29,7 +29,7 @@ fn reference(scene: &Scene, depth: u32, spp: u32) -> PixelStats {
         max_depth: depth,
         rr_depth: 3,
         min_depth: metropolis::CHAIN_MIN_DEPTH,
-        paths: metropolis::CHAIN_PATHS,
+        paths: metropolis::PT_CHAIN_PATHS,
         ..PtSettings::default()
     };
     pixel_stats(scene, &PathTracer { settings }, spp, 1)

@@ -7,7 +7,7 @@ use crate::common::{
 };
 use crate::ALPHA;
 use glam::{DVec3, Mat4};
-use metropolis::{CHAIN_PATHS, DIRECT_PATHS};
+use metropolis::{SpecularHits, CHAIN_PATHS, DIRECT_PATHS, PT_CHAIN_PATHS};
 use pathspace::color::Rgb;
 use pathspace::film::Film;
 use pathspace::integrators::bdpt::{
@@ -137,12 +137,22 @@ fn specular_prefix_paths_and_the_rest_add_up_to_the_image() {
     for (name, sphere) in specular_spheres() {
         let scene = scene_with(sphere);
         let reference = reference(&scene);
-        let direct = pixel_stats(&scene, &pt_of(DIRECT_PATHS, 0), 20_000, 6).blocks(2);
+        let prefix = pixel_stats(&scene, &pt_of(DIRECT_PATHS, 0), 20_000, 6).blocks(2);
         // The test has power only if the specular-prefix paths beyond direct lighting carry light.
         let (deep, deep_err) = mean_luminance(&pixel_stats(&scene, &pt_of(DIRECT_PATHS, 2), 20_000, 7));
         let (all, _) = mean_luminance(&reference);
         println!("{name}: specular-prefix paths of depth 2 and more carry {:.2}% of the light", 100.0 * deep / all);
         assert!(deep > 20.0 * deep_err && deep > 0.01 * all, "{name}: {deep} +- {deep_err} of {all}");
+        // The bidirectional targets' direct pass also holds the specular hits (the floor lit by the
+        // light seen in or through the sphere), which must carry light too.
+        let hits = SpecularHits { max_depth: DEPTH, manifold: Default::default() };
+        let hits = pixel_stats(&scene, &hits, 20_000, 9).blocks(2);
+        let (lit, lit_err) = mean_luminance(&hits);
+        println!("{name}: specular hits carry {:.2}% of the light", 100.0 * lit / all);
+        assert!(lit > 5.0 * lit_err, "{name}: hits {lit} +- {lit_err} of {all}");
+        // The glass sphere's hits (1.8% of the light) give the comparisons below their power.
+        assert!(name != "glass" || lit > 0.01 * all, "{name}: hits {lit} of {all}");
+        let direct = sum(&prefix, &hits);
 
         let multiplexed = seam_stats(&scene, 64 * 160, 40, |s| {
             let mut all = PathContribution::default();
@@ -168,11 +178,12 @@ fn specular_prefix_paths_and_the_rest_add_up_to_the_image() {
             ALPHA,
         );
 
-        let rest = PtSettings { max_depth: DEPTH, paths: CHAIN_PATHS, ..PtSettings::default() };
+        // The path tracer's target keeps the specular hits: its direct pass is the prefix alone.
+        let rest = PtSettings { max_depth: DEPTH, paths: PT_CHAIN_PATHS, ..PtSettings::default() };
         let uni = seam_stats(&scene, 64 * 256, 40, |s| pt::evaluate(&scene, &rest, s));
         assert_agree(
             &format!("{name}: direct pass + unidirectional rest"),
-            &sum(&direct, &uni.blocks(2)),
+            &sum(&prefix, &uni.blocks(2)),
             &reference,
             ALPHA,
         );
@@ -195,7 +206,7 @@ fn bidirectional_and_path_traced_specular_prefix_paths_agree() {
         let bidirectional = seam_stats(&scene, 64 * 64, 40, |s| {
             let mut rest_sampler = s.clone();
             let mut c = evaluate_full_from(&scene, &settings, 2, PathClass::All, s);
-            let rest = evaluate_full_from(&scene, &settings, 2, CHAIN_PATHS, &mut rest_sampler);
+            let rest = evaluate_full_from(&scene, &settings, 2, PathClass::Remainder, &mut rest_sampler);
             c.splats.extend(rest.splats.into_iter().map(|(p, v)| (p, -v)));
             c
         });
@@ -213,7 +224,7 @@ fn the_path_tracer_splits_each_sample_exactly() {
     for (name, sphere) in specular_spheres() {
         let scene = scene_with(sphere);
         let tracer = |paths| PathTracer { settings: PtSettings { max_depth: 8, paths, ..PtSettings::default() } };
-        let (all, direct, rest) = (tracer(PathClass::All), tracer(DIRECT_PATHS), tracer(CHAIN_PATHS));
+        let (all, direct, rest) = (tracer(PathClass::All), tracer(DIRECT_PATHS), tracer(PT_CHAIN_PATHS));
         let (mut both_lit, mut samples) = (0, 0);
         for y in 0..8 {
             for x in 0..8 {

@@ -38,8 +38,9 @@ use std::path::{Path, PathBuf};
 /// `PassState`; 5: the Metropolis state may hold energy-redistribution seeds; 6: the film payload
 /// holds exact fixed-point sums and the first sample of its run; 7: the chain groups' sums are per
 /// depth, with each depth's mutations and large-step tally; 8: the chains' statistics, the direct
-/// pass and energy redistribution's counts hold the manifold counters).
-pub const VERSION: u32 = 8;
+/// pass and energy redistribution's counts hold the manifold counters; 9: the direct pass of the
+/// bidirectional Metropolis targets holds the specular hits, which their chains leave out).
+pub const VERSION: u32 = 9;
 const MAGIC: &[u8; 8] = b"CAUSTCK\n";
 
 /// The checkpoint beside output `image`: `image` with extension `ckpt`.

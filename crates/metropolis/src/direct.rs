@@ -21,6 +21,19 @@
 //! ring 0.086/0.011/0.075 against 0.065/0.015/0.054, glossy-caustics 1.4e-3/1.5e-3/1.4e-3 against
 //! 1.2e-3/1.7e-3/1.4e-3).
 //!
+//! For the bidirectional targets (multiplexed and full BDPT) the pass also renders the *specular
+//! hits* ([`PathClass::SpecularHits`]): the s = 0 strategies that reach an emitter straight from a
+//! specular vertex on paths without a specular prefix, MIS-weighted as BDPT weighs them, by a
+//! camera subpath per sample ([`SpecularHits`]); the chains' targets leave them out
+//! ([`CHAIN_PATHS`]). They are the light seen through glass or in a mirror from a diffuse
+//! surface, and dim caustics reached from the camera side: the chains' worst states. On the peer
+//! Cornell box (256x256, 32 mutations per pixel, one thread, seeds 0-2) the chains without them had
+//! relative MSE 0.016/0.015/0.015 against 0.170/0.088/0.030 with them, where 82-89% of the error sat
+//! in ten pixels under chains started on one such state; on cornell-caustics (128 wide, 100
+//! mutations per pixel, seeds 2 and 1) 0.0073/0.0090 against 0.108/0.071. They carry about 2% of
+//! those images. The path tracer's target keeps them (its weights are not BDPT's): with it the pass
+//! renders the specular-prefix paths alone.
+//!
 //! The pass runs in steps interleaved with the chains' rounds. After `m` mutations over a
 //! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel. Sample k of
 //! pixel p always uses the seed (seed, p, k), and the samples are summed exactly in the chains'
@@ -37,6 +50,7 @@
 use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings, Cut};
 use pathspace::integrators::manifold::{ManifoldCounters, ManifoldSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
@@ -51,8 +65,34 @@ pub const CHAIN_MIN_DEPTH: u32 = 2;
 /// The paths the direct pass renders: those with a specular prefix.
 pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix;
 
-/// The paths the chains render: all others.
-pub const CHAIN_PATHS: PathClass = PathClass::Remainder;
+/// The strategies the direct pass renders with bidirectional weights for the bidirectional targets.
+pub const DIRECT_HITS: PathClass = PathClass::SpecularHits;
+
+/// The paths the chains of the bidirectional targets (multiplexed, full BDPT) render: all others.
+pub const CHAIN_PATHS: PathClass = PathClass::RemainderLessSpecularHits;
+
+/// The paths the chains of the path tracer's target render: all but the specular-prefix ones.
+pub const PT_CHAIN_PATHS: PathClass = PathClass::Remainder;
+
+/// The per-pixel estimator of the specular hits ([`DIRECT_HITS`]) of paths of up to `max_depth`
+/// scattering events: one camera subpath per sample, its s = 0 strategies that reach an emitter
+/// straight from a specular vertex, BDPT's MIS weights. Paths of the manifold class of `manifold`
+/// are left out (another pass renders them).
+#[derive(Clone, Copy, Debug)]
+pub struct SpecularHits {
+    /// Longest path, in scattering events.
+    pub max_depth: u32,
+    /// The manifold class left out (off: none).
+    pub manifold: ManifoldSettings,
+}
+
+impl PixelEstimator for SpecularHits {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn pathspace::sampling::Sampler, out: &mut SampleOutput) {
+        let keep = |v: pathspace::integrators::bdpt::StrategyValue| v.value;
+        let cut = Cut { min_depth: 0, paths: DIRECT_HITS, manifold: self.manifold, keep: &keep };
+        Bdpt { settings: BdptSettings { max_depth: self.max_depth } }.estimate_cut(scene, (x, y), sampler, out, cut);
+    }
+}
 
 /// The per-pixel estimator of the direct pass: a path tracer of the specular-prefix paths of up to
 /// `max_depth` scattering events.
@@ -90,6 +130,9 @@ pub struct DirectPass {
     max_depth: u32,
     /// Manifold sampling: its class is rendered here too when on.
     manifold: ManifoldSettings,
+    /// The specular hits, rendered here for the bidirectional targets: the manifold class they
+    /// leave out, or None when the pass does not render them.
+    hits: Option<ManifoldSettings>,
 }
 
 impl DirectPass {
@@ -97,7 +140,8 @@ impl DirectPass {
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
         let (w, h) = (scene.camera.width, scene.camera.height);
         let (sums, squares, manifold) = (SplatSums::new(w, h), SplatSums::new(w, h), ManifoldSettings::off());
-        Self { sums, squares, spp: 0, counters: ManifoldCounters::default(), seed, max_depth, manifold }
+        let counters = ManifoldCounters::default();
+        Self { sums, squares, spp: 0, counters, seed, max_depth, manifold, hits: None }
     }
 
     /// This pass also rendering the class of paths manifold sampling covers under `manifold` (when
@@ -106,10 +150,21 @@ impl DirectPass {
         Self { manifold, ..self }
     }
 
+    /// This pass also rendering the specular hits ([`SpecularHits`]) outside the manifold class of
+    /// `exclude` when `hits` is Some(exclude): what the bidirectional targets leave out.
+    pub fn with_specular_hits(self, hits: Option<ManifoldSettings>) -> Self {
+        Self { hits, ..self }
+    }
+
+    /// Whether the pass renders the specular hits, and outside which manifold class.
+    pub fn specular_hits(&self) -> Option<ManifoldSettings> {
+        self.hits
+    }
+
     /// A pass restored from its state (a checkpoint).
     pub fn from_state(state: DirectState, seed: u64, max_depth: u32) -> Self {
         let DirectState { spp, sums, squares, manifold: counters } = state;
-        Self { sums, squares, spp, counters, seed, max_depth, manifold: ManifoldSettings::off() }
+        Self { sums, squares, spp, counters, seed, max_depth, manifold: ManifoldSettings::off(), hits: None }
     }
 
     /// The pass's resumable state.
@@ -142,6 +197,7 @@ impl DirectPass {
         }
         let est = direct_estimator(self.max_depth);
         let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
+        let hits = self.hits.map(|manifold| SpecularHits { max_depth: self.max_depth, manifold });
         let (first, count) = (self.spp, target - self.spp);
         let (w, h, seed) = (self.sums.width(), self.sums.height(), self.seed);
         let (step, step_squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
@@ -161,6 +217,11 @@ impl DirectPass {
                         if let Some(class) = &class {
                             let direct = out.value;
                             class.estimate(scene, x, y, &mut sampler, &mut out);
+                            out.value += direct;
+                        }
+                        if let Some(hits) = &hits {
+                            let direct = out.value;
+                            hits.estimate(scene, x, y, &mut sampler, &mut out);
                             out.value += direct;
                         }
                         rays += out.rays;

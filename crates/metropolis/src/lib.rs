@@ -44,7 +44,10 @@ pub mod target_sums;
 
 pub use bootstrap::{Bootstrap, Estimate, Spread};
 pub use chain::{replay, Chain, ChainState, ChainStats};
-pub use direct::{direct_spp_for, DirectPass, DirectState, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_PATHS};
+pub use direct::{
+    direct_spp_for, DirectPass, DirectState, SpecularHits, CHAIN_MIN_DEPTH, CHAIN_PATHS, DIRECT_HITS, DIRECT_PATHS,
+    PT_CHAIN_PATHS,
+};
 pub use error::MltError;
 pub use mutation::{gaussian, small_step, uniform_f64, wrap_unit};
 pub use normalisation::{Normalisation, Prior, TargetNormalisation, TargetPrior};

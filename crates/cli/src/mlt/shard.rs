@@ -66,6 +66,10 @@ pub struct ShardRecord {
     /// Specular manifold sampling on: its class is in shard 0's direct pass, not in the chains.
     #[serde(default)]
     pub manifold: bool,
+    /// The specular hits in shard 0's direct pass, not in the chains ([`metropolis::SpecularHits`]);
+    /// false in records written before they moved there, which do not merge with newer ones.
+    #[serde(default)]
+    pub specular_hits: bool,
     /// This shard's share of the render's manifold counters
     /// ([`Session::manifold_counters_share`]: its chains' or seeds', shard 0's direct pass, and the
     /// bootstrap, which every shard repeats, in shard 0's share alone), so the merge's sum over the
@@ -96,6 +100,7 @@ impl ShardRecord {
             (self.direct_spp == o.direct_spp, "direct pass samples"),
             (self.prior == o.prior, "bootstrap normalisation"),
             (self.manifold == o.manifold, "manifold sampling"),
+            (self.specular_hits == o.specular_hits, "specular hits in the direct pass"),
         ];
         checks.iter().find(|(same, _)| !same).map(|(_, what)| what.to_string())
     }
@@ -177,6 +182,7 @@ pub fn finish(job: &super::Job, session: &Session) -> Result<()> {
         prior: session.prior().cloned(),
         inputs: crate::inputs::hashes(job.scene)?,
         manifold: config.manifold.enabled,
+        specular_hits: session.direct().specular_hits().is_some(),
         manifold_counters: session.manifold_counters_share(),
     };
     // The direct pass belongs to the render once: shard 0 carries it. The record goes last, so a

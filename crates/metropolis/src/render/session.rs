@@ -16,7 +16,7 @@ use super::config::SessionConfig;
 use super::diagnostics::statistics;
 use super::schedule::{Budget, Plan, PlanInput};
 use super::state::{restore, Group, SessionState};
-use super::targets::{manifold_class_target, render_targets_outside, RenderTarget};
+use super::targets::{manifold_class_target, render_targets_outside, specular_hits, RenderTarget};
 use crate::bootstrap::Bootstrap;
 use crate::direct::{direct_spp_for, DirectPass};
 use crate::error::MltError;
@@ -102,7 +102,9 @@ impl<'a> Session<'a> {
             Err(e) => return Err(e),
         };
         let direct_manifold = super::manifold::direct_settings(&config);
-        let direct = DirectPass::new(scene, config.settings.seed, config.max_depth).with_manifold(direct_manifold);
+        let direct = DirectPass::new(scene, config.settings.seed, config.max_depth)
+            .with_manifold(direct_manifold)
+            .with_specular_hits(specular_hits(scene, config.target, &config.manifold));
         let bootstrap_time = created.elapsed();
         Ok(Self {
             scene,
@@ -286,8 +288,10 @@ fn restore_direct(
         if sizes != [(w, h); 2] {
             return Err(MltError::StateMismatch(format!("the checkpoint's direct pass is not {w}x{h}")));
         }
+        let hits = direct.specular_hits();
         *direct = DirectPass::from_state(d.clone(), config.settings.seed, config.max_depth)
-            .with_manifold(super::manifold::direct_settings(config));
+            .with_manifold(super::manifold::direct_settings(config))
+            .with_specular_hits(hits);
     }
     Ok(())
 }

@@ -12,7 +12,9 @@
 //! The targets carry paths of [`CHAIN_MIN_DEPTH`] (2) scattering events and more. Shorter paths,
 //! emitters seen directly and direct lighting, are the [direct pass](crate::direct)'s: a per-pixel
 //! estimator with next-event estimation renders them with far less noise per unit of time than
-//! chains would, and keeps them out of the bootstrap's b.
+//! chains would, and keeps them out of the bootstrap's b. The bidirectional targets (multiplexed,
+//! full BDPT) also leave it the specular hits ([`crate::direct::CHAIN_PATHS`]); the path tracer's
+//! target keeps them ([`crate::direct::PT_CHAIN_PATHS`]), and [`specular_hits`] says which.
 //!
 //! With manifold sampling on, the targets leave out the paths it renders ([`super::manifold`]);
 //! under `manifold_pass: Chains` one more target, [`manifold_class_target`], renders them.
@@ -21,7 +23,7 @@
 //! needs nothing extra.
 
 use super::selective::{split, Thresholds};
-use crate::direct::{CHAIN_MIN_DEPTH, CHAIN_PATHS};
+use crate::direct::{CHAIN_MIN_DEPTH, PT_CHAIN_PATHS};
 use crate::target::{Evaluation, Target};
 use glam::Vec2;
 use pathspace::color::Rgb;
@@ -167,10 +169,21 @@ pub fn render_targets_outside<'a>(
         MltTarget::Pt => vec![make(Kind::Unidirectional(PtSettings {
             max_depth,
             min_depth: CHAIN_MIN_DEPTH,
-            paths: CHAIN_PATHS,
+            paths: PT_CHAIN_PATHS,
             ..PtSettings::default()
         }))],
     }
+}
+
+/// Whether the direct pass renders the specular hits for targets of `kind` in `scene`, and outside
+/// which manifold class: Some(`manifold`) for the bidirectional targets, whose chains leave them out;
+/// None for the path tracer's, and for scenes without a specular material (a textured material
+/// counts as possibly specular) or without a light a ray can hit (only point, spot and directional
+/// lights), where there are none, so those pay nothing for the pass.
+pub fn specular_hits(scene: &Scene, kind: MltTarget, manifold: &ManifoldSettings) -> Option<ManifoldSettings> {
+    let specular = scene.materials.iter().zip(&scene.textures).any(|(m, t)| m.is_delta() || t.is_some());
+    let hittable = scene.lights.iter().any(|l| !l.is_delta());
+    (kind != MltTarget::Pt && specular && hittable).then_some(*manifold)
 }
 
 /// The target of the manifold class's own chains (`manifold_pass: Chains`, [`super::manifold`]):

@@ -82,7 +82,9 @@ impl Bdpt {
         let max_depth = self.settings.max_depth as usize;
         let mut p = SCRATCH.take();
         let camera_ok = camera_subpath(scene, raster, sampler, max_depth.saturating_add(2), &mut p.camera, rays);
-        let light_ok = light_subpath(scene, sampler, max_depth.saturating_add(1), &mut p.light, rays);
+        // Specular hits are s = 0 strategies: they need no light subpath.
+        let light_vertices = if paths.camera_only() { 0 } else { max_depth.saturating_add(1) };
+        let light_ok = light_subpath(scene, sampler, light_vertices, &mut p.light, rays);
         if !(camera_ok && light_ok) {
             // A material gave a non-finite throughput: the sample is dropped, and counted, as NaN.
             emit(None, Rgb::splat(f32::NAN));
@@ -100,7 +102,9 @@ impl Bdpt {
                 if (s == 1 && t == 1) || depth < min_depth as i64 || depth > max_depth as i64 {
                     continue;
                 }
-                if paths != PathClass::All && !paths.counts(specular_prefix(&p.light, &p.camera, s, t)) {
+                if paths != PathClass::All
+                    && !paths.counts_strategy(specular_prefix(&p.light, &p.camera, s, t), specular_hit(&p.camera, s, t))
+                {
                     continue;
                 }
                 if chain > 0
@@ -380,7 +384,7 @@ fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampl
     if light.len() != s {
         return out;
     }
-    if paths != PathClass::All && !paths.counts(specular_prefix(light, camera, s, t)) {
+    if paths != PathClass::All && !paths.counts_strategy(specular_prefix(light, camera, s, t), specular_hit(camera, s, t)) {
         return out;
     }
     if class.max_chain > 0 && in_class(scene, light, camera, (s, t), class) {
@@ -399,6 +403,12 @@ fn evaluate_strategy_in(scene: &Scene, q: StrategyQuery, sampler: &mut dyn Sampl
 /// vertices, from the camera, are the camera subpath's surface vertices (all t - 1 of them, or t - 2
 /// for s = 0, whose last camera vertex is the emitter) and then the light subpath's vertices after
 /// its first, in reverse.
+/// Whether strategy (s, t) is a specular hit ([`PathClass::SpecularHits`]): s = 0, reaching the
+/// emitter (`camera[t - 1]`) straight from a specular vertex (`camera[t - 2]`).
+fn specular_hit(camera: &[Vertex], s: usize, t: usize) -> bool {
+    s == 0 && t >= 3 && camera.get(t - 2).and_then(Vertex::material).is_some_and(is_specular)
+}
+
 fn specular_prefix(light: &[Vertex], camera: &[Vertex], s: usize, t: usize) -> bool {
     let camera_end = if s == 0 { t.saturating_sub(1) } else { t };
     let camera_side = camera.get(1..camera_end).unwrap_or(&[]);

@@ -21,6 +21,19 @@
 //! ring 0.086/0.011/0.075 against 0.065/0.015/0.054, glossy-caustics 1.4e-3/1.5e-3/1.4e-3 against
 //! 1.2e-3/1.7e-3/1.4e-3).
 //!
+//! For the bidirectional targets (multiplexed and full BDPT) the pass also renders the *specular
+//! hits* ([`PathClass::SpecularHits`]): the s = 0 strategies that reach an emitter straight from a
+//! specular vertex on paths without a specular prefix, MIS-weighted as BDPT weighs them, by a
+//! camera subpath per sample ([`SpecularHits`]); the chains' targets leave them out
+//! ([`CHAIN_PATHS`]). They are the light seen through glass or in a mirror from a diffuse
+//! surface, and dim caustics reached from the camera side: the chains' worst states. On the peer
+//! Cornell box (256x256, 32 mutations per pixel, one thread, seeds 0-2) the chains without them had
+//! relative MSE 0.016/0.015/0.015 against 0.170/0.088/0.030 with them, where 82-89% of the error sat
+//! in ten pixels under chains started on one such state; on cornell-caustics (128 wide, 100
+//! mutations per pixel, seeds 2 and 1) 0.0073/0.0090 against 0.108/0.071. They carry about 2% of
+//! those images. The path tracer's target keeps them (its weights are not BDPT's): with it the pass
+//! renders the specular-prefix paths alone.
+//!
 //! The pass runs in steps interleaved with the chains' rounds. After `m` mutations over a
 //! `pixels`-pixel image it has [`direct_spp_for`]`(ratio, m, pixels)` samples per pixel. Sample k of
 //! pixel p always uses the seed (seed, p, k), and the samples are summed exactly in the chains'
@@ -38,6 +51,7 @@ use crate::profile::{RegionLog, Work};
 use crate::splat_sums::SplatSums;
 use glam::Vec2;
 use pathspace::color::Rgb;
+use pathspace::integrators::bdpt::{Bdpt, BdptSettings, Cut};
 use pathspace::integrators::manifold::{ManifoldCounters, ManifoldSettings};
 use pathspace::integrators::pt::{PathTracer, PtSettings};
 use pathspace::integrators::{run_bands, PathClass, PixelEstimator, Progress, RayStats, SampleOutput};
@@ -53,8 +67,34 @@ pub const CHAIN_MIN_DEPTH: u32 = 2;
 /// The paths the direct pass renders: those with a specular prefix.
 pub const DIRECT_PATHS: PathClass = PathClass::SpecularPrefix;
 
-/// The paths the chains render: all others.
-pub const CHAIN_PATHS: PathClass = PathClass::Remainder;
+/// The strategies the direct pass renders with bidirectional weights for the bidirectional targets.
+pub const DIRECT_HITS: PathClass = PathClass::SpecularHits;
+
+/// The paths the chains of the bidirectional targets (multiplexed, full BDPT) render: all others.
+pub const CHAIN_PATHS: PathClass = PathClass::RemainderLessSpecularHits;
+
+/// The paths the chains of the path tracer's target render: all but the specular-prefix ones.
+pub const PT_CHAIN_PATHS: PathClass = PathClass::Remainder;
+
+/// The per-pixel estimator of the specular hits ([`DIRECT_HITS`]) of paths of up to `max_depth`
+/// scattering events: one camera subpath per sample, its s = 0 strategies that reach an emitter
+/// straight from a specular vertex, BDPT's MIS weights. Paths of the manifold class of `manifold`
+/// are left out (another pass renders them).
+#[derive(Clone, Copy, Debug)]
+pub struct SpecularHits {
+    /// Longest path, in scattering events.
+    pub max_depth: u32,
+    /// The manifold class left out (off: none).
+    pub manifold: ManifoldSettings,
+}
+
+impl PixelEstimator for SpecularHits {
+    fn estimate(&self, scene: &Scene, x: u32, y: u32, sampler: &mut dyn pathspace::sampling::Sampler, out: &mut SampleOutput) {
+        let keep = |v: pathspace::integrators::bdpt::StrategyValue| v.value;
+        let cut = Cut { min_depth: 0, paths: DIRECT_HITS, manifold: self.manifold, keep: &keep };
+        Bdpt { settings: BdptSettings { max_depth: self.max_depth } }.estimate_cut(scene, (x, y), sampler, out, cut);
+    }
+}
 
 /// The per-pixel estimator of the direct pass: a path tracer of the specular-prefix paths of up to
 /// `max_depth` scattering events.
@@ -92,6 +132,9 @@ pub struct DirectPass {
     max_depth: u32,
     /// Manifold sampling: its class is rendered here too when on.
     manifold: ManifoldSettings,
+    /// The specular hits, rendered here for the bidirectional targets: the manifold class they
+    /// leave out, or None when the pass does not render them.
+    hits: Option<ManifoldSettings>,
 }
 
 impl DirectPass {
@@ -99,7 +142,8 @@ impl DirectPass {
     pub fn new(scene: &Scene, seed: u64, max_depth: u32) -> Self {
         let (w, h) = (scene.camera.width, scene.camera.height);
         let (sums, squares, manifold) = (SplatSums::new(w, h), SplatSums::new(w, h), ManifoldSettings::off());
-        Self { sums, squares, spp: 0, counters: ManifoldCounters::default(), seed, max_depth, manifold }
+        let counters = ManifoldCounters::default();
+        Self { sums, squares, spp: 0, counters, seed, max_depth, manifold, hits: None }
     }
 
     /// This pass also rendering the class of paths manifold sampling covers under `manifold` (when
@@ -108,10 +152,21 @@ impl DirectPass {
         Self { manifold, ..self }
     }
 
+    /// This pass also rendering the specular hits ([`SpecularHits`]) outside the manifold class of
+    /// `exclude` when `hits` is Some(exclude): what the bidirectional targets leave out.
+    pub fn with_specular_hits(self, hits: Option<ManifoldSettings>) -> Self {
+        Self { hits, ..self }
+    }
+
+    /// Whether the pass renders the specular hits, and outside which manifold class.
+    pub fn specular_hits(&self) -> Option<ManifoldSettings> {
+        self.hits
+    }
+
     /// A pass restored from its state (a checkpoint).
     pub fn from_state(state: DirectState, seed: u64, max_depth: u32) -> Self {
         let DirectState { spp, sums, squares, manifold: counters } = state;
-        Self { sums, squares, spp, counters, seed, max_depth, manifold: ManifoldSettings::off() }
+        Self { sums, squares, spp, counters, seed, max_depth, manifold: ManifoldSettings::off(), hits: None }
     }
 
     /// The pass's resumable state.
@@ -145,7 +200,7 @@ impl DirectPass {
         let est = direct_estimator(self.max_depth);
         let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
         let (w, h) = (self.sums.width(), self.sums.height());
-        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target };
+        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target, hits: self.hits() };
         let (sums, squares) = (SplatSums::new(w, h), SplatSums::new(w, h));
         let rays = run_bands(w, h, target - self.spp, progress, |y0, y1| {
             step.rows(&est, class.as_ref(), y0..y1, [&sums, &squares])
@@ -165,7 +220,7 @@ impl DirectPass {
         let est = direct_estimator(self.max_depth);
         let class = crate::render::manifold::class_estimator(scene, self.max_depth, &self.manifold);
         let (w, h) = (self.sums.width(), self.sums.height());
-        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target };
+        let step = Samples { scene, seed: self.seed, width: w, samples: self.spp..target, hits: self.hits() };
         let sums = [&self.sums, &self.squares];
         let rays = (0..h)
             .into_par_iter()
@@ -173,6 +228,11 @@ impl DirectPass {
             .map(|y| log.task(Work::Direct, || step.rows(&est, class.as_ref(), y..y + 1, sums)))
             .collect();
         self.finish(target, rays)
+    }
+
+    /// The specular hits' estimator, when the pass renders them.
+    fn hits(&self) -> Option<SpecularHits> {
+        self.hits.map(|manifold| SpecularHits { max_depth: self.max_depth, manifold })
     }
 
     /// Ends a step to `target` samples per pixel whose rows traced `rays`.
@@ -224,6 +284,8 @@ struct Samples<'a> {
     seed: u64,
     width: u32,
     samples: std::ops::Range<u32>,
+    /// The specular hits' estimator, when the pass renders them.
+    hits: Option<SpecularHits>,
 }
 
 impl Samples<'_> {
@@ -252,6 +314,11 @@ impl Samples<'_> {
                     if let Some(class) = class {
                         let direct = out.value;
                         class.estimate(scene, x, y, &mut sampler, &mut out);
+                        out.value += direct;
+                    }
+                    if let Some(hits) = &self.hits {
+                        let direct = out.value;
+                        hits.estimate(scene, x, y, &mut sampler, &mut out);
                         out.value += direct;
                     }
                     rays += out.rays;

@@ -345,7 +345,9 @@ pub struct DirectState {
     pub manifold: ManifoldCounters,
 }
 
-/// The direct image of `scene` at `spp` samples per pixel, in one pass.
+/// The direct image of `scene` at `spp` samples per pixel, in one pass: the specular-prefix paths
+/// alone, without the specular hits ([`DirectPass::with_specular_hits`]), as a session's direct pass
+/// renders them for the path tracer's target or in a scene without specular materials.
 pub fn direct_image(scene: &Scene, seed: u64, max_depth: u32, spp: u32) -> Vec<Rgb> {
     let mut pass = DirectPass::new(scene, seed, max_depth);
     let _ = pass.advance_to(scene, spp, &Progress::default());

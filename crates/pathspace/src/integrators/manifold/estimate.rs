@@ -11,7 +11,7 @@
 use super::bernoulli::{distinct, trials_until, KeyedStream};
 use super::casters::{differential_error, CasterKind, Casters};
 use super::constraint::{unit, ChainVertex, Event, MAX_CHAIN};
-use super::seed::seed_chain;
+use super::seed::Seeder;
 use super::solver::{generalized_geometry, is_physical, light_tangents, newton, same_solution, NewtonSettings, Stop};
 use super::{ManifoldCounters, ManifoldSettings, Reciprocal};
 use crate::color::{is_finite, Rgb};
@@ -31,15 +31,13 @@ struct Solve<'a> {
     sp: &'a ShadingPoint,
     x0: DVec3,
     y: DVec3,
-    len: usize,
     newton: NewtonSettings,
+    seeder: Seeder,
 }
 
 impl Solve<'_> {
     fn run(&self, sampler: &mut dyn Sampler, c: &mut ManifoldCounters) -> Option<Chain> {
-        let Some((mut chain, len)) =
-            seed_chain(self.scene, &self.scene.casters, &self.sp.hit, self.y.as_vec3(), self.len, sampler)
-        else {
+        let Some((mut chain, len)) = self.seeder.seed(self.scene, &self.sp.hit, self.y.as_vec3(), sampler) else {
             c.no_seed += 1;
             return None;
         };
@@ -188,7 +186,8 @@ fn estimate(
     let Some(sample) = light.sample_li(&scene.geometry, sp.hit.p, uc, u) else { return Rgb::ZERO };
     let lp = LightPoint { light, sample, uc, u, pdf: pmf * light.pdf_emission_position().0 };
     let newton = NewtonSettings { max_iterations: settings.max_iterations, tolerance: settings.tolerance };
-    let solve = Solve { scene, sp, x0: sp.hit.p.as_dvec3(), y: sample.p.as_dvec3(), len, newton };
+    let seeder = Seeder::new(scene, &sp.hit, sample.p, len);
+    let solve = Solve { scene, sp, x0: sp.hit.p.as_dvec3(), y: sample.p.as_dvec3(), newton, seeder };
     let same = |a: &Chain, b: &Chain| same_solution(solve.x0, &a.0[..a.1], &b.0[..b.1], settings.uniqueness);
     match settings.reciprocal {
         Reciprocal::Bernoulli => {

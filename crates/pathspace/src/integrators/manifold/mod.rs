@@ -5,9 +5,10 @@
 //!
 //! At a diffuse or rough vertex x, for each chain length k = 1 .. `max_chain`: pick a light point y
 //! (area, point or spot light, in proportion to power, as next-event estimation does), seed a chain
-//! ([`seed`]: half the time the caster crossings of the straight segment from x to y, otherwise by
-//! tracing from x towards a point drawn uniformly on the casters ([`casters`]: every non-emitting
-//! `Mirror` or `Glass` shape), reflecting or refracting at glass by Fresnel), move it onto the
+//! ([`seed`]: a mixture of the caster crossings of the straight segment from x to y, of tracing
+//! from x towards a point drawn uniformly on the casters ([`casters`]: every non-emitting `Mirror`
+//! or `Glass` shape), reflecting or refracting at glass by Fresnel, and, for two vertices, of a
+//! first vertex found that way followed by the crossings of the segment from it to y), move it onto the
 //! specular manifold with Newton's method ([`solver`]; constraints and derivatives in
 //! [`constraint`]; steps on meshes walk over shared edges, [`walk`]), check it
 //! by tracing every segment, and weight it by the generalized geometry term |dω/dA_y| (the solid

@@ -48,15 +48,25 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     if w.dot(n) < 0.0 {
         offset = -offset;
     }
-    let mut po = p + offset;
-    for i in 0..3 {
-        if offset[i] > 0.0 {
-            po[i] = next_float_up(po[i]);
-        } else if offset[i] < 0.0 {
-            po[i] = next_float_down(po[i]);
-        }
-    }
-    po
+    let po = p + offset;
+    Vec3::new(round_away(po.x, offset.x), round_away(po.y, offset.y), round_away(po.z, offset.z))
+}
+
+/// `v` moved one ulp in the direction of `offset`'s sign (unchanged for a zero offset): the same
+/// value as [`next_float_up`] / [`next_float_down`], computed on the bits without branches, because the
+/// offset's sign is a coin flip on curved surfaces and a mispredicted branch cost more than this whole
+/// function.
+#[inline(always)]
+fn round_away(v: f32, offset: f32) -> f32 {
+    let bits = v.to_bits();
+    // Both zeros step to the smallest subnormal of the offset's sign.
+    let zero = v == 0.0;
+    let up = if zero { 1 } else if v >= 0.0 { bits.wrapping_add(1) } else { bits.wrapping_sub(1) };
+    let up = if v == f32::INFINITY { bits } else { up };
+    let down = if zero { 0x8000_0001 } else if v > 0.0 { bits.wrapping_sub(1) } else { bits.wrapping_add(1) };
+    let down = if v == f32::NEG_INFINITY { bits } else { down };
+    let stepped = if offset > 0.0 { up } else if offset < 0.0 { down } else { bits };
+    f32::from_bits(stepped)
 }
 
 #[cfg(test)]
@@ -82,5 +92,25 @@ mod tests {
         assert!(up.z > p.z + err.z * 0.99);
         assert!(down.z < p.z - err.z * 0.99);
         assert_eq!(up.x, p.x);
+    }
+
+    #[test]
+    fn rounding_away_matches_next_float() {
+        let specials = [0.0, -0.0, 1.0, -1.0, 1e-45, -1e-45, f32::MAX, -f32::MAX, f32::INFINITY, f32::NEG_INFINITY];
+        let mut values: Vec<f32> = specials.to_vec();
+        let mut x = 0x1234_5678u32;
+        for _ in 0..10_000 {
+            x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = f32::from_bits(x);
+            if !v.is_nan() {
+                values.push(v);
+            }
+        }
+        for v in values {
+            assert_eq!(round_away(v, 1.0).to_bits(), next_float_up(v).to_bits(), "{v:e}");
+            assert_eq!(round_away(v, -2.0).to_bits(), next_float_down(v).to_bits(), "{v:e}");
+            assert_eq!(round_away(v, 0.0).to_bits(), v.to_bits(), "{v:e}");
+            assert_eq!(round_away(v, -0.0).to_bits(), v.to_bits(), "{v:e}");
+        }
     }
 }

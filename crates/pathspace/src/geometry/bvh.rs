@@ -221,7 +221,7 @@ impl Bvh {
                     t
                 })
             } else {
-                let t = prims[(id & !SPHERE) as usize].intersect_t(&Ray { t_max, ..*ray });
+                let t = sphere_t(&prims[(id & !SPHERE) as usize], &Ray { t_max, ..*ray });
                 if t < t_max {
                     bary = None;
                 }
@@ -247,11 +247,18 @@ impl Bvh {
             if id & SPHERE == 0 {
                 self.tris[slot].intersect(box_ray.origin, box_ray.dir, ray.t_max).is_some()
             } else {
-                prims[(id & !SPHERE) as usize].intersect_t(ray) < ray.t_max
+                sphere_t(&prims[(id & !SPHERE) as usize], ray) < ray.t_max
             }
         };
         with_stack!(self.stats.depth, |stack| traversal::any(&self.cwbvh, stack, &box_ray, ray.t_max, hit_prim))
     }
+}
+
+/// The hit parameter of a sphere's slot, kept out of line so that the traversal's inner loop, which
+/// mostly tests triangles, stays small enough to have the triangle test inlined.
+#[inline(never)]
+fn sphere_t(prim: &Primitive, ray: &Ray) -> f32 {
+    prim.intersect_t(ray)
 }
 
 /// The binary BVH over `boxes` (PLOC, then reinsertion), or None for no boxes. PLOC's buffers are

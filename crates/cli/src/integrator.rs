@@ -58,7 +58,13 @@ impl Integrator {
     /// with it in the direct pass, while on pool the direct pass gave 0.023/0.022 against 0.077/0.047
     /// without the class (and 0.10/0.12 in chains), and on water-tank it avoids the chains' rare
     /// unconnectable paths (relative MSE 1.07 at one seed without it); see
-    /// `metropolis::render::manifold` for every figure.
+    /// `metropolis::render::manifold` for every figure. Those point-caustic figures were measured
+    /// against a reference that lacked the same paths (the caustic seen through the sphere, which
+    /// no strategy connects from a point light): against the corrected one
+    /// (`scenes/refs/point-caustic.exr`, BDPT with manifold sampling) the chains alone give
+    /// 3.0e-3 to 3.8e-3 at 200 mutations per pixel (7 s), most of it those absent paths, and the
+    /// direct pass 9.5e-3 to 0.12 (24 s, heavy-tailed), so the default still leaves them out and
+    /// `caustic render` says so.
     pub fn manifold_settings(self, mode: ManifoldMode, scene: &Scene) -> ManifoldSettings {
         match (self, mode) {
             (Integrator::Mlt, ManifoldMode::Auto) => {

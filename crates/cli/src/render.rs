@@ -235,7 +235,11 @@ pub fn run(a: &RenderArgs) -> Result<Outcome> {
         eprintln!("{line}");
         let point_lights = s.scene.lights.iter().any(|l| l.is_delta() && !l.is_infinite());
         if a.integrator == Integrator::Mlt && s.settings.manifold == ManifoldMode::Auto && point_lights {
-            eprintln!("  (Auto in mlt leaves point and spot lights to the chains; --manifold takes them too)");
+            eprintln!(
+                "  (Auto in mlt leaves point and spot lights to the chains, which cannot render the paths from them \
+                 that only manifold sampling connects, such as a caustic seen through glass: they are absent \
+                 from this image; --manifold takes them too)"
+            );
         }
     }
     if a.integrator == Integrator::Mlt {

@@ -55,6 +55,12 @@
 //! | pool | 0.077, 0.047 (270; 25-28 s) | 0.023, 0.022 (26; 29-30 s) | 0.10, 0.12 (10; 25-26 s) |
 //! | water-tank | 1.07, 0.049 (365; 25-30 s) | 0.071, 0.11 (51; 24-25 s) | 0.025, 0.024 (40; 26 s) |
 //!
+//! The point-caustic figures are against its first reference, plain BDPT, which lacked the caustic
+//! seen through the sphere (no strategy connects it from a point light), so they favour leaving the
+//! class out; against the corrected reference (BDPT with manifold sampling, 2026-12-24) the chains
+//! alone gave 3.0e-3 to 3.8e-3 at 200 mutations per pixel (7 s) and the direct pass 9.5e-3 to 0.12
+//! (24 s), the ordering unchanged (`caustic::Integrator::manifold_settings` has the figures).
+//!
 //! water-tank has no reference in `scenes/refs`: its provisional one is `pt` with manifold
 //! sampling (Auto), 1024 samples per pixel (two shards of 512, seed 4242, merged; the two halves
 //! differ by a relative MSE of 0.18). cornell-caustics' light is one Auto leaves out, so those
